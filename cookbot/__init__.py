@@ -1,0 +1,3 @@
+"""cookbot: a robot cooking executive with continuous state recognition."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,118 @@
+"""Choosing prompt weights: the paper's genetic algorithm (OPT) and its baselines ONE and ALL.
+
+Each method maps a fitness -- ``E`` for every row of a P x N weight matrix,
+`SimilarityCurves.score` -- to one weight vector. The GA keeps DEAP's toolbox
+with the paper's operators registered by name; only the evaluation differs
+from DEAP's ``eaSimple``: each generation's new individuals are scored in a
+single batch rather than one ``map`` call apiece.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from deap import base, creator, tools
+from deap.algorithms import varAnd
+
+#: ``E`` for each row of a (P x N) weight matrix.
+Fitness = Callable[[np.ndarray], np.ndarray]
+
+METHODS = ("ga", "one", "all")
+
+
+@dataclass(frozen=True)
+class GASettings:
+    """The genetic algorithm's settings; the defaults are the paper's (``method.md``)."""
+
+    population: int = 300
+    generations: int = 300
+    crossover_probability: float = 0.5
+    blend_alpha: float = 0.5
+    mutation_probability: float = 0.2
+    mutation_sigma: float = 0.1
+    gene_mutation_probability: float = 0.2
+    tournament_size: int = 5
+
+    def as_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+if not hasattr(creator, "PromptFitness"):
+    creator.create("PromptFitness", base.Fitness, weights=(1.0,))
+    creator.create("PromptWeights", list, fitness=creator.PromptFitness)
+
+
+def _clip_to_unit(variation: Callable) -> Callable:
+    """Decorate a DEAP operator so that every gene it returns lies in [0, 1]."""
+
+    def clipped(*args, **kwargs):
+        offspring = variation(*args, **kwargs)
+        for individual in offspring:
+            individual[:] = np.clip(individual, 0.0, 1.0).tolist()
+        return offspring
+
+    return clipped
+
+
+def _clone(individual: list) -> list:
+    """A cheaper `copy.deepcopy` for a flat list of floats and its fitness."""
+    twin = creator.PromptWeights(individual)
+    twin.fitness.values = individual.fitness.values
+    return twin
+
+
+def ga_toolbox(n_prompts: int, settings: GASettings) -> base.Toolbox:
+    """The paper's GA as a DEAP toolbox: uniform init, cxBlend, mutGaussian, selTournament."""
+    toolbox = base.Toolbox()
+    toolbox.register("gene", random.random)
+    toolbox.register("individual", tools.initRepeat, creator.PromptWeights, toolbox.gene, n_prompts)
+    toolbox.register("population", tools.initRepeat, list, toolbox.individual)
+    toolbox.register("clone", _clone)
+    toolbox.register("mate", tools.cxBlend, alpha=settings.blend_alpha)
+    toolbox.register("mutate", tools.mutGaussian, mu=0.0, sigma=settings.mutation_sigma,
+                     indpb=settings.gene_mutation_probability)
+    toolbox.decorate("mate", _clip_to_unit)
+    toolbox.decorate("mutate", _clip_to_unit)
+    toolbox.register("select", tools.selTournament, tournsize=settings.tournament_size)
+    return toolbox
+
+
+def _score(fitness: Fitness, individuals: list) -> None:
+    if individuals:
+        for individual, value in zip(individuals, fitness(np.asarray(individuals, dtype=np.float64))):
+            individual.fitness.values = (float(value),)
+
+
+def optimize_ga(fitness: Fitness, n_prompts: int, settings: GASettings = GASettings(), seed: int = 0) -> np.ndarray:
+    """The best weight vector ever seen by the paper's GA (``eaSimple`` with a hall of fame).
+
+    Seeds Python's `random` (which DEAP's operators draw from) with ``seed``,
+    so the same seed and data give the same weights.
+    """
+    random.seed(seed)
+    toolbox = ga_toolbox(n_prompts, settings)
+    population = toolbox.population(n=settings.population)
+    best = tools.HallOfFame(1)
+    _score(fitness, population)
+    best.update(population)
+    for _ in range(settings.generations):
+        offspring = toolbox.select(population, len(population))
+        offspring = varAnd(offspring, toolbox, settings.crossover_probability, settings.mutation_probability)
+        _score(fitness, [individual for individual in offspring if not individual.fitness.valid])
+        best.update(offspring)
+        population[:] = offspring
+    return np.asarray(best[0], dtype=np.float64)
+
+
+def optimize_one(fitness: Fitness, n_prompts: int) -> np.ndarray:
+    """ONE: the single prompt with the highest ``E`` (a one-hot weight vector)."""
+    candidates = np.eye(n_prompts)
+    return candidates[int(np.argmax(fitness(candidates)))]
+
+
+def optimize_all(fitness: Fitness, n_prompts: int) -> np.ndarray:
+    """ALL: every prompt weighted equally, no optimisation."""
+    return np.ones(n_prompts)

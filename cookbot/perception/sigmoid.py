@@ -1,0 +1,260 @@
+"""The sigmoid model of a state change and its bounded least-squares fit.
+
+The paper fits ``f(t) = 1 / (1 + exp(-alpha (t - beta)))`` to a scaled
+similarity curve with ``alpha, beta >= 0`` (``method.md``, "Sigmoid fit").
+`fit_sigmoid_scipy` is that fit exactly as the paper ran it: scipy's
+trust-region reflective `curve_fit` from ``(0.1, T/2)``. `fit_sigmoids` fits a
+whole population of curves at once with a batched, projected
+Levenberg-Marquardt: the genetic algorithm needs tens of thousands of fits, and
+one numpy pass over all curves is far cheaper than one scipy call per curve.
+It reaches the reference's optimum, or a lower squared error where the
+reference stops early from its poor start.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import OptimizeWarning, curve_fit
+from scipy.special import expit
+
+#: The paper's starting slope; the start centre is ``T / 2``.
+ALPHA_START = 0.1
+
+
+def sigmoid(t: np.ndarray, alpha: float, beta: float) -> np.ndarray:
+    """The paper's sigmoid, overflow-free for any ``alpha * (t - beta)``."""
+    return expit(alpha * (t - beta))
+
+
+def frame_index(n_frames: int) -> np.ndarray:
+    """The fit's time axis: frame indices ``1..T``, as the paper's ``beta = T/2`` implies."""
+    return np.arange(1, n_frames + 1, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class SigmoidFit:
+    """Fitted parameters of one or many curves (scalars or arrays of equal shape).
+
+    ``alpha`` is per frame, ``beta`` a frame index, ``sigma`` the root mean
+    squared error; ``ok`` is false where the fit failed or is not finite.
+    """
+
+    alpha: np.ndarray
+    beta: np.ndarray
+    sigma: np.ndarray
+    ok: np.ndarray
+
+    @property
+    def score(self) -> np.ndarray:
+        """The paper's ``E = alpha * beta / sigma``; 0 for a failed or non-finite fit."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            e = self.alpha * self.beta / self.sigma
+        return np.where(self.ok & np.isfinite(e), e, 0.0)
+
+
+def fit_sigmoid_scipy(y: np.ndarray, max_evaluations: int | None = None) -> SigmoidFit:
+    """The reference fit of one curve: ``curve_fit`` (TRF) from ``(0.1, T/2)``.
+
+    A fit that exhausts its evaluation budget is reported as failed, not raised.
+    """
+    y = np.asarray(y, dtype=np.float64)
+    t = frame_index(y.size)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", OptimizeWarning)
+            (alpha, beta), _ = curve_fit(
+                sigmoid, t, y, p0=(ALPHA_START, y.size / 2),
+                bounds=([0.0, 0.0], [np.inf, np.inf]), max_nfev=max_evaluations,
+            )
+    except (RuntimeError, ValueError):
+        return SigmoidFit(np.float64(0), np.float64(0), np.float64(np.inf), np.bool_(False))
+    sigma = np.sqrt(np.mean((y - sigmoid(t, alpha, beta)) ** 2))
+    ok = np.isfinite(alpha) and np.isfinite(beta) and np.isfinite(sigma)
+    return SigmoidFit(np.float64(alpha), np.float64(beta), np.float64(sigma), np.bool_(ok))
+
+
+def initial_guess(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A start near the optimum, read off each curve's shape.
+
+    For a sigmoid sampled at ``t = 1..T``, ``sum f = T + 1/2 - beta`` and
+    ``sum f (1 - f) = 1 / alpha`` (up to the tails outside the data), so the
+    area under the curve locates ``beta`` and the area under ``y (1 - y)``
+    gives ``alpha``. Both are sums, hence robust to frame noise; noise only
+    flattens the start, which Levenberg-Marquardt sharpens. The paper's start
+    ``alpha = 0.1`` is a near step in frame units whose gradient in ``alpha``
+    almost vanishes, which is why scipy can take hundreds of evaluations from it.
+    """
+    n_frames = curves.shape[-1]
+    beta = np.clip(n_frames + 0.5 - curves.sum(axis=-1), 1.0, float(n_frames))
+    spread = np.clip(curves * (1.0 - curves), 0.0, None).sum(axis=-1)
+    alpha = 1.0 / np.maximum(spread, 1.0)
+    return alpha, beta
+
+
+#: Rows per block in `_derivatives`: about half a megabyte of float64, so
+#: each block's temporaries stay in the CPU cache (measured 2x faster than
+#: one pass over the whole population).
+_BLOCK_ELEMENTS = 65536
+
+
+def _derivatives(doubled: np.ndarray, alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """Squared error, exact Hessian, Gauss-Newton matrix and gradient of each curve's fit.
+
+    ``doubled`` is ``2 y - 1`` (P x T). Returns a (9, P) array: ``sse``, the
+    Hessian ``(h11, h12, h22)`` of ``sse / 2``, Gauss-Newton's ``J^T J`` as
+    ``(n11, n12, n22)``, and the descent direction ``J^T r`` as ``(g1, g2)``.
+
+    The exact Hessian (``J^T J`` less the residuals' curvature) makes steps
+    near the optimum converge quadratically on noisy curves, where
+    Gauss-Newton alone is only linear. The arithmetic is arranged for few
+    passes: with ``H = tanh(alpha (t - beta) / 2)``, ``f = (1 + H) / 2``,
+    ``2 r = 2 y - 1 - H``, ``4 df/dz = 1 - H^2`` and ``d2f/dz2 = -H df/dz``
+    (tanh is several times cheaper than exp here), and every sum over ``t``
+    of a term times ``(t - beta)^k`` follows from one matrix product with
+    ``(1, t, t^2)``.
+    """
+    n_frames = doubled.shape[1]
+    t = frame_index(n_frames)
+    powers = np.stack([np.ones_like(t), t, t * t], axis=1)
+    rows = max(1, _BLOCK_ELEMENTS // n_frames)
+    out = np.empty((9, doubled.shape[0]))
+    for lo in range(0, doubled.shape[0], rows):
+        block = slice(lo, lo + rows)
+        out[:, block] = _block_derivatives(doubled[block], alpha[block], beta[block], t, powers)
+    return out
+
+
+def _block_derivatives(doubled, alpha, beta, t, powers) -> np.ndarray:
+    half = 0.5 * alpha
+    tanh = np.stack([half, -half * beta], axis=1) @ np.stack([t, np.ones_like(t)])
+    np.tanh(tanh, out=tanh)
+    residual2 = doubled - tanh  # 2 r
+    slope4 = tanh * tanh
+    np.subtract(1.0, slope4, out=slope4)  # 4 df/dz
+    terms = np.empty((3,) + tanh.shape)
+    np.multiply(slope4, slope4, out=terms[0])  # 16 (df/dz)^2
+    np.multiply(slope4, residual2, out=terms[1])  # 8 r df/dz
+    np.multiply(terms[1], tanh, out=terms[2])  # -8 r d2f/dz2
+    sums = (terms.reshape(-1, t.size) @ powers).reshape(3, -1, 3)
+    # Centre each sum of x (1, t, t^2) into sums of x (t - beta)^k, k = 0, 1, 2.
+    s0, s1, s2 = sums[..., 0], sums[..., 1], sums[..., 2]
+    k0, k1, k2 = s0, s1 - beta * s0, s2 - 2 * beta * s1 + beta * beta * s0
+    gg0, gg1, gg2 = k0[0] / 16, k1[0] / 16, k2[0] / 16  # sum g^2 (t - beta)^k
+    gr0, gr1 = k0[1] / 8, k1[1] / 8  # sum g r (t - beta)^k
+    rc0, rc1, rc2 = k0[2] / 8, k1[2] / 8, k2[2] / 8  # -sum r d2f/dz2 (t - beta)^k
+    # Jacobian columns: df/dalpha = g (t - beta), df/dbeta = -alpha g, and
+    # d2z/dalpha dbeta = -1, so the cross term gains sum g r.
+    return np.stack([
+        np.einsum("ij,ij->i", residual2, residual2) / 4,
+        gg2 + rc2, -alpha * (gg1 + rc1) + gr0, alpha * alpha * (gg0 + rc0),
+        gg2, -alpha * gg1, alpha * alpha * gg0,
+        gr1, -alpha * gr0,
+    ])
+
+
+def fit_sigmoids(
+    curves: np.ndarray,
+    max_iterations: int = 100,
+    tolerance: float = 1e-10,
+    step_tolerance: float = 1e-8,
+) -> SigmoidFit:
+    """Fit the sigmoid to each row of ``curves`` (P x T) at once.
+
+    Projected Levenberg-Marquardt started from `initial_guess`; each curve
+    stops when a step improves its squared error by less than ``tolerance``
+    relative, or moves each parameter by less than ``step_tolerance``
+    relative; only unfinished curves are evaluated again. A curve that ends
+    on the corner ``alpha = 0`` (where ``f = 1/2`` whatever ``beta``: a poor
+    local minimum the reference's start may avoid) is refitted from
+    `_corner_starts` and keeps its best fit.
+    """
+    curves = np.atleast_2d(np.asarray(curves, dtype=np.float64))
+    options = dict(max_iterations=max_iterations, tolerance=tolerance, step_tolerance=step_tolerance)
+    alpha, beta, sse = _levenberg_marquardt(curves, *initial_guess(curves), **options)
+    stuck = np.flatnonzero(alpha <= 0)
+    for start_alpha, start_beta in _corner_starts(curves[stuck]):
+        a, b, e = _levenberg_marquardt(curves[stuck], start_alpha, start_beta, **options)
+        better = e < sse[stuck]
+        alpha[stuck[better]], beta[stuck[better]], sse[stuck[better]] = a[better], b[better], e[better]
+    n_frames = curves.shape[1]
+    sigma = np.sqrt(sse / n_frames)
+    ok = np.isfinite(alpha) & np.isfinite(beta) & np.isfinite(sigma)
+    return SigmoidFit(alpha, beta, sigma, ok)
+
+
+def _corner_starts(curves: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Starts away from ``alpha = 0``: a gentle rise from ``t = 0``, and far along
+    the valley ``alpha -> 0, alpha * beta = -logit(mean y)`` where the sigmoid
+    flattens to the curve's mean level (the reference drifts there on flat curves)."""
+    n_curves, n_frames = curves.shape
+    level = np.clip(curves.mean(axis=1), 1e-6, 0.5 - 1e-6)
+    flat_alpha = np.full(n_curves, 1e-10)
+    return [
+        (np.full(n_curves, 1.0 / n_frames), np.zeros(n_curves)),
+        (flat_alpha, (np.log1p(-level) - np.log(level)) / flat_alpha),
+    ]
+
+
+def _levenberg_marquardt(
+    curves: np.ndarray,
+    alpha: np.ndarray,
+    beta: np.ndarray,
+    max_iterations: int,
+    tolerance: float,
+    step_tolerance: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Batched projected Levenberg-Marquardt from ``(alpha, beta)``; returns the fit and its squared error."""
+    n_curves = curves.shape[0]
+    alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
+    doubled = 2.0 * curves - 1.0
+    state = _derivatives(doubled, alpha, beta)
+    # Marquardt's damping scaled by the largest curvature seen so far (as MINPACK
+    # does), so a parameter whose column vanishes for a moment is still damped.
+    scale = state[[4, 6]].copy()
+    damping = np.full(n_curves, 1e-3)
+    active = np.arange(n_curves)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(max_iterations):
+            if active.size == 0:
+                break
+            a, b, lam, current = alpha[active], beta[active], damping[active], state[:, active]
+            step_a, step_b = _damped_step(current, lam * scale[:, active], a, b)
+            new_a, new_b = np.maximum(a + step_a, 0.0), np.maximum(b + step_b, 0.0)
+            trial = _derivatives(doubled[active], new_a, new_b)
+            better = trial[0] < current[0]
+            moved = (np.abs(new_a - a) > step_tolerance * (a + 1e-300)) | (
+                np.abs(new_b - b) > step_tolerance * (b + 1e-300))
+            done = ~moved | (better & (current[0] - trial[0] <= tolerance * current[0])) | (lam > 1e12)
+            take = active[better]
+            alpha[take], beta[take], state[:, take] = new_a[better], new_b[better], trial[:, better]
+            scale[:, take] = np.maximum(scale[:, take], state[[4, 6]][:, take])
+            damping[active] = np.where(better, np.maximum(lam * 0.3, 1e-12), lam * 10.0)
+            active = active[~done]
+    return alpha, beta, state[0]
+
+
+def _damped_step(state: np.ndarray, damping: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The damped Newton step of each curve (Gauss-Newton's where the Hessian is not
+    positive definite), with a parameter held on its bound when the step pushes it out."""
+    newton = state[1:4].copy()
+    fallback = state[4:7].copy()
+    for matrix in (newton, fallback):
+        matrix[0] += damping[0]
+        matrix[2] += damping[1]
+    newton_det = newton[0] * newton[2] - newton[1] ** 2
+    definite = (newton[0] > 0) & (newton_det > 0)
+    d11, d12, d22 = np.where(definite, newton, fallback)
+    det = d11 * d22 - d12 * d12
+    r1, r2 = state[7], state[8]
+    step_a = (r1 * d22 - d12 * r2) / det
+    step_b = (d11 * r2 - d12 * r1) / det
+    # A parameter on its bound that the step pushes further out stays there,
+    # and the other is solved alone (an active-set step).
+    hold_a = (a <= 0) & (step_a < 0)
+    hold_b = (b <= 0) & (step_b < 0)
+    step_a = np.where(hold_b, r1 / d11, step_a)
+    step_b = np.where(hold_a, r2 / d22, step_b)
+    return np.nan_to_num(np.where(hold_a, 0.0, step_a)), np.nan_to_num(np.where(hold_b, 0.0, step_b))
