@@ -20,7 +20,7 @@ from cookbot.perception.similarity import SimilarityData
 #: The paper's averaging window in seconds.
 WINDOW_SECONDS = 3.0
 #: Timestamps closer than this to a window's edge count as on it (float noise).
-_EDGE_TOLERANCE = 1e-9
+EDGE_TOLERANCE = 1e-9
 
 
 def window_starts(timestamps: np.ndarray, window_seconds: float, fps: float | None = None) -> np.ndarray:
@@ -33,7 +33,7 @@ def window_starts(timestamps: np.ndarray, window_seconds: float, fps: float | No
     if fps is not None:
         length = max(round(window_seconds * fps), 1)
         return np.maximum(index - length + 1, 0)
-    starts = np.searchsorted(timestamps, timestamps - window_seconds + _EDGE_TOLERANCE, side="right")
+    starts = np.searchsorted(timestamps, timestamps - window_seconds + EDGE_TOLERANCE, side="right")
     return np.minimum(starts, index)
 
 

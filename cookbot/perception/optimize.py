@@ -51,7 +51,7 @@ def _clip_to_unit(variation: Callable) -> Callable:
     def clipped(*args, **kwargs):
         offspring = variation(*args, **kwargs)
         for individual in offspring:
-            individual[:] = np.clip(individual, 0.0, 1.0).tolist()
+            individual[:] = [min(max(gene, 0.0), 1.0) for gene in individual]
         return offspring
 
     return clipped

@@ -220,8 +220,16 @@ def _levenberg_marquardt(
         for _ in range(max_iterations):
             if active.size == 0:
                 break
-            a, b, lam, current = alpha[active], beta[active], damping[active], state[:, active]
-            step_a, step_b = _damped_step(current, lam * scale[:, active], a, b)
+            current = state[:, active]
+            step_a, step_b = _damped_step(current, damping[active] * scale[:, active], alpha[active], beta[active])
+            # Near the optimum the quadratic model is exact enough to say the
+            # step cannot gain more than the tolerance: stop without trying it.
+            h11, h12, h22 = current[1:4]
+            predicted = 2 * (current[7] * step_a + current[8] * step_b) - (
+                h11 * step_a ** 2 + 2 * h12 * step_a * step_b + h22 * step_b ** 2)
+            settled = (h11 > 0) & (h11 * h22 > h12 ** 2) & (np.abs(predicted) <= tolerance * current[0])
+            active, step_a, step_b, current = active[~settled], step_a[~settled], step_b[~settled], current[:, ~settled]
+            a, b, lam = alpha[active], beta[active], damping[active]
             new_a, new_b = np.maximum(a + step_a, 0.0), np.maximum(b + step_b, 0.0)
             trial = _derivatives(doubled[active], new_a, new_b)
             better = trial[0] < current[0]

@@ -38,22 +38,30 @@ def synthetic_similarities(
     n_prompts: int = 50,
     fps: float = 10.0,
     seed: int = 0,
+    prompt_seed: int = 0,
 ) -> SimilarityData:
-    """A T x N similarity matrix whose state follows ``SHAPES[shape]``, with ``t_data`` set."""
+    """A T x N similarity matrix whose state follows ``SHAPES[shape]``, with ``t_data`` set.
+
+    ``prompt_seed`` fixes how each prompt responds (the prompt set and model);
+    ``seed`` fixes one recording's noise, drift and flicker, so two seeds with
+    one ``prompt_seed`` are an optimisation and evaluation pair.
+    """
     progress, end = SHAPES[shape]
-    rng = np.random.default_rng(seed)
-    x = np.arange(n_frames) / max(n_frames - 1, 1)
-    state = progress(x)
+    prompts_rng = np.random.default_rng(prompt_seed)
     polarity = np.where(np.arange(n_prompts) % 2 == 0, 1.0, -1.0)
-    gain = rng.uniform(0.0, 0.004, n_prompts)
-    informative = rng.choice(n_prompts, size=max(n_prompts // 6, 1), replace=False)
-    gain[informative] = rng.uniform(0.02, 0.05, informative.size)
-    drifting = rng.choice(np.setdiff1d(np.arange(n_prompts), informative), size=n_prompts // 5, replace=False)
+    gain = prompts_rng.uniform(0.0, 0.004, n_prompts)
+    informative = prompts_rng.choice(n_prompts, size=max(n_prompts // 6, 1), replace=False)
+    gain[informative] = prompts_rng.uniform(0.02, 0.05, informative.size)
+    others = np.setdiff1d(np.arange(n_prompts), informative)
+    drifting = prompts_rng.choice(others, size=min(n_prompts // 5, others.size), replace=False)
+    base = prompts_rng.uniform(0.18, 0.28, n_prompts)
+    rng = np.random.default_rng([prompt_seed, seed])
+    state = progress(np.arange(n_frames) / max(n_frames - 1, 1))
     drift = np.zeros((n_frames, n_prompts))
     drift[:, drifting] = np.cumsum(rng.normal(0, 0.0015, (n_frames, drifting.size)), axis=0)
     flicker = np.cumsum(rng.normal(0, 0.002, n_frames))
     similarities = (
-        rng.uniform(0.18, 0.28, n_prompts)
+        base
         + polarity * gain * state[:, None]
         + drift
         + flicker[:, None]

@@ -1,0 +1,80 @@
+"""Prompt sets built the way the paper built them: articles x state words x forms.
+
+A compact `PromptSpec` ("water", "pot", boiled/boiling vs unboiled/not
+boiling) expands into up to 50 prompts with their polarity, e.g. "the boiled
+water in the pot" (+1) and "a water that is not boiling in the pot" (-1).
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+#: The paper's five articles, the last being none.
+ARTICLES = ("a", "the", "this", "that", "")
+#: Expression forms; ``{container}`` forms are used only when a container is given.
+FORMS = (
+    "{article} {state} {object}",
+    "{article} {state} {object} in the {container}",
+    "{article} {object} that is {state} in the {container}",
+)
+MAX_PROMPTS = 50
+
+
+class Prompt(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    text: str = Field(min_length=1)
+    polarity: int = Field(description="+1: the change has happened; -1: it has not")
+
+
+class PromptSpec(BaseModel):
+    """What to say about one state change; every combination becomes a prompt."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    object: str = Field(min_length=1, description="what changes, e.g. 'water'")
+    container: str | None = Field(default=None, description="where it is, e.g. 'pot'")
+    changed: list[str] = Field(min_length=1, description="state words once changed, e.g. boiled, boiling")
+    unchanged: list[str] = Field(min_length=1, description="state words before, e.g. unboiled, not boiling")
+    articles: list[str] = Field(default=list(ARTICLES))
+    forms: list[str] = Field(default=list(FORMS), min_length=1)
+    max_prompts: int = Field(default=MAX_PROMPTS, ge=2)
+
+
+def _phrase(form: str, article: str, state: str, spec: PromptSpec) -> str:
+    text = form.format(article=article, state=state, object=spec.object, container=spec.container or "")
+    text = re.sub(r"\s+", " ", text).strip()
+    return re.sub(r"^a (?=[aeiou])", "an ", text)
+
+
+def _spread(items: list[Prompt], count: int) -> list[Prompt]:
+    """``count`` items evenly spaced through ``items`` (all of them if fewer)."""
+    if len(items) <= count:
+        return items
+    return [items[i] for i in np.linspace(0, len(items) - 1, count).round().astype(int)]
+
+
+def generate_prompts(spec: PromptSpec) -> list[Prompt]:
+    """Expand ``spec`` into prompts, balanced between polarities and capped at ``max_prompts``.
+
+    Duplicates are dropped; when there are too many, each polarity keeps an
+    even spread over its articles, words and forms, so the cap never drops
+    a whole form or word.
+    """
+    forms = [form for form in spec.forms if spec.container or "{container}" not in form]
+    by_polarity: dict[int, list[Prompt]] = {1: [], -1: []}
+    seen: set[str] = set()
+    for polarity, words in ((1, spec.changed), (-1, spec.unchanged)):
+        for form in forms:
+            for word in words:
+                for article in spec.articles:
+                    text = _phrase(form, article, word, spec)
+                    if text not in seen:
+                        seen.add(text)
+                        by_polarity[polarity].append(Prompt(text=text, polarity=polarity))
+    changed_quota = max(spec.max_prompts // 2, spec.max_prompts - len(by_polarity[-1]))
+    changed = _spread(by_polarity[1], changed_quota)
+    return changed + _spread(by_polarity[-1], spec.max_prompts - len(changed))

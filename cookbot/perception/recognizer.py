@@ -1,0 +1,188 @@
+"""Recognizer files and the online recognizer a ``wait_until`` state feeds frame by frame.
+
+A recognizer file (YAML) holds everything inference needs -- prompts with
+polarity and weight, the averaging window, the ``a_min``/``a_max`` scaling
+from calibration, the threshold -- plus the fit and where it was calibrated,
+so a result can be traced back. `Recognizer.update` computes, one frame at a
+time, exactly what `Recognizer.replay` computes for a whole recording.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from cookbot.errors import CookbotError
+from cookbot.perception.curves import EDGE_TOLERANCE, moving_average, window_starts
+from cookbot.perception.similarity import SimilarityData
+
+FORMAT_VERSION = 1
+#: The paper's detection threshold ``C_thre`` on the averaged scaled similarity.
+THRESHOLD = 0.8
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class WeightedPrompt(_Strict):
+    text: str = Field(min_length=1)
+    polarity: Literal[1, -1]
+    weight: float = Field(ge=0.0, le=1.0)
+
+
+class SigmoidSummary(_Strict):
+    """The sigmoid fitted at calibration; ``alpha``/``beta`` in frames and in seconds."""
+
+    alpha: float = Field(ge=0.0)
+    beta: float = Field(ge=0.0)
+    alpha_per_second: float = Field(ge=0.0)
+    beta_seconds: float
+    sigma: float = Field(ge=0.0)
+    E: float = Field(ge=0.0)
+
+
+class Calibration(_Strict):
+    """Where and how the weights were found, so a result can be reproduced."""
+
+    method: Literal["ga", "one", "all"]
+    source: str
+    date: str
+    frames: int = Field(ge=2)
+    seed: int | None = None
+    settings: dict[str, float] | None = None
+    seconds: float = Field(ge=0.0)
+
+
+class RecognizerSpec(_Strict):
+    """The recognizer file's contents, validated field by field on load."""
+
+    cookbot_recognizer: Literal[1] = FORMAT_VERSION
+    name: str = Field(min_length=1)
+    encoder: str | None = None
+    prompts: list[WeightedPrompt] = Field(min_length=1)
+    window_seconds: float = Field(ge=0.0)
+    fps: float | None = Field(default=None, gt=0.0)
+    a_min: float
+    a_max: float
+    threshold: float = THRESHOLD
+    fit: SigmoidSummary
+    calibration: Calibration
+
+    @model_validator(mode="after")
+    def _check(self) -> RecognizerSpec:
+        if not self.a_max > self.a_min:
+            raise ValueError(f"a_max ({self.a_max}) must be greater than a_min ({self.a_min})")
+        if sum(p.weight for p in self.prompts) <= 0:
+            raise ValueError("prompts: at least one weight must be positive")
+        return self
+
+    @property
+    def weights(self) -> np.ndarray:
+        return np.array([p.weight for p in self.prompts])
+
+    @property
+    def polarity(self) -> np.ndarray:
+        return np.array([p.polarity for p in self.prompts], dtype=np.float64)
+
+    def save(self, path: str | Path) -> None:
+        """Write the file atomically, so a failed run leaves no half-written recognizer."""
+        path = Path(path)
+        partial = path.with_name(path.name + ".partial")
+        partial.write_text(yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False, allow_unicode=True))
+        partial.replace(path)
+
+
+def load_recognizer(path: str | Path) -> RecognizerSpec:
+    """Read a recognizer file; any problem is one `CookbotError` naming the file and field."""
+    path = Path(path)
+    if not path.is_file():
+        raise CookbotError(f"{path}: no such recognizer file")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
+        raise CookbotError(f"{path}{where}: not valid YAML ({getattr(err, 'problem', err)})") from None
+    if not isinstance(raw, dict) or "cookbot_recognizer" not in raw:
+        raise CookbotError(f"{path}: not a cookbot recognizer file (no 'cookbot_recognizer' version field)")
+    if raw["cookbot_recognizer"] != FORMAT_VERSION:
+        raise CookbotError(
+            f"{path}: field 'cookbot_recognizer': format version {raw['cookbot_recognizer']!r} is not supported "
+            f"(this cookbot reads version {FORMAT_VERSION})")
+    try:
+        return RecognizerSpec.model_validate(raw)
+    except ValidationError as err:
+        first = err.errors()[0]
+        field = ".".join(str(part) for part in first["loc"]) or "(top level)"
+        raise CookbotError(f"{path}: field '{field}': {first['msg']}") from None
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One frame's result: scaled similarity, its trailing average, and whether the
+    average has reached the threshold (at this frame or any before it)."""
+
+    timestamp: float
+    value: float
+    average: float
+    done: bool
+
+
+class Recognizer:
+    """The online recognizer: feed one frame at a time, read progress and done.
+
+    Args:
+        spec: the recognizer file's contents.
+        prompt_embeddings: (N, D) unit text embeddings of ``spec.prompts``, needed
+            only to feed image embeddings to `update`.
+    """
+
+    def __init__(self, spec: RecognizerSpec, prompt_embeddings: np.ndarray | None = None):
+        self.spec = spec
+        self.prompt_embeddings = prompt_embeddings
+        self._signed_weights = spec.polarity * spec.weights / spec.weights.sum()
+        self._window_frames = max(round(spec.window_seconds * spec.fps), 1) if spec.fps else None
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every frame seen, as before the first `update`."""
+        self._window: deque[tuple[float, float]] = deque(maxlen=self._window_frames)
+        self._done = False
+
+    def weighted(self, similarities: np.ndarray) -> np.ndarray:
+        """``a_t(w)`` for similarity rows (..., N)."""
+        return np.asarray(similarities, dtype=np.float64) @ self._signed_weights
+
+    def scaled(self, similarities: np.ndarray) -> np.ndarray:
+        """``a_hat``: the weighted similarity under the calibration's min/max scaling."""
+        return (self.weighted(similarities) - self.spec.a_min) / (self.spec.a_max - self.spec.a_min)
+
+    def update(self, embedding: np.ndarray, timestamp: float) -> Reading:
+        """Feed one frame's unit image embedding (D,) taken at ``timestamp`` seconds."""
+        if self.prompt_embeddings is None:
+            raise CookbotError(f"recognizer '{self.spec.name}' has no prompt embeddings; feed similarity rows instead")
+        return self.update_similarities(self.prompt_embeddings @ np.asarray(embedding), timestamp)
+
+    def update_similarities(self, row: np.ndarray, timestamp: float) -> Reading:
+        """Feed one frame's similarities to the N prompts (N,) taken at ``timestamp`` seconds."""
+        value = float(self.scaled(row))
+        if self._window_frames is None:
+            while self._window and self._window[0][0] <= timestamp - self.spec.window_seconds + EDGE_TOLERANCE:
+                self._window.popleft()
+        self._window.append((timestamp, value))
+        average = float(np.mean([v for _, v in self._window]))
+        self._done = self._done or average >= self.spec.threshold
+        return Reading(timestamp, value, average, self._done)
+
+    def replay(self, data: SimilarityData) -> tuple[np.ndarray, np.ndarray]:
+        """Scaled values and their trailing averages for a whole recording, offline."""
+        values = self.scaled(data.similarities)
+        starts = window_starts(data.timestamps, self.spec.window_seconds, self.spec.fps)
+        return values, moving_average(values, starts)
