@@ -9,6 +9,7 @@ single batch rather than one ``map`` call apiece.
 
 from __future__ import annotations
 
+import functools
 import random
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -48,6 +49,7 @@ if not hasattr(creator, "PromptFitness"):
 def _clip_to_unit(variation: Callable) -> Callable:
     """Decorate a DEAP operator so that every gene it returns lies in [0, 1]."""
 
+    @functools.wraps(variation)
     def clipped(*args, **kwargs):
         offspring = variation(*args, **kwargs)
         for individual in offspring:

@@ -1,0 +1,79 @@
+"""The real `cookbot` command in subprocesses: the round trip and every bad input."""
+
+import json
+
+import numpy as np
+import pytest
+
+
+def _one_clean_error_line(result):
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert "Traceback" not in result.stderr
+    return lines[-1]
+
+
+def test_synthesize_calibrate_evaluate_round_trip(cookbot, tmp_path):
+    assert cookbot("synthesize", "--frames", "1200", "--prompts", "24", "--out", "opt.npz").returncode == 0
+    assert cookbot("synthesize", "--frames", "1200", "--prompts", "24", "--seed", "1", "--out", "eval.npz").returncode == 0
+    result = cookbot("calibrate", "--similarities", "opt.npz", "--method", "ga", "--population", "30",
+                     "--generations", "25", "--seed", "2", "--out", "water.yaml", "--json")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(result.stdout)
+    assert {"E", "alpha", "beta", "sigma", "weights", "method", "seconds"} <= summary.keys()
+    assert summary["method"] == "ga" and sum(summary["weights"]) == pytest.approx(1.0)
+    assert summary["E"] == pytest.approx(summary["alpha"] * summary["beta"] / summary["sigma"])
+    again = json.loads(cookbot("calibrate", "--similarities", "opt.npz", "--population", "30",
+                               "--generations", "25", "--seed", "2", "--out", "again.yaml", "--json").stdout)
+    assert again["weights"] == summary["weights"]
+
+    judged = cookbot("evaluate", "water.yaml", "--similarities", "eval.npz", "--plot", "eval.png", "--json")
+    assert judged.returncode == 0, judged.stderr
+    report = json.loads(judged.stdout)
+    assert report["t_detected"] is not None
+    assert report["t_diff"] == pytest.approx(abs(report["t_detected"] - report["t_data"]))
+    assert (tmp_path / "eval.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    text = cookbot("evaluate", "water.yaml", "--similarities", "eval.npz", "--t-data", "50").stdout
+    assert "t_data = 50.0 s" in text
+
+
+def test_never_detected_is_null_not_zero(cookbot, tmp_path):
+    cookbot("synthesize", "--frames", "600", "--prompts", "6", "--out", "opt.npz")
+    assert cookbot("calibrate", "--similarities", "opt.npz", "--method", "all", "--out", "r.yaml").returncode == 0
+    np.savez(tmp_path / "still.npz", similarities=np.full((600, 6), 0.2), polarity=[1, -1] * 3, fps=10.0)
+    report = json.loads(cookbot("evaluate", "r.yaml", "--similarities", "still.npz", "--t-data", "30",
+                                "--json").stdout)
+    assert report["t_detected"] is None and report["t_diff"] is None
+
+
+@pytest.mark.parametrize("fields, message", [
+    (None, "no such similarity file"),
+    (dict(similarities=np.ones((50, 3, 2)), polarity=[1, -1, 1], fps=10.0), "T x N matrix"),
+    (dict(similarities=np.full((50, 2), np.nan), polarity=[1, -1], fps=10.0), "NaN"),
+    (dict(similarities=np.ones((50, 2)), polarity=[1, 2], fps=10.0), "+1 or -1"),
+    (dict(similarities=np.random.default_rng(0).random((20, 2)), polarity=[1, -1], fps=10.0), "too short"),
+])
+def test_bad_similarities_exit_2_with_one_line(cookbot, tmp_path, fields, message):
+    if fields is not None:
+        np.savez(tmp_path / "bad.npz", **fields)
+    result = cookbot("calibrate", "--similarities", "bad.npz", "--out", "r.yaml")
+    line = _one_clean_error_line(result)
+    assert message in line and "bad.npz" in line
+    assert not (tmp_path / "r.yaml").exists()
+
+
+def test_bad_recognizer_file_exit_2_with_one_line(cookbot, tmp_path):
+    cookbot("synthesize", "--frames", "300", "--prompts", "4", "--out", "s.npz")
+    (tmp_path / "r.yaml").write_text("cookbot_recognizer: 1\nname: [unclosed\n")
+    line = _one_clean_error_line(cookbot("evaluate", "r.yaml", "--similarities", "s.npz"))
+    assert line.startswith("cookbot: error: r.yaml:") and "not valid YAML" in line
+
+
+def test_bad_option_values_are_refused(cookbot):
+    result = cookbot("calibrate", "--similarities", "s.npz", "--out", "r.yaml", "--mutation-probability", "2")
+    assert result.returncode == 2 and "between 0 and 1" in result.stderr
+
+
+def test_help_explains_each_command(cookbot):
+    result = cookbot("calibrate", "--help")
+    assert result.returncode == 0 and "--generations" in result.stdout and "paper" in result.stdout

@@ -1,0 +1,92 @@
+import numpy as np
+import pytest
+import yaml
+
+from cookbot.errors import CookbotError
+from cookbot.perception.calibration import calibrate, evaluate
+from cookbot.perception.optimize import GASettings
+from cookbot.perception.recognizer import Recognizer, load_recognizer
+from cookbot.perception.similarity import SimilarityData
+from cookbot.perception.synthetic import synthetic_similarities
+
+QUICK = GASettings(population=30, generations=8)
+
+
+@pytest.fixture(scope="module")
+def spec(boiling):
+    return calibrate(boiling, "ga", name="water_boiling", source="boiling.npz", settings=QUICK, seed=1)
+
+
+def test_file_round_trip(spec, tmp_path):
+    path = tmp_path / "water_boiling.yaml"
+    spec.save(path)
+    assert load_recognizer(path) == spec
+    assert sum(p.weight for p in spec.prompts) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda d: d.update(a_max=d["a_min"]), "a_max"),
+    (lambda d: d["prompts"][0].update(polarity=0), "prompts.0.polarity"),
+    (lambda d: d.update(window_seconds=-1), "window_seconds"),
+    (lambda d: d.pop("fit"), "fit"),
+    (lambda d: d.update(surprise=1), "surprise"),
+    (lambda d: d.update(cookbot_recognizer=9), "format version 9"),
+])
+def test_invalid_file_names_the_field(spec, tmp_path, change, message):
+    raw = spec.model_dump(mode="json")
+    change(raw)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(CookbotError, match=message) as err:
+        load_recognizer(path)
+    assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
+def test_online_equals_offline_at_a_fixed_rate(spec):
+    data = synthetic_similarities("late", n_frames=1200, n_prompts=24, seed=5)
+    values, averages = Recognizer(spec).replay(data)
+    online = Recognizer(spec)
+    readings = [online.update_similarities(row, t) for row, t in zip(data.similarities, data.timestamps)]
+    assert [r.value for r in readings] == pytest.approx(values, rel=1e-12, abs=1e-12)
+    assert [r.average for r in readings] == pytest.approx(averages, rel=1e-12, abs=1e-12)
+    first = next(i for i, r in enumerate(readings) if r.done)
+    assert averages[first] >= spec.threshold > averages[first - 1]
+    assert all(r.done for r in readings[first:])  # done latches
+
+
+def test_online_equals_offline_on_irregular_frames(boiling):
+    rng = np.random.default_rng(2)
+    stamps = np.cumsum(rng.uniform(0.5, 4.0, 80))
+    data = SimilarityData(boiling.similarities[::15][:80], boiling.polarity, stamps)
+    spec = calibrate(data, "all", window_seconds=6.0)
+    values, averages = Recognizer(spec).replay(data)
+    online = Recognizer(spec)
+    got = [online.update_similarities(row, t).average for row, t in zip(data.similarities, stamps)]
+    assert got == pytest.approx(averages, rel=1e-12, abs=1e-12)
+    assert averages[10] == pytest.approx(values[np.flatnonzero(stamps > stamps[10] - 6.0)[0]:11].mean())
+
+
+def test_update_with_embeddings_uses_prompt_embeddings(spec):
+    rng = np.random.default_rng(0)
+    texts = rng.normal(size=(len(spec.prompts), 8))
+    image = rng.normal(size=8)
+    with_embeddings = Recognizer(spec, prompt_embeddings=texts).update(image, 0.0)
+    with_rows = Recognizer(spec).update_similarities(texts @ image, 0.0)
+    assert with_embeddings == with_rows
+    with pytest.raises(CookbotError, match="no prompt embeddings"):
+        Recognizer(spec).update(image, 0.0)
+
+
+def test_evaluate_reports_detection_and_a_miss(spec, boiling):
+    judgement = evaluate(spec, boiling)
+    assert judgement.t_detected is not None
+    assert judgement.t_diff == pytest.approx(abs(judgement.t_detected - boiling.t_data))
+    flat = SimilarityData.at_fps(np.zeros_like(boiling.similarities) + 0.2, boiling.polarity, 10.0)
+    miss = evaluate(spec, flat, t_data=100.0)
+    assert miss.t_detected is None and miss.t_diff is None
+
+
+def test_evaluate_refuses_another_prompt_set(spec, boiling):
+    other = SimilarityData.at_fps(boiling.similarities[:, :5], boiling.polarity[:5], 10.0)
+    with pytest.raises(CookbotError, match="has 5 prompts but recognizer 'water_boiling' has 24"):
+        evaluate(spec, other)
