@@ -43,7 +43,6 @@ def calibrate(
     *,
     name: str = "recognizer",
     source: str = "",
-    encoder: str | None = None,
     window_seconds: float = WINDOW_SECONDS,
     threshold: float = THRESHOLD,
     settings: GASettings = GASettings(),
@@ -69,7 +68,8 @@ def calibrate(
     texts = data.prompts or tuple(f"prompt {i}" for i in range(data.n_prompts))
     return RecognizerSpec(
         name=name,
-        encoder=encoder,
+        encoder=data.encoder,
+        roi=data.roi,
         prompts=[WeightedPrompt(text=text, polarity=int(p), weight=float(w))
                  for text, p, w in zip(texts, data.polarity, weights)],
         window_seconds=window_seconds,
@@ -123,6 +123,9 @@ def evaluate(spec: RecognizerSpec, data: SimilarityData, t_data: float | None = 
             f"has {len(spec.prompts)}")
     if not np.array_equal(data.polarity, spec.polarity):
         raise CookbotError(f"{source or 'similarities'}: prompt polarities differ from recognizer '{spec.name}'")
+    if data.encoder and spec.encoder and data.encoder != spec.encoder:
+        raise CookbotError(f"{source or 'similarities'}: encoded with '{data.encoder}' but recognizer "
+                           f"'{spec.name}' was calibrated with '{spec.encoder}'")
     values, averages = Recognizer(spec).replay(data)
     reached = np.flatnonzero(averages >= spec.threshold)
     t_detected = float(data.timestamps[reached[0]]) if reached.size else None

@@ -8,9 +8,13 @@ water in the pot" (+1) and "a water that is not boiling in the pot" (-1).
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from cookbot.errors import CookbotError
 
 #: The paper's five articles, the last being none.
 ARTICLES = ("a", "the", "this", "that", "")
@@ -78,3 +82,43 @@ def generate_prompts(spec: PromptSpec) -> list[Prompt]:
     changed_quota = max(spec.max_prompts // 2, spec.max_prompts - len(by_polarity[-1]))
     changed = _spread(by_polarity[1], changed_quota)
     return changed + _spread(by_polarity[-1], spec.max_prompts - len(changed))
+
+
+PROMPTS_FORMAT = 1
+
+
+def save_prompt_set(path: str | Path, prompts: list[Prompt], spec: PromptSpec | None = None) -> None:
+    """Write a prompt-set file: the prompts, and the spec they were generated from."""
+    body: dict = {"cookbot_prompts": PROMPTS_FORMAT}
+    if spec is not None:
+        body["spec"] = spec.model_dump()
+    body["prompts"] = [p.model_dump() for p in prompts]
+    Path(path).write_text(yaml.safe_dump(body, sort_keys=False, allow_unicode=True))
+
+
+def load_prompt_set(path: str | Path) -> list[Prompt]:
+    """Read a prompt-set file; a bad one is one `CookbotError` naming the file and field."""
+    path = Path(path)
+    if not path.is_file():
+        raise CookbotError(f"{path}: no such prompt-set file")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise CookbotError(f"{path}: not valid YAML ({getattr(err, 'problem', err)})") from None
+    if not isinstance(raw, dict) or raw.get("cookbot_prompts") != PROMPTS_FORMAT:
+        raise CookbotError(f"{path}: not a cookbot prompt-set file (needs 'cookbot_prompts: {PROMPTS_FORMAT}')")
+    entries = raw.get("prompts")
+    if not isinstance(entries, list) or not entries:
+        raise CookbotError(f"{path}: field 'prompts' must be a non-empty list")
+    prompts = []
+    for index, entry in enumerate(entries):
+        try:
+            prompt = Prompt.model_validate(entry)
+        except ValidationError as err:
+            first = err.errors()[0]
+            field = ".".join(str(p) for p in first["loc"])
+            raise CookbotError(f"{path}: field 'prompts.{index}.{field}': {first['msg']}") from None
+        if prompt.polarity not in (1, -1):
+            raise CookbotError(f"{path}: field 'prompts.{index}.polarity' must be +1 or -1, got {prompt.polarity}")
+        prompts.append(prompt)
+    return prompts

@@ -66,6 +66,8 @@ class RecognizerSpec(_Strict):
     cookbot_recognizer: Literal[1] = FORMAT_VERSION
     name: str = Field(min_length=1)
     encoder: str | None = None
+    roi: tuple[float, float, float, float] | None = Field(
+        default=None, description="crop box (left, top, right, bottom), normalised, applied before encoding")
     prompts: list[WeightedPrompt] = Field(min_length=1)
     window_seconds: float = Field(ge=0.0)
     fps: float | None = Field(default=None, gt=0.0)

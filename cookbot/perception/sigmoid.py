@@ -100,10 +100,12 @@ def initial_guess(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 _BLOCK_ELEMENTS = 65536
 
 
-def _derivatives(doubled: np.ndarray, alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
+def _derivatives(doubled: np.ndarray, rows: np.ndarray, t: np.ndarray, alpha: np.ndarray,
+                 beta: np.ndarray) -> np.ndarray:
     """Squared error, exact Hessian, Gauss-Newton matrix and gradient of each curve's fit.
 
-    ``doubled`` is ``2 y - 1`` (P x T). Returns a (9, P) array: ``sse``, the
+    ``doubled`` is ``2 y - 1`` sampled at frame indices ``t``, of which the
+    curves ``rows`` are evaluated at their ``alpha``, ``beta``. Returns a (9, len(rows)) array: ``sse``, the
     Hessian ``(h11, h12, h22)`` of ``sse / 2``, Gauss-Newton's ``J^T J`` as
     ``(n11, n12, n22)``, and the descent direction ``J^T r`` as ``(g1, g2)``.
 
@@ -116,14 +118,12 @@ def _derivatives(doubled: np.ndarray, alpha: np.ndarray, beta: np.ndarray) -> np
     of a term times ``(t - beta)^k`` follows from one matrix product with
     ``(1, t, t^2)``.
     """
-    n_frames = doubled.shape[1]
-    t = frame_index(n_frames)
     powers = np.stack([np.ones_like(t), t, t * t], axis=1)
-    rows = max(1, _BLOCK_ELEMENTS // n_frames)
-    out = np.empty((9, doubled.shape[0]))
-    for lo in range(0, doubled.shape[0], rows):
-        block = slice(lo, lo + rows)
-        out[:, block] = _block_derivatives(doubled[block], alpha[block], beta[block], t, powers)
+    size = max(1, _BLOCK_ELEMENTS // t.size)
+    out = np.empty((9, rows.size))
+    for lo in range(0, rows.size, size):
+        block = slice(lo, lo + size)
+        out[:, block] = _block_derivatives(doubled[rows[block]], alpha[block], beta[block], t, powers)
     return out
 
 
@@ -172,17 +172,36 @@ def fit_sigmoids(
     `_corner_starts` and keeps its best fit.
     """
     curves = np.atleast_2d(np.asarray(curves, dtype=np.float64))
+    t = frame_index(curves.shape[1])
     options = dict(max_iterations=max_iterations, tolerance=tolerance, step_tolerance=step_tolerance)
-    alpha, beta, sse = _levenberg_marquardt(curves, *initial_guess(curves), **options)
+    alpha, beta = _coarse_fit(curves, t, *initial_guess(curves))
+    alpha, beta, sse = _levenberg_marquardt(curves, t, alpha, beta, **options)
     stuck = np.flatnonzero(alpha <= 0)
     for start_alpha, start_beta in _corner_starts(curves[stuck]):
-        a, b, e = _levenberg_marquardt(curves[stuck], start_alpha, start_beta, **options)
+        a, b, e = _levenberg_marquardt(curves[stuck], t, start_alpha, start_beta, **options)
         better = e < sse[stuck]
         alpha[stuck[better]], beta[stuck[better]], sse[stuck[better]] = a[better], b[better], e[better]
     n_frames = curves.shape[1]
     sigma = np.sqrt(sse / n_frames)
     ok = np.isfinite(alpha) & np.isfinite(beta) & np.isfinite(sigma)
     return SigmoidFit(alpha, beta, sigma, ok)
+
+
+#: Frames per sample of the coarse fit that refines the initial guess.
+_COARSE_POINTS = 300
+
+
+def _coarse_fit(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray, beta: np.ndarray):
+    """Refine the start on every k-th frame, where each step costs 1/k of a full one.
+
+    The full fit then starts close enough for a few quadratically converging steps.
+    """
+    stride = curves.shape[1] // _COARSE_POINTS
+    if stride < 2:
+        return alpha, beta
+    alpha, beta, _ = _levenberg_marquardt(curves[:, ::stride], t[::stride], alpha, beta,
+                                          max_iterations=20, tolerance=1e-6, step_tolerance=1e-4)
+    return alpha, beta
 
 
 def _corner_starts(curves: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -200,17 +219,19 @@ def _corner_starts(curves: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
 
 def _levenberg_marquardt(
     curves: np.ndarray,
+    t: np.ndarray,
     alpha: np.ndarray,
     beta: np.ndarray,
     max_iterations: int,
     tolerance: float,
     step_tolerance: float,
+    newton_tolerance: float = 1e-5,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Batched projected Levenberg-Marquardt from ``(alpha, beta)``; returns the fit and its squared error."""
     n_curves = curves.shape[0]
     alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
     doubled = 2.0 * curves - 1.0
-    state = _derivatives(doubled, alpha, beta)
+    state = _derivatives(doubled, np.arange(n_curves), t, alpha, beta)
     # Marquardt's damping scaled by the largest curvature seen so far (as MINPACK
     # does), so a parameter whose column vanishes for a moment is still damped.
     scale = state[[4, 6]].copy()
@@ -222,16 +243,24 @@ def _levenberg_marquardt(
                 break
             current = state[:, active]
             step_a, step_b = _damped_step(current, damping[active] * scale[:, active], alpha[active], beta[active])
-            # Near the optimum the quadratic model is exact enough to say the
-            # step cannot gain more than the tolerance: stop without trying it.
+            # Near the optimum the Newton step's predicted gain is exact up to
+            # cubic terms: once it is below ``newton_tolerance`` of the error and
+            # the step below 1e-3 of each parameter (so the remaining error is
+            # of order 1e-6), take the step and its predicted error unevaluated.
             h11, h12, h22 = current[1:4]
             predicted = 2 * (current[7] * step_a + current[8] * step_b) - (
                 h11 * step_a ** 2 + 2 * h12 * step_a * step_b + h22 * step_b ** 2)
-            settled = (h11 > 0) & (h11 * h22 > h12 ** 2) & (np.abs(predicted) <= tolerance * current[0])
+            settled = ((h11 > 0) & (h11 * h22 > h12 ** 2) & (predicted >= 0)
+                       & (predicted <= newton_tolerance * current[0])
+                       & (np.abs(step_a) <= 1e-3 * alpha[active]) & (np.abs(step_b) <= 1e-3 * beta[active]))
+            final = active[settled]
+            alpha[final] += step_a[settled]
+            beta[final] += step_b[settled]
+            state[0, final] -= predicted[settled]
             active, step_a, step_b, current = active[~settled], step_a[~settled], step_b[~settled], current[:, ~settled]
             a, b, lam = alpha[active], beta[active], damping[active]
             new_a, new_b = np.maximum(a + step_a, 0.0), np.maximum(b + step_b, 0.0)
-            trial = _derivatives(doubled[active], new_a, new_b)
+            trial = _derivatives(doubled, active, t, new_a, new_b)
             better = trial[0] < current[0]
             moved = (np.abs(new_a - a) > step_tolerance * (a + 1e-300)) | (
                 np.abs(new_b - b) > step_tolerance * (b + 1e-300))

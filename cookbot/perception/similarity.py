@@ -27,6 +27,8 @@ class SimilarityData:
         fps: the fixed frame rate, or None for irregular frames (e.g. one per stir).
         prompts: the N prompt texts, when known.
         t_data: the annotated time the state change ends, when known.
+        encoder: id of the encoder that produced the similarities, when known.
+        roi: the crop box (left, top, right, bottom, normalised) frames were encoded with.
     """
 
     similarities: np.ndarray
@@ -35,6 +37,8 @@ class SimilarityData:
     fps: float | None = None
     prompts: tuple[str, ...] | None = None
     t_data: float | None = None
+    encoder: str | None = None
+    roi: tuple[float, float, float, float] | None = None
 
     @classmethod
     def at_fps(cls, similarities: np.ndarray, polarity: np.ndarray, fps: float, **kwargs) -> SimilarityData:
@@ -76,6 +80,15 @@ class SimilarityData:
         return self
 
 
+def _scalar(fields: dict[str, np.ndarray], name: str, path: Path) -> float | None:
+    if name not in fields:
+        return None
+    value = fields[name]
+    if value.size != 1 or not np.issubdtype(value.dtype, np.number):
+        raise CookbotError(f"{path}: field '{name}' must be a single number")
+    return float(value.reshape(()))
+
+
 def load_similarities(path: str | Path) -> SimilarityData:
     """Read and validate a similarity file; every problem is one `CookbotError` line."""
     path = Path(path)
@@ -94,7 +107,7 @@ def load_similarities(path: str | Path) -> SimilarityData:
         polarity = np.asarray(fields["polarity"], dtype=np.float64)
     except (TypeError, ValueError):
         raise CookbotError(f"{path}: fields 'similarities' and 'polarity' must be numeric") from None
-    fps = float(fields["fps"]) if "fps" in fields else None
+    fps = _scalar(fields, "fps", path)
     if "timestamps" in fields:
         timestamps = np.asarray(fields["timestamps"], dtype=np.float64)
     elif fps is not None:
@@ -104,8 +117,10 @@ def load_similarities(path: str | Path) -> SimilarityData:
     else:
         raise CookbotError(f"{path}: needs field 'fps' or field 'timestamps'")
     prompts = tuple(str(text) for text in fields["prompts"]) if "prompts" in fields else None
-    t_data = float(fields["t_data"]) if "t_data" in fields else None
-    data = SimilarityData(similarities, polarity, timestamps, fps, prompts, t_data)
+    t_data = _scalar(fields, "t_data", path)
+    encoder = str(fields["encoder"]) if "encoder" in fields else None
+    roi = tuple(float(v) for v in fields["roi"]) if "roi" in fields else None
+    data = SimilarityData(similarities, polarity, timestamps, fps, prompts, t_data, encoder, roi)
     return data.validate(str(path))
 
 
@@ -123,6 +138,10 @@ def save_similarities(path: str | Path, data: SimilarityData) -> None:
         fields["prompts"] = np.array(data.prompts, dtype=str)
     if data.t_data is not None:
         fields["t_data"] = np.float64(data.t_data)
+    if data.encoder is not None:
+        fields["encoder"] = np.array(data.encoder)
+    if data.roi is not None:
+        fields["roi"] = np.array(data.roi, dtype=np.float64)
     partial = path.with_name(path.name + ".partial")
     with open(partial, "wb") as out:
         np.savez_compressed(out, **fields)

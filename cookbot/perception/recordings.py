@@ -1,0 +1,287 @@
+"""Recordings: the camera frames of one state change, from a folder, a video or a ROS 2 bag.
+
+Every reader yields `Frame` objects in time order. A frame carries a
+``key`` computed from its stored bytes, so the embedding cache can answer
+without decoding the image; the pixels are decoded only when asked for.
+The folder form (images + ``frames.csv`` + ``meta.yaml``) is also what
+cookbot writes, with the annotated end of the change, ``t_data``, in
+``meta.yaml``.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from cookbot.errors import CookbotError
+
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
+VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm")
+BAG_SUFFIXES = (".mcap", ".db3")
+ON_CORRUPT = ("skip", "fail")
+
+
+@dataclass
+class Frame:
+    """One camera frame: its time, a key naming its content, and its pixels on demand."""
+
+    index: int
+    timestamp: float
+    key: str
+    _decode: Callable[[], np.ndarray | None] = field(repr=False)
+
+    def image(self) -> np.ndarray | None:
+        """HxWx3 uint8 RGB, or None when the stored bytes do not decode."""
+        return self._decode()
+
+
+def content_key(*parts: bytes) -> str:
+    digest = hashlib.blake2b(digest_size=16)
+    for part in parts:
+        digest.update(part)
+    return digest.hexdigest()
+
+
+@dataclass
+class Recording:
+    """A readable recording; iterate `frames()` as often as needed.
+
+    ``on_corrupt`` decides what a frame that does not decode does: ``skip``
+    reports it (index and name) on stderr and leaves it out, ``fail`` stops
+    with a `CookbotError`.
+    """
+
+    path: Path
+    kind: str
+    reader: Callable[[], Iterator[Frame]] = field(repr=False)
+    t_data: float | None = None
+    fps: float | None = None
+    length: int | None = None  # number of frames, where the container says so
+
+    @property
+    def name(self) -> str:
+        return self.path.stem if self.path.is_file() else self.path.name
+
+    def frames(self) -> Iterator[Frame]:
+        return self.reader()
+
+
+def decode_image(data: bytes) -> np.ndarray | None:
+    """Encoded image bytes (PNG, JPEG, ...) to RGB, or None if they do not decode."""
+    import cv2
+
+    image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
+    return None if image is None else cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+
+
+def meta_path(path: Path) -> Path:
+    """Where a recording's annotations live: ``meta.yaml`` in a folder (or bag folder),
+    ``NAME.meta.yaml`` beside a single file (``clip.mp4`` -> ``clip.meta.yaml``)."""
+    return path / "meta.yaml" if path.is_dir() else path.with_name(path.stem + ".meta.yaml")
+
+
+def _read_meta(recording_path: Path) -> dict:
+    meta_file = meta_path(recording_path)
+    if not meta_file.is_file():
+        return {}
+    try:
+        meta = yaml.safe_load(meta_file.read_text()) or {}
+    except yaml.YAMLError as err:
+        raise CookbotError(f"{meta_file}: not valid YAML ({err})") from None
+    if not isinstance(meta, dict):
+        raise CookbotError(f"{meta_file}: must be a mapping (fps, t_data, ...)")
+    for name in ("fps", "t_data"):
+        if name in meta and not isinstance(meta[name], (int, float)):
+            raise CookbotError(f"{meta_file}: field '{name}' must be a number, got {meta[name]!r}")
+    return meta
+
+
+def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> list[float]:
+    sidecar = folder / "frames.csv"
+    if sidecar.is_file():
+        stamps: dict[str, float] = {}
+        with open(sidecar, newline="") as handle:
+            for line, row in enumerate(csv.DictReader(handle), start=2):
+                try:
+                    stamps[row["file"]] = float(row["timestamp"])
+                except (KeyError, TypeError, ValueError):
+                    raise CookbotError(f"{sidecar}:{line}: needs columns 'file' and 'timestamp' (seconds)") from None
+        missing = [f.name for f in files if f.name not in stamps]
+        if missing:
+            raise CookbotError(f"{sidecar}: no timestamp for frame file '{missing[0]}'")
+        return [stamps[f.name] for f in files]
+    if fps is None:
+        raise CookbotError(f"{folder}: no frames.csv with timestamps and no frame rate; pass --fps or add fps to meta.yaml")
+    return [i / fps for i in range(len(files))]
+
+
+def _open_folder(folder: Path, fps: float | None) -> Recording:
+    meta = _read_meta(folder)
+    fps = fps if fps is not None else meta.get("fps")
+    files = sorted(p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
+    timestamps = _folder_timestamps(folder, files, fps) if files else []
+
+    def frames() -> Iterator[Frame]:
+        for index, (file, stamp) in enumerate(zip(files, timestamps)):
+            data = file.read_bytes()
+            yield Frame(index, stamp, content_key(data), lambda data=data: decode_image(data))
+
+    return Recording(folder, "folder", frames, meta.get("t_data"), fps, len(files))
+
+
+def _open_video(path: Path, fps: float | None) -> Recording:
+    import cv2
+
+    capture = cv2.VideoCapture(str(path))
+    if not capture.isOpened():
+        raise CookbotError(f"{path}: OpenCV cannot open this video")
+    native_fps = capture.get(cv2.CAP_PROP_FPS) or None
+    length = int(capture.get(cv2.CAP_PROP_FRAME_COUNT)) or None
+    capture.release()
+    rate = fps or native_fps
+    if not rate:
+        raise CookbotError(f"{path}: the video has no frame rate; pass --fps")
+    video_key = content_key(path.read_bytes())
+
+    def frames() -> Iterator[Frame]:
+        capture = cv2.VideoCapture(str(path))
+        try:
+            index = 0
+            while True:
+                ok, image = capture.read()
+                if not ok:
+                    break
+                rgb = cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+                yield Frame(index, index / rate, content_key(video_key.encode(), str(index).encode()),
+                            lambda rgb=rgb: rgb)
+                index += 1
+        finally:
+            capture.release()
+
+    return Recording(path, "video", frames, _read_meta(path).get("t_data"), rate, length)
+
+
+_RAW_ENCODINGS = {"rgb8": (3, None), "bgr8": (3, "BGR"), "rgba8": (4, None), "bgra8": (4, "BGR"), "mono8": (1, None)}
+
+
+def image_from_message(message) -> np.ndarray | None:
+    """A `sensor_msgs/Image` or `CompressedImage` message to RGB, or None if it does not decode."""
+    if hasattr(message, "format"):  # CompressedImage
+        return decode_image(bytes(message.data))
+    layout = _RAW_ENCODINGS.get(message.encoding)
+    if layout is None:
+        return None
+    channels, order = layout
+    data = np.frombuffer(bytes(message.data), np.uint8)
+    if data.size < message.height * message.step:
+        return None
+    rows = data[: message.height * message.step].reshape(message.height, message.step)
+    image = rows[:, : message.width * channels].reshape(message.height, message.width, channels)
+    if channels == 1:
+        return np.repeat(image, 3, axis=2)
+    image = image[..., :3]
+    return np.ascontiguousarray(image[..., ::-1] if order == "BGR" else image)
+
+
+IMAGE_TYPES = ("sensor_msgs/msg/Image", "sensor_msgs/msg/CompressedImage")
+
+
+def _open_bag(path: Path, topic: str | None) -> Recording:
+    from rosbags.highlevel import AnyReader
+
+    bag = path if path.is_dir() else path.parent
+    try:
+        with AnyReader([bag]) as reader:
+            images = {c.topic: c.msgtype for c in reader.connections if c.msgtype in IMAGE_TYPES}
+            counts = {c.topic: c.msgcount for c in reader.connections if c.msgtype in IMAGE_TYPES}
+    except Exception as err:  # rosbags raises its own error types for each storage backend
+        raise CookbotError(f"{path}: not a readable rosbag2 ({err})") from None
+    if topic is None:
+        if len(images) != 1:
+            found = ", ".join(sorted(images)) or "none"
+            raise CookbotError(f"{path}: choose the camera topic with --topic (image topics: {found})")
+        topic = next(iter(images))
+    elif topic not in images:
+        raise CookbotError(f"{path}: no sensor_msgs Image or CompressedImage topic '{topic}' "
+                           f"(image topics: {', '.join(sorted(images)) or 'none'})")
+
+    def frames() -> Iterator[Frame]:
+        with AnyReader([bag]) as reader:
+            connections = [c for c in reader.connections if c.topic == topic]
+            for index, (connection, bag_time, raw) in enumerate(reader.messages(connections=connections)):
+                message = reader.deserialize(raw, connection.msgtype)
+                stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+                if stamp == 0:
+                    stamp = bag_time * 1e-9
+                yield Frame(index, stamp, content_key(bytes(raw)), lambda m=message: image_from_message(m))
+
+    return Recording(path, "rosbag2", frames, _read_meta(path).get("t_data"), None, counts[topic])
+
+
+def open_recording(path: str | Path, fps: float | None = None, topic: str | None = None) -> Recording:
+    """Open an image folder, a video file or a rosbag2 (folder, ``.mcap`` or ``.db3``)."""
+    path = Path(path)
+    if not path.exists():
+        raise CookbotError(f"{path}: no such recording")
+    if fps is not None and not fps > 0:
+        raise CookbotError(f"{path}: the frame rate must be positive, got {fps}")
+    if path.is_dir() and (path / "metadata.yaml").is_file():
+        return _open_bag(path, topic)
+    if path.is_dir():
+        return _open_folder(path, fps)
+    if path.suffix.lower() in BAG_SUFFIXES:
+        return _open_bag(path, topic)
+    if path.suffix.lower() in VIDEO_SUFFIXES:
+        return _open_video(path, fps)
+    raise CookbotError(f"{path}: not a recording (an image folder, a video {'/'.join(VIDEO_SUFFIXES)}, "
+                       f"or a rosbag2 folder, .mcap or .db3)")
+
+
+def checked_frames(recording: Recording, on_corrupt: str = "skip") -> Iterator[Frame]:
+    """The recording's frames in strictly increasing time; see `Recording` for ``on_corrupt``."""
+    previous = -np.inf
+    count = 0
+    for frame in recording.frames():
+        if not frame.timestamp > previous:
+            raise CookbotError(f"{recording.path}: frame {frame.index} is not later than the one before it "
+                               f"({frame.timestamp} <= {previous} s)")
+        previous = frame.timestamp
+        count += 1
+        yield frame
+    if count == 0:
+        raise CookbotError(f"{recording.path}: the recording holds no frames")
+
+
+def report_corrupt(recording: Recording, frame: Frame, on_corrupt: str) -> None:
+    """A frame did not decode: refuse the recording, or say so and go on without it."""
+    message = f"{recording.path}: frame {frame.index} (t = {frame.timestamp:.3f} s) does not decode"
+    if on_corrupt == "fail":
+        raise CookbotError(message + " (use --on-corrupt skip to leave such frames out)")
+    print(f"cookbot: warning: {message}; skipped", file=sys.stderr)
+
+
+def write_folder(frames: list[tuple[np.ndarray, float]], folder: str | Path, fps: float | None = None,
+                 t_data: float | None = None, **meta: object) -> Path:
+    """Write RGB frames with their timestamps as a recording folder (PNG + frames.csv + meta.yaml)."""
+    import cv2
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    width = max(6, len(str(len(frames))))
+    with open(folder / "frames.csv", "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["file", "timestamp"])
+        for index, (image, stamp) in enumerate(frames):
+            name = f"frame_{index:0{width}d}.png"
+            cv2.imwrite(str(folder / name), cv2.cvtColor(np.asarray(image, np.uint8), cv2.COLOR_RGB2BGR))
+            writer.writerow([name, repr(float(stamp))])
+    fields = {key: value for key, value in {"fps": fps, "t_data": t_data, **meta}.items() if value is not None}
+    (folder / "meta.yaml").write_text(yaml.safe_dump(fields, sort_keys=False))
+    return folder
