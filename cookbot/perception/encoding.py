@@ -149,6 +149,19 @@ def embed_recording(
 
 
 
+def embed_texts(encoder: Encoder, texts: Sequence[str], cache: EmbeddingCache | None = None) -> np.ndarray:
+    """Text embeddings, from the cache where it has them (keyed by encoder id and text)."""
+    namespace = f"{encoder.id}|text"
+    cached = cache.get(namespace, list(texts)) if cache else {}
+    missing = [text for text in dict.fromkeys(texts) if text not in cached]
+    if missing:
+        fresh = dict(zip(missing, encoder.embed_texts(missing)))
+        if cache:
+            cache.put(namespace, fresh)
+        cached.update(fresh)
+    return np.stack([cached[text] for text in texts])
+
+
 def encode_recording(
     recording: Recording,
     prompts: Sequence[Prompt],
@@ -162,7 +175,7 @@ def encode_recording(
     timestamps, embeddings = embed_recording(recording, encoder, roi, cache, on_corrupt, progress)
     if len(timestamps) < 2:
         raise CookbotError(f"{recording.path}: needs at least two usable frames, found {len(timestamps)}")
-    text = encoder.embed_texts([p.text for p in prompts])
+    text = embed_texts(encoder, [p.text for p in prompts], cache)
     fps = recording.fps
     # Skipped frames or irregular timestamps: the averaging window follows the timestamps instead.
     if fps is not None and not np.allclose(timestamps, timestamps[0] + np.arange(len(timestamps)) / fps, atol=1e-6):

@@ -24,7 +24,7 @@ def _split_spec(rest: str) -> tuple[str, str | None]:
     """``ARCH[/WEIGHTS]`` where ARCH is a model name or a ``.json`` config path."""
     if ".json" in rest:
         config, _, weights = rest.partition(".json")
-        return config + ".json", weights.lstrip("/") or None
+        return config + ".json", weights.removeprefix("/") or None
     arch, _, weights = rest.partition("/")
     return arch, weights or None
 

@@ -1,0 +1,85 @@
+"""Encoding throughput: cookbot's encode against the raw open_clip forward pass, in one process.
+
+ViT-B-32 with random weights (timing only) on 224 x 224 frames on this CPU.
+cookbot's time includes reading and decoding the frames, the model's own
+preprocessing, hashing and caching, and the similarity product; the raw
+time is `model.encode_image` alone on tensors preprocessed beforehand.
+Targets (issue 3): overhead at most 25 %, a fully cached re-encode at least
+1000 frames per second.
+
+    python benchmarks/encode_speed.py [--frames 160] [--batch-size 16]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def frames(n: int, size: int = 224) -> list[tuple[np.ndarray, float]]:
+    """A pot that brightens and bubbles, with camera noise, at 10 fps."""
+    rng = np.random.default_rng(0)
+    yy, xx = np.mgrid[:size, :size]
+    pot = (yy - size / 2) ** 2 + (xx - size / 2) ** 2 < (size / 3) ** 2
+    out = []
+    for i in range(n):
+        image = rng.integers(70, 110, (size, size, 3), dtype=np.uint8)
+        image[pot] = np.clip(60 + 170 * i / n + rng.normal(0, 20, (pot.sum(), 3)), 0, 255).astype(np.uint8)
+        out.append((image, i / 10.0))
+    return out
+
+
+def main() -> None:
+    import torch
+    from PIL import Image
+
+    from cookbot.perception.encoders import load_encoder
+    from cookbot.perception.encoding import EmbeddingCache, encode_recording
+    from cookbot.perception.prompts import PromptSpec, generate_prompts
+    from cookbot.perception.recordings import open_recording, write_folder
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=160)
+    parser.add_argument("--batch-size", type=int, default=16)
+    args = parser.parse_args()
+
+    encoder = load_encoder("openclip:ViT-B-32", device="cpu", batch_size=args.batch_size)
+    prompts = generate_prompts(PromptSpec(object="water", container="pot", changed=["boiled", "boiling"],
+                                          unchanged=["unboiled", "not boiling"]))
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = write_folder(frames(args.frames), Path(tmp) / "rec", fps=10.0)
+        recording = open_recording(folder)
+        images = [frame.image() for frame in recording.frames()]
+        tensors = torch.stack([encoder.preprocess(Image.fromarray(image)) for image in images])
+        print(f"ViT-B-32 (random weights), {args.frames} frames of 224 x 224, batch {args.batch_size}, "
+              f"{torch.get_num_threads()} threads")
+
+        with torch.inference_mode():
+            encoder.model.encode_image(tensors[:args.batch_size])  # warm-up
+            started = time.perf_counter()
+            for start in range(0, len(tensors), args.batch_size):
+                encoder.model.encode_image(tensors[start:start + args.batch_size])
+            raw = time.perf_counter() - started
+
+        cache = EmbeddingCache(Path(tmp) / "cache.sqlite")
+        started = time.perf_counter()
+        encode_recording(recording, prompts, encoder, cache=cache)
+        first = time.perf_counter() - started
+        started = time.perf_counter()
+        encode_recording(recording, prompts, encoder, cache=cache)
+        cached = time.perf_counter() - started
+        cache.close()
+
+    n = args.frames
+    print(f"raw open_clip forward   {n / raw:8.1f} frames/s")
+    print(f"cookbot encode          {n / first:8.1f} frames/s   overhead {100 * (first / raw - 1):+.1f} % "
+          f"(ratio {first / raw:.3f}; target <= 1.25)")
+    print(f"cookbot cached re-encode {n / cached:7.1f} frames/s   (target >= 1000)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,125 @@
+import json
+
+import numpy as np
+import pytest
+
+from conftest import cooking_frames
+from cookbot.errors import CookbotError
+from cookbot.perception.encoding import EmbeddingCache, RegionOfInterest, embed_recording, encode_recording
+from cookbot.perception.prompts import Prompt
+from cookbot.perception.recordings import open_recording, write_folder
+
+pytest.importorskip("open_clip")
+
+PROMPTS = [Prompt(text="boiling water in the pot", polarity=1), Prompt(text="cold still water", polarity=-1)]
+
+
+class CountingEncoder:
+    """A real encoder that also counts how many images reach its image model."""
+
+    def __init__(self, encoder):
+        self.encoder, self.id, self.images_seen = encoder, encoder.id, 0
+
+    def embed_images(self, images):
+        self.images_seen += len(images)
+        return self.encoder.embed_images(images)
+
+    def embed_texts(self, texts):
+        return self.encoder.embed_texts(texts)
+
+
+@pytest.fixture
+def encoder(tiny_clip):
+    from cookbot.perception.encoders import load_encoder
+
+    return CountingEncoder(load_encoder(tiny_clip))
+
+
+@pytest.fixture
+def recording(tmp_path):
+    write_folder(cooking_frames(20), tmp_path / "rec", fps=10.0, t_data=1.5)
+    return open_recording(tmp_path / "rec")
+
+
+def test_similarities_are_image_text_cosines(encoder, recording):
+    data = encode_recording(recording, PROMPTS, encoder)
+    images = [f.image() for f in recording.frames()]
+    expected = encoder.embed_images(images) @ encoder.embed_texts([p.text for p in PROMPTS]).T
+    assert np.allclose(data.similarities, expected, atol=1e-6)
+    assert data.polarity.tolist() == [1, -1] and data.fps == 10.0 and data.t_data == 1.5
+    assert data.encoder == encoder.id and data.prompts == tuple(p.text for p in PROMPTS)
+
+
+def test_cache_hit_miss_and_invalidation(encoder, recording, tmp_path, tiny_clip):
+    cache = EmbeddingCache(tmp_path / "cache.sqlite")
+    first = encode_recording(recording, PROMPTS, encoder, cache=cache)
+    assert encoder.images_seen == 20
+    other_prompts = [Prompt(text="a pot", polarity=1)]
+    again = encode_recording(recording, PROMPTS, encoder, cache=cache)
+    encode_recording(recording, other_prompts, encoder, cache=cache)
+    assert encoder.images_seen == 20  # hits: the image model did not run again
+    assert np.array_equal(first.similarities, again.similarities)
+    encode_recording(recording, PROMPTS, encoder, RegionOfInterest(0.2, 0.2, 0.8, 0.8), cache)
+    assert encoder.images_seen == 40  # another crop is another entry
+    encoder.id = encoder.id + "-retrained"
+    encode_recording(recording, PROMPTS, encoder, cache=cache)
+    assert encoder.images_seen == 60  # another encoder never reads the old entries
+
+
+def test_region_of_interest_crops_before_encoding(encoder, recording):
+    roi = RegionOfInterest.parse("0.25,0.5,0.75,1")
+    _, embeddings = embed_recording(recording, encoder, roi)
+    images = [f.image() for f in recording.frames()]
+    assert roi.crop(images[0]).shape == (24, 24, 3)
+    assert np.allclose(embeddings, encoder.embed_images([roi.crop(i) for i in images]), atol=1e-6)
+    with pytest.raises(CookbotError, match="must be four numbers"):
+        RegionOfInterest.parse("0,0,1")
+    with pytest.raises(CookbotError, match="0 <= left < right <= 1"):
+        RegionOfInterest(0.5, 0, 0.4, 1)
+
+
+def test_skipped_frames_leave_timestamps_to_the_window(encoder, recording, capsys):
+    (recording.path / "frame_000004.png").write_bytes(b"junk")
+    data = encode_recording(recording, PROMPTS, encoder)
+    assert data.n_frames == 19 and data.fps is None and 0.4 not in data.timestamps.tolist()
+    assert "frame 4" in capsys.readouterr().err
+    with pytest.raises(CookbotError, match="frame 4"):
+        encode_recording(recording, PROMPTS, encoder, on_corrupt="fail")
+
+
+def test_calibrate_and_evaluate_from_recordings_through_the_cli(cookbot, tmp_path, tiny_clip):
+    write_folder(cooking_frames(60, seed=0), tmp_path / "opt", fps=10.0, t_data=5.0)
+    write_folder(cooking_frames(60, seed=1), tmp_path / "eval", fps=10.0, t_data=5.0)
+    made = cookbot("prompts", "generate", "--object", "water", "--container", "pot", "--changed", "boiled,boiling",
+                   "--unchanged", "unboiled,not boiling", "--max", "12", "--out", "p.yaml")
+    assert made.returncode == 0, made.stderr
+    listed = cookbot("prompts", "show", "p.yaml").stdout.splitlines()
+    assert len(listed) == 12 and listed[0].startswith("+1  ")
+    cache = ["--cache", "cache.sqlite"]
+    encoded = cookbot("encode", "opt", "--prompts", "p.yaml", "--encoder", tiny_clip, "--out", "opt.npz", *cache)
+    assert encoded.returncode == 0, encoded.stderr
+    calibrated = cookbot("calibrate", "--recording", "opt", "--prompts", "p.yaml", "--encoder", tiny_clip,
+                         "--window", "1", "--population", "20", "--generations", "5", "--out", "r.yaml",
+                         "--json", *cache)
+    assert calibrated.returncode == 0, calibrated.stderr
+    assert len(json.loads(calibrated.stdout)["weights"]) == 12
+    from cookbot.perception.recognizer import load_recognizer
+
+    spec = load_recognizer(tmp_path / "r.yaml")
+    assert spec.encoder.startswith("openclip:cookbot-test-tiny/sha256-") and spec.calibration.source == "opt"
+    judged = cookbot("evaluate", "r.yaml", "--recording", "eval", "--encoder", tiny_clip, "--json", *cache)
+    assert judged.returncode == 0, judged.stderr
+    assert json.loads(judged.stdout)["t_data"] == 5.0
+    # a recognizer refuses similarities from another encoder
+    from cookbot.perception.similarity import load_similarities, save_similarities
+
+    data = load_similarities(tmp_path / "opt.npz")
+    save_similarities(tmp_path / "other.npz", type(data)(**{**data.__dict__, "encoder": "openclip:ViT-B-32/openai"}))
+    refused = cookbot("evaluate", "r.yaml", "--similarities", "other.npz")
+    assert refused.returncode == 2 and "calibrated with" in refused.stderr
+
+
+def test_prompt_spec_errors_are_one_line(cookbot):
+    result = cookbot("prompts", "generate", "--object", "water", "--changed", "", "--unchanged", "raw",
+                     "--out", "p.yaml")
+    assert result.returncode == 2 and "field 'changed'" in result.stderr and "Traceback" not in result.stderr
