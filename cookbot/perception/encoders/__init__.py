@@ -13,7 +13,9 @@ Each backend imports its heavy libraries only when loaded.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -40,13 +42,61 @@ class Encoder(Protocol):
         ...
 
 
-def load_encoder(spec: str, device: str | None = None, batch_size: int = 16) -> Encoder:
-    """The encoder a spec string names (see the module docstring)."""
+def encoder_id(spec: str, base: Path | None = None) -> str:
+    """The id an encoder spec loads as, computed without loading the model.
+
+    Recognizer files record this id, so a recipe can be checked against its
+    recognizers before any model is loaded. Checkpoint and config paths are
+    taken relative to ``base`` when given and found there.
+    """
+    backend, _, rest = spec.partition(":")
+    if backend == "imagebind":
+        return f"imagebind:{rest or 'huge'}"
+    if backend != "openclip" or not rest:
+        raise CookbotError(f"unknown encoder '{spec}': use openclip:ARCH/TAG, openclip:ARCH/CHECKPOINT.pt, "
+                           f"openclip:CONFIG.json/CHECKPOINT.pt or imagebind:huge")
+    arch, weights = split_openclip_spec(rest, base)
+    name = Path(arch).stem if arch.endswith(".json") else arch
+    if weights is None:
+        return f"openclip:{name}/random"
+    if Path(weights).is_file():
+        return f"openclip:{name}/sha256-{file_digest(Path(weights))}"
+    return f"openclip:{name}/{weights}"
+
+
+def split_openclip_spec(rest: str, base: Path | None = None) -> tuple[str, str | None]:
+    """``ARCH[/WEIGHTS]`` where ARCH is a model name or a ``.json`` config path."""
+    if ".json" in rest:
+        arch, _, weights = rest.partition(".json")
+        arch, weights = arch + ".json", weights.removeprefix("/") or None
+    else:
+        arch, _, weights = rest.partition("/")
+        weights = weights or None
+
+    def resolve(part: str | None) -> str | None:
+        if part and base is not None and not Path(part).is_absolute() and (base / part).exists():
+            return str(base / part)
+        return part
+
+    return resolve(arch), resolve(weights)
+
+
+def file_digest(path: Path) -> str:
+    """A short content hash naming a checkpoint file in encoder ids."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()[:16]
+
+
+def load_encoder(spec: str, device: str | None = None, batch_size: int = 16, base: Path | None = None) -> Encoder:
+    """The encoder a spec string names (see the module docstring); paths relative to ``base`` if found there."""
     backend, _, rest = spec.partition(":")
     if backend == "openclip" and rest:
         from cookbot.perception.encoders.openclip import OpenClipEncoder
 
-        return OpenClipEncoder.from_spec(rest, device=device, batch_size=batch_size)
+        return OpenClipEncoder.from_spec(rest, device=device, batch_size=batch_size, base=base)
     if backend == "imagebind":
         from cookbot.perception.encoders.imagebind import ImageBindEncoder
 

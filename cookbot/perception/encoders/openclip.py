@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -10,23 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from cookbot.errors import CookbotError
-
-
-def _file_digest(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        for block in iter(lambda: handle.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()[:16]
-
-
-def _split_spec(rest: str) -> tuple[str, str | None]:
-    """``ARCH[/WEIGHTS]`` where ARCH is a model name or a ``.json`` config path."""
-    if ".json" in rest:
-        config, _, weights = rest.partition(".json")
-        return config + ".json", weights.removeprefix("/") or None
-    arch, _, weights = rest.partition("/")
-    return arch, weights or None
+from cookbot.perception.encoders import encoder_id, split_openclip_spec
 
 
 def _offline_help(arch: str, tag: str) -> str:
@@ -48,11 +31,12 @@ class OpenClipEncoder:
         self.id, self.device, self.batch_size = id, device, batch_size
 
     @classmethod
-    def from_spec(cls, rest: str, device: str | None = None, batch_size: int = 16) -> OpenClipEncoder:
+    def from_spec(cls, rest: str, device: str | None = None, batch_size: int = 16,
+                  base: Path | None = None) -> OpenClipEncoder:
         import open_clip
         import torch
 
-        arch, weights = _split_spec(rest)
+        arch, weights = split_openclip_spec(rest, base)
         if arch.endswith(".json"):
             config = Path(arch)
             if not config.is_file():
@@ -63,17 +47,15 @@ class OpenClipEncoder:
             raise CookbotError(f"unknown OpenCLIP architecture '{arch}' (see open_clip.list_models())")
         device = device or ("cuda" if torch.cuda.is_available() else "cpu")
         precision = "fp16" if device.startswith("cuda") else "fp32"
-        if weights is None:
-            pretrained, weights_id = None, "random"
-        elif Path(weights).is_file():
-            pretrained, weights_id = weights, f"sha256-{_file_digest(Path(weights))}"
+        if weights is None or Path(weights).is_file():
+            pretrained = weights
         elif weights.endswith((".pt", ".pth", ".bin", ".safetensors")) or "/" in weights:
             raise CookbotError(f"{weights}: no such OpenCLIP checkpoint file")
         elif weights not in open_clip.list_pretrained_tags_by_model(arch):
             known = ", ".join(open_clip.list_pretrained_tags_by_model(arch)) or "none"
             raise CookbotError(f"OpenCLIP has no pretrained tag '{weights}' for {arch} (known: {known})")
         else:
-            pretrained, weights_id = weights, weights
+            pretrained = weights
         try:
             model, _, preprocess = open_clip.create_model_and_transforms(
                 arch, pretrained=pretrained, precision=precision, device=device)
@@ -84,7 +66,7 @@ class OpenClipEncoder:
                 raise CookbotError(_offline_help(arch, weights)) from None
             raise CookbotError(f"cannot load OpenCLIP {arch} from {weights}: {err}") from None
         model.eval()
-        return cls(model, preprocess, open_clip.get_tokenizer(arch), f"openclip:{arch}/{weights_id}", device,
+        return cls(model, preprocess, open_clip.get_tokenizer(arch), encoder_id(f"openclip:{rest}", base), device,
                    batch_size)
 
     def _encode(self, batches, encode) -> np.ndarray:
