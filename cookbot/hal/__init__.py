@@ -74,7 +74,10 @@ class Camera(Protocol):
         ...
 
     def read(self) -> Frame | None:
-        """The newest frame not yet returned, or None if none has arrived."""
+        """The newest frame not yet returned, or None if none has arrived yet.
+
+        Raises `HardwareFault` when the source has ended for good (a recording played out).
+        """
         ...
 
     def next_frame_time(self) -> float | None:

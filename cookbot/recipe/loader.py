@@ -154,16 +154,16 @@ def _step(document: _Document, item: object, location: Location) -> Step | None:
         return None
 
 
-def _walk(steps: list[Step], location: Location):
+def walk_steps(steps: list[Step], location: Location):
     """Every step with its location, depth first."""
     for index, step in enumerate(steps):
         here = location + (index,)
         yield step, here
         if isinstance(step, SequenceStep):
-            yield from _walk(step.sequence, here + ("sequence",))
+            yield from walk_steps(step.sequence, here + ("sequence",))
         elif isinstance(step, ParallelStep):
             for branch_index, branch in enumerate(step.parallel):
-                yield from _walk(branch, here + ("parallel", branch_index))
+                yield from walk_steps(branch, here + ("parallel", branch_index))
 
 
 def resources(step: Step) -> set[str]:
@@ -186,7 +186,7 @@ def _conflict(a: str, b: str) -> bool:
 def _check_parallel(document: _Document, step: ParallelStep, location: Location) -> None:
     held: dict[str, int] = {}  # resource -> the first branch using it
     for branch_index, branch in enumerate(step.parallel):
-        for child, child_location in _walk(branch, location + ("parallel", branch_index)):
+        for child, child_location in walk_steps(branch, location + ("parallel", branch_index)):
             if isinstance(child, (SequenceStep, ParallelStep)):
                 continue
             for resource in resources(child):
@@ -246,7 +246,7 @@ def load_recipe(path: str | Path) -> LoadedRecipe:
         _pydantic_problems(document, (), err)
         raise RecipeErrors(document.problems) from None
     files = _check_recognizers(document, recipe, path.parent)
-    for step, location in _walk(steps, ("steps",)):
+    for step, location in walk_steps(steps, ("steps",)):
         if isinstance(step, WaitUntilStep) and step.wait_until.recognizer not in recipe.recognizers:
             document.problem(location + ("wait_until", "recognizer"),
                              f"unknown recognizer '{step.wait_until.recognizer}' (declare it under 'recognizers')")

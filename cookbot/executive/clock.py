@@ -1,0 +1,47 @@
+"""Clocks: wall time for a real robot, virtual time for the sim and for replays."""
+
+from __future__ import annotations
+
+import time
+
+
+class WallClock:
+    """Real time (monotonic), for a real robot. Sleeps in short slices so that a
+    cancellation (Ctrl-C, SIGTERM) is seen within a tenth of a second."""
+
+    def __init__(self) -> None:
+        self._origin = time.monotonic()
+
+    def now(self) -> float:
+        return time.monotonic() - self._origin
+
+    def sleep_until(self, t: float) -> None:
+        remaining = t - self.now()
+        if remaining > 0:
+            time.sleep(min(remaining, 0.1))
+
+
+class VirtualClock:
+    """Time that jumps: ``sleep_until`` returns at once with the clock at ``t``.
+
+    The replay backend's waits take recording time and the sim steps its
+    physics up to each requested time, both as fast as the CPU allows --
+    or, with ``speed``, paced at that many virtual seconds per real second
+    (1 plays a recipe in real time), in slices short enough to notice Ctrl-C.
+    """
+
+    def __init__(self, start: float = 0.0, speed: float | None = None) -> None:
+        self._now = start
+        self.speed = speed
+
+    def now(self) -> float:
+        return self._now
+
+    def sleep_until(self, t: float) -> None:
+        if self.speed is None:
+            self._now = max(self._now, t)
+            return
+        step = min(t - self._now, 0.1 * self.speed)
+        if step > 0:
+            time.sleep(step / self.speed)
+            self._now += step
