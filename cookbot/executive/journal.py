@@ -30,8 +30,11 @@ class Journal:
         if self._file:
             self._file.write(json.dumps(record) + "\n")
             self._file.flush()
-        for listener in self.listeners:
-            listener(record)
+        for listener in list(self.listeners):
+            try:
+                listener(record)
+            except Exception:  # a broken view (a closed pipe, say) must not stop the run or its safe stop
+                self.listeners.remove(listener)
         return record
 
     def close(self) -> None:

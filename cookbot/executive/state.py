@@ -84,11 +84,12 @@ class State:
             outcome = self.tick(ctx)
         except HardwareFault as fault:
             self.running = False
-            ctx.journal.emit("step_finished", step=self.label, outcome=Outcome.FAILED.value, reason=str(fault))
+            ctx.journal.emit("step_finished", step=self.label, kind=self.kind, outcome=Outcome.FAILED.value,
+                             reason=str(fault))
             return Outcome.FAILED
         if outcome is not None:
             self.running = False
-            ctx.journal.emit("step_finished", step=self.label, outcome=outcome.value)
+            ctx.journal.emit("step_finished", step=self.label, kind=self.kind, outcome=outcome.value)
         return outcome
 
     def run_cancel(self, ctx: Context) -> None:

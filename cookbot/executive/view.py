@@ -16,15 +16,19 @@ def _running_leaves(state: State) -> list[State]:
     return leaves or [state]
 
 
+#: Steps that only group others: the view shows what they hold, not them.
+_GROUPS = ("sequence", "time_limit")
+
+
 def _line(event: dict) -> str | None:
     name = event["event"]
-    if name == "step_started" and event.get("kind") not in ("sequence", "time_limit"):
-        return f"start  {event['step']}"
-    if name == "step_finished" and not event["step"].endswith("branch"):
+    if name == "step_started" and event.get("kind") not in _GROUPS:
+        return f"{'start':<10}{event['step']}"
+    if name == "step_finished" and (event.get("kind") not in _GROUPS or event["outcome"] != "succeeded"):
         reason = f" ({event['reason']})" if event.get("reason") else ""
-        return f"{event['outcome']:9s}{event['step']}{reason}"
+        return f"{event['outcome']:<10}{event['step']}{reason}"
     if name == "recognized":
-        return f"fired  {event['recognizer']} (average {event['average']:.2f})"
+        return f"{'fired':<10}{event['recognizer']} (average {event['average']:.2f})"
     if name in ("timeout", "step_cancelled", "safe_stop", "run_finished", "run_started"):
         details = ", ".join(f"{k}={v}" for k, v in event.items() if k not in ("t", "event"))
         return f"{name}  {details}"
@@ -44,7 +48,7 @@ class PlainView:
         if event["event"] == "reading" and event["t"] - self._last_reading >= self.reading_every:
             self._last_reading = event["t"]
             eta = "" if event.get("eta") is None else f", ETA {event['eta']:.0f} s"
-            text = f"       {event['recognizer']}: {event['average']:.2f}{eta}"
+            text = f"{'':<10}{event['recognizer']}: {event['average']:.2f}{eta}"
         if text:
             print(f"[{event['t']:9.1f} s] {text}", file=self.stream, flush=True)
 

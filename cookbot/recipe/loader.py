@@ -10,6 +10,7 @@ arm used by two parallel branches at once.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,6 +23,17 @@ from cookbot.recipe.schema import (
 )
 
 Location = tuple  # a path of keys and indices into the document
+
+
+class _Loader(yaml.SafeLoader):
+    """Safe YAML with YAML 1.2 booleans: only true/false, so ``power: off`` stays the word "off"."""
+
+
+_Loader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:bool"]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+                              list("tTfF"))
 
 
 @dataclass(frozen=True)
@@ -56,6 +68,9 @@ class LoadedRecipe:
         return _nearest(self.positions, location)[0]
 
 
+_PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
+
+
 class _Document:
     """Plain data from YAML nodes, with the 1-based line and column of every key and item."""
 
@@ -63,7 +78,7 @@ class _Document:
         self.file = file
         self.positions: dict[Location, tuple[int, int]] = {}
         self.problems: list[Problem] = []
-        loader = yaml.SafeLoader(text)
+        loader = _Loader(text)
         try:
             node = loader.get_single_node()
             self.data = None if node is None else self._convert(loader, node, ())
@@ -78,8 +93,11 @@ class _Document:
     def _mark(self, location: Location, node: yaml.Node) -> None:
         self.positions[location] = (node.start_mark.line + 1, node.start_mark.column + 1)
 
-    def _convert(self, loader: yaml.SafeLoader, node: yaml.Node, location: Location):
+    def _convert(self, loader: _Loader, node: yaml.Node, location: Location):
         self._mark(location, node)
+        if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)) and node.tag not in _PLAIN_TAGS:
+            raise yaml.constructor.ConstructorError(None, None, f"tag '{node.tag}' is not allowed in a recipe",
+                                                    node.start_mark)
         if isinstance(node, yaml.MappingNode):
             result = {}
             for key_node, value_node in node.value:
@@ -113,7 +131,10 @@ def _pydantic_problems(document: _Document, location: Location, err: ValidationE
         if error["type"] == "extra_forbidden":
             message = f"unknown field '{error['loc'][-1]}'"
         elif field_name:
-            message = f"{field_name}: {message}"
+            got = error.get("input")
+            shown = f" (got {got!r})" if isinstance(got, (str, int, float, bool)) and error["type"] != "missing" \
+                and f"'{got}'" not in message else ""
+            message = f"{field_name}: {message}{shown}"
         document.problem(where, message)
 
 
@@ -194,7 +215,8 @@ def _check_parallel(document: _Document, step: ParallelStep, location: Location)
                 if other is not None:
                     kind, name = resource.split(":")
                     document.problem(child_location, f"{kind} '{name}' is also used by branch {other + 1} of this "
-                                                     f"parallel block; parallel branches may not share a {kind}")
+                                                     f"parallel block; parallel branches may not share "
+                                                     f"{'an' if kind == 'arm' else 'a'} {kind}")
                 held.setdefault(resource, branch_index)
 
 

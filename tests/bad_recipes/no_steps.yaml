@@ -1,0 +1,3 @@
+# expect: 3:1: expected a non-empty list of steps
+name: no steps
+steps: []

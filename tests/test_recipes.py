@@ -1,0 +1,112 @@
+"""The recipe language: loading, the malformed-recipe corpus, durations, the compiler's graph and the schema."""
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cookbot.perception.calibration import calibrate
+from cookbot.perception.optimize import GASettings
+from cookbot.perception.synthetic import synthetic_similarities
+from cookbot.recipe.compiler import compile_recipe, graph
+from cookbot.recipe.loader import RecipeErrors, load_recipe
+from cookbot.recipe.schema import parse_duration, recipe_json_schema
+
+CORPUS = Path(__file__).parent / "bad_recipes"
+BAD = sorted(CORPUS.glob("*.yaml"))
+
+
+@pytest.fixture(scope="module")
+def corpus(tmp_path_factory):
+    """The malformed recipes beside a valid recognizer file `ok.yaml` (encoder openclip:ViT-B-32/openai)."""
+    folder = tmp_path_factory.mktemp("recipes")
+    for path in BAD:
+        shutil.copy(path, folder)
+    data = synthetic_similarities("late", n_frames=400, n_prompts=6, seed=0)
+    data = type(data)(**{**data.__dict__, "encoder": "openclip:ViT-B-32/openai"})
+    calibrate(data, "ga", name="water_boiling", settings=GASettings(population=10, generations=2)).save(
+        folder / "ok.yaml")
+    return folder
+
+
+def expectations(path: Path) -> list[tuple[int, int, str]]:
+    found = re.findall(r"^# expect: (\d+):(\d+): (.*)$", path.read_text(), re.MULTILINE)
+    return [(int(line), int(column), text) for line, column, text in found]
+
+
+@pytest.mark.parametrize("name", [p.name for p in BAD])
+def test_each_malformed_recipe_reports_its_error_where_it_is(corpus, name):
+    path = corpus / name
+    with pytest.raises(RecipeErrors) as raised:
+        load_recipe(path)
+    problems = raised.value.problems
+    for line, column, text in expectations(CORPUS / name):
+        assert any(p.line == line and p.column == column and text in p.message for p in problems), (
+            f"expected {line}:{column}: {text}\ngot:\n{raised.value}")
+    assert len(problems) == len({(line, column) for line, column, _ in expectations(CORPUS / name)})
+
+
+def test_validate_prints_every_error_as_file_line_column_and_exits_2(corpus):
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "validate", *sorted(map(str, corpus.glob("[!o]*.yaml")))],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert all(re.match(r"^/.+\.yaml:\d+:\d+: \S", line) for line in lines), lines
+    assert len(lines) == sum(len({(line, column) for line, column, _ in expectations(p)}) for p in BAD)
+
+
+def test_a_valid_recipe_gets_a_one_line_summary(corpus, tmp_path):
+    recipe = tmp_path / "fine.yaml"
+    recipe.write_text(f"name: fine\nrecognizers: {{water_boiling: {corpus / 'ok.yaml'}}}\nsteps:\n"
+                      "  - stove: {burner: front_left, power: off}\n"
+                      "  - wait_until: {recognizer: water_boiling, timeout: 1h 5min}\n")
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "validate", str(recipe)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and result.stdout.strip() == f"{recipe}: valid (2 steps, 1 recognizers)"
+    loaded = load_recipe(recipe)
+    assert loaded.recipe.steps[0].stove.power == "off"  # YAML 1.2 booleans: 'off' stays a word
+    assert loaded.recipe.steps[1].wait_until.timeout == 3900.0
+
+
+@pytest.mark.parametrize("text, seconds", [("90s", 90), ("3min", 180), ("1h 5min", 3900), ("2.5 min", 150),
+                                           ("250ms", 0.25), (45, 45), ("1h30min", 5400)])
+def test_durations(text, seconds):
+    assert parse_duration(text) == pytest.approx(seconds)
+
+
+@pytest.mark.parametrize("text", ["3 minutes", "", "min", "-5s", True, "5"])
+def test_bad_durations(text):
+    with pytest.raises(ValueError):
+        parse_duration(text)
+
+
+def test_graph_draws_states_transitions_and_the_safe_stop(tmp_path):
+    recipe = tmp_path / "g.yaml"
+    recipe.write_text("name: g\nsteps:\n  - stove: {burner: front_left, power: high}\n"
+                      "  - parallel:\n      - [{wait: 1min}]\n      - [{robot: {do: stir, target: pan}}]\n"
+                      "  - stove: {burner: all, power: off}\n")
+    root = compile_recipe(load_recipe(recipe))
+    mermaid = graph(root, "mermaid")
+    assert mermaid.startswith("stateDiagram-v2")
+    assert '"1. stove front_left high"' in mermaid and '"2.1.1. wait 1min"' in mermaid
+    assert mermaid.count("--> safe_stop") == 4 and mermaid.rstrip().endswith("--> [*]: succeeded")
+    dot = graph(root, "dot")
+    assert dot.startswith("digraph recipe {") and dot.count("-> safe_stop") == 4 and "(fork)" in dot
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "graph", str(recipe), "--format", "dot"],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and result.stdout.strip() == dot
+
+
+def test_schema_is_json_schema_of_every_step_kind():
+    schema = recipe_json_schema()
+    text = json.dumps(schema)
+    for kind in ("stove", "robot", "wait", "wait_until", "sequence", "parallel"):
+        assert f'"{kind}"' in text
+    assert schema["required"] == ["name", "steps"]
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "schema"], capture_output=True, text=True,
+                            timeout=120)
+    assert json.loads(result.stdout) == schema
