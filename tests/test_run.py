@@ -91,7 +91,8 @@ def test_replay_runs_the_whole_recipe_in_recording_time(kitchen):
     assert "water_boiling fired at t =" in result.stdout
 
 
-@pytest.mark.parametrize("case", ["timeout_abort", "hardware_fault", "camera_ends", "timeout_continue"])
+@pytest.mark.parametrize("case", ["timeout_abort", "hardware_fault", "camera_ends", "camera_stalls",
+                                  "timeout_continue"])
 def test_bad_endings_switch_every_burner_off(kitchen, case):
     root, spec = kitchen
     steps = [{"stove": {"burner": "front_left", "power": "high"}}]
@@ -104,16 +105,20 @@ def test_bad_endings_switch_every_burner_off(kitchen, case):
         steps.append({"stove": {"burner": "rear_middle", "power": "low"}})
     else:
         steps.append({"wait_until": {"recognizer": "water_boiling", "threshold": 1.0}})
+    frames = root / "water_boiling_run"
+    if case == "camera_stalls":  # the camera delivers nothing for 10 s after 2 s
+        frames = write_folder([(image, t if t < 2 else t + 10) for image, t in cooking_frames(40)], root / "stall")
     recipe = write_recipe(root, steps, encoder=spec)
     log = root / f"{case}.jsonl"
-    result = run_cli("run", recipe, "--frames", root / "water_boiling_run", "--log", log)
+    result = run_cli("run", recipe, "--frames", frames, "--log", log, "--camera-timeout", "5")
     events = journal(log)
     final = events[-1]
     if case == "timeout_continue":
         assert result.returncode == 0 and final["outcome"] == "succeeded"
         assert any(e["event"] == "timeout" and e["policy"] == "continue" for e in events)
         return
-    expected = {"timeout_abort": "aborted", "hardware_fault": "failed", "camera_ends": "failed"}[case]
+    expected = {"timeout_abort": "aborted", "hardware_fault": "failed", "camera_ends": "failed",
+                "camera_stalls": "failed"}[case]
     assert result.returncode == 1 and final["outcome"] == expected, result.stdout + result.stderr
     stops = [e for e in events if e["event"] == "safe_stop"]
     assert [(e["device"], e["done"]) for e in stops] == [("stove", True), ("robot", True)]
@@ -122,6 +127,8 @@ def test_bad_endings_switch_every_burner_off(kitchen, case):
         assert "no burner 'rear_middle'" in final["reason"]
     if case == "camera_ends":
         assert "recording ended" in final["reason"]
+    if case == "camera_stalls":
+        assert "no camera frame for 5 s" in final["reason"] and final["t"] == pytest.approx(6.9, abs=0.01)
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])

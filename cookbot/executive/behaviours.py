@@ -115,10 +115,11 @@ class WaitUntil(State):
                 ctx.journal.emit("recognized", recognizer=self.name, average=round(self.reading.average, 6))
                 return Outcome.SUCCEEDED
             frame = camera.read()
-        if ctx.now() - self.last_frame_at > ctx.camera_timeout:
+        deadline = self.last_frame_at + ctx.camera_timeout
+        if ctx.now() >= deadline:
             raise HardwareFault(f"no camera frame for {ctx.camera_timeout:g} s while waiting for '{self.name}'")
         next_time = camera.next_frame_time()
-        ctx.wake_at(next_time if next_time is not None else ctx.now() + 0.05)
+        ctx.wake_at(min(next_time if next_time is not None else ctx.now() + 0.05, deadline))
         return None
 
     def progress(self, ctx: Context) -> dict:

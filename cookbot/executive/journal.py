@@ -21,6 +21,7 @@ class Journal:
     def __init__(self, clock, path: str | Path | None = None, listeners: list[Listener] | None = None):
         self.clock = clock
         self.listeners = list(listeners or [])
+        self.path = Path(path) if path else None
         self._file: IO[str] | None = open(path, "a", encoding="utf-8") if path else None
         self.events: list[dict] = []
 
