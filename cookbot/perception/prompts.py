@@ -15,6 +15,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from cookbot.errors import CookbotError
+from cookbot.files import read_versioned_yaml, validation_message, write_atomically
 
 #: The paper's five articles, the last being none.
 ARTICLES = ("a", "the", "this", "that", "")
@@ -93,20 +94,12 @@ def save_prompt_set(path: str | Path, prompts: list[Prompt], spec: PromptSpec | 
     if spec is not None:
         body["spec"] = spec.model_dump()
     body["prompts"] = [p.model_dump() for p in prompts]
-    Path(path).write_text(yaml.safe_dump(body, sort_keys=False, allow_unicode=True))
+    write_atomically(path, yaml.safe_dump(body, sort_keys=False, allow_unicode=True))
 
 
 def load_prompt_set(path: str | Path) -> list[Prompt]:
     """Read a prompt-set file; a bad one is one `CookbotError` naming the file and field."""
-    path = Path(path)
-    if not path.is_file():
-        raise CookbotError(f"{path}: no such prompt-set file")
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        raise CookbotError(f"{path}: not valid YAML ({getattr(err, 'problem', err)})") from None
-    if not isinstance(raw, dict) or raw.get("cookbot_prompts") != PROMPTS_FORMAT:
-        raise CookbotError(f"{path}: not a cookbot prompt-set file (needs 'cookbot_prompts: {PROMPTS_FORMAT}')")
+    raw = read_versioned_yaml(path, "prompt-set", "cookbot_prompts", PROMPTS_FORMAT)
     entries = raw.get("prompts")
     if not isinstance(entries, list) or not entries:
         raise CookbotError(f"{path}: field 'prompts' must be a non-empty list")
@@ -115,9 +108,7 @@ def load_prompt_set(path: str | Path) -> list[Prompt]:
         try:
             prompt = Prompt.model_validate(entry)
         except ValidationError as err:
-            first = err.errors()[0]
-            field = ".".join(str(p) for p in first["loc"])
-            raise CookbotError(f"{path}: field 'prompts.{index}.{field}': {first['msg']}") from None
+            raise CookbotError(f"{path}: {validation_message(err, f'prompts.{index}')}") from None
         if prompt.polarity not in (1, -1):
             raise CookbotError(f"{path}: field 'prompts.{index}.polarity' must be +1 or -1, got {prompt.polarity}")
         prompts.append(prompt)

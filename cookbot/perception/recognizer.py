@@ -19,6 +19,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from cookbot.errors import CookbotError
+from cookbot.files import read_versioned_yaml, validation_message, write_atomically
 from cookbot.perception.curves import EDGE_TOLERANCE, moving_average, window_starts
 from cookbot.perception.similarity import SimilarityData
 
@@ -95,35 +96,16 @@ class RecognizerSpec(_Strict):
 
     def save(self, path: str | Path) -> None:
         """Write the file atomically, so a failed run leaves no half-written recognizer."""
-        path = Path(path)
-        partial = path.with_name(path.name + ".partial")
-        partial.write_text(yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False, allow_unicode=True))
-        partial.replace(path)
+        write_atomically(path, yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False, allow_unicode=True))
 
 
 def load_recognizer(path: str | Path) -> RecognizerSpec:
     """Read a recognizer file; any problem is one `CookbotError` naming the file and field."""
-    path = Path(path)
-    if not path.is_file():
-        raise CookbotError(f"{path}: no such recognizer file")
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-        raise CookbotError(f"{path}{where}: not valid YAML ({getattr(err, 'problem', err)})") from None
-    if not isinstance(raw, dict) or "cookbot_recognizer" not in raw:
-        raise CookbotError(f"{path}: not a cookbot recognizer file (no 'cookbot_recognizer' version field)")
-    if raw["cookbot_recognizer"] != FORMAT_VERSION:
-        raise CookbotError(
-            f"{path}: field 'cookbot_recognizer': format version {raw['cookbot_recognizer']!r} is not supported "
-            f"(this cookbot reads version {FORMAT_VERSION})")
+    raw = read_versioned_yaml(path, "recognizer", "cookbot_recognizer", FORMAT_VERSION)
     try:
         return RecognizerSpec.model_validate(raw)
     except ValidationError as err:
-        first = err.errors()[0]
-        field = ".".join(str(part) for part in first["loc"]) or "(top level)"
-        raise CookbotError(f"{path}: field '{field}': {first['msg']}") from None
+        raise CookbotError(f"{path}: {validation_message(err)}") from None
 
 
 @dataclass(frozen=True)

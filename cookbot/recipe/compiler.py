@@ -7,7 +7,7 @@ from cookbot.executive.composites import Parallel, Sequence, TimeLimit
 from cookbot.executive.state import State
 from cookbot.recipe.loader import LoadedRecipe
 from cookbot.recipe.schema import (
-    ParallelStep, RobotStep, SequenceStep, Step, StoveStep, WaitStep, WaitUntilStep,
+    RobotStep, SequenceStep, Step, StoveStep, WaitStep, WaitUntilStep,
 )
 
 
