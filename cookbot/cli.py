@@ -250,7 +250,9 @@ def _backend(args: argparse.Namespace, loaded):
     if args.backend == "ros2":
         raise CookbotError("the ros2 backend needs ROS 2 Jazzy's rclpy, and is not built yet; "
                            "dry-run with --backend replay --frames PATH")
-    raise CookbotError("the sim backend is not built yet; dry-run with --backend replay --frames PATH")
+    from cookbot.hal.sim.backend import SimBackend
+
+    return SimBackend(seed=args.seed, gui=args.gui)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -283,6 +285,8 @@ def _run(args: argparse.Namespace) -> int:
             cache.close()
     root = compile_recipe(loaded, watchers)
     journal = Journal(backend.clock, args.log)
+    if hasattr(backend, "report_truth"):  # the sim writes its ground truth into the journal
+        backend.journal = journal
     ctx = Context(backend, journal, camera_timeout=args.camera_timeout)
     live = not args.plain and sys.stdout.isatty()
     view = LiveView(root, ctx) if live else PlainView()
@@ -302,6 +306,31 @@ def _run(args: argparse.Namespace) -> int:
     line = f"{loaded.recipe.name}: {outcome.value} at t = {backend.clock.now():.1f} s"
     print(line + (f" ({reason})" if reason else ""))
     return {Outcome.SUCCEEDED: 0, Outcome.PREEMPTED: 130}.get(outcome, 1)
+
+
+def _sim_record(args: argparse.Namespace) -> int:
+    from rich.progress import BarColumn, Progress, TextColumn
+
+    from cookbot.hal.sim.scenarios import record
+
+    if args.out.exists() and any(args.out.iterdir()):
+        raise CookbotError(f"{args.out}: already exists and is not empty; choose another --out")
+    columns = [TextColumn("recording {task.description}"), BarColumn(), TextColumn("t = {task.completed:.0f} s")]
+    try:
+        with Progress(*columns, transient=True, console=_stderr_console()) as progress:
+            task = progress.add_task(args.scenario, total=None)
+            folder = record(args.scenario, args.seed, args.out, fps=args.fps, size=args.size,
+                            progress=lambda t: progress.update(task, completed=t))
+    except BaseException:
+        import shutil
+
+        shutil.rmtree(args.out, ignore_errors=True)  # nothing half-done is left behind
+        raise
+    from cookbot.perception.recordings import open_recording
+
+    recording = open_recording(folder)
+    print(f"wrote {folder}: {recording.length} frames, t_data = {recording.t_data:.1f} s")
+    return 0
 
 
 def _synthesize(args: argparse.Namespace) -> int:
@@ -442,6 +471,8 @@ def build_parser() -> argparse.ArgumentParser:
                       help="replay: recorded frames, nothing performed (default: replay)")
     run_.add_argument("--frames", action="append", metavar="[NAME=]PATH",
                       help="replay: a recording for every wait_until, or NAME=PATH for one recognizer; repeatable")
+    run_.add_argument("--seed", type=int, default=0, help="sim: the kitchen's variation (default: 0)")
+    run_.add_argument("--gui", action="store_true", help="sim: show PyBullet's window")
     run_.add_argument("--speed", type=float, metavar="FACTOR",
                       help="replay: virtual seconds per real second, 1 for real time (default: as fast as possible)")
     run_.add_argument("--encoder", metavar="SPEC", help="override the recipe's encoder (" + ENCODER_HELP + ")")
@@ -466,6 +497,22 @@ def build_parser() -> argparse.ArgumentParser:
 
     sch = commands.add_parser("schema", help="print the recipe language as JSON Schema (for editors)")
     sch.set_defaults(run=_schema)
+
+    sim = commands.add_parser("sim", help="the PyBullet PR2 kitchen: record the paper's state changes",
+                              description="The simulated PR2 kitchen.")
+    sim_commands = sim.add_subparsers(dest="sim_command", required=True, metavar="COMMAND")
+    rec = sim_commands.add_parser(
+        "record", help="record one of the paper's four state changes, with its t_data",
+        description="Heat, watch and record one state change with the head camera. The seed varies burner "
+                    "power, starting temperature, amounts, lighting, camera pose and placement, so two seeds "
+                    "make a fair optimisation/evaluation pair. Onion frames come one per stir.")
+    rec.add_argument("--scenario", required=True,
+                     choices=("water_boiling", "butter_melting", "egg_frying", "onion_stir_frying"))
+    rec.add_argument("--seed", type=int, default=0, help="(default: 0)")
+    rec.add_argument("--out", required=True, type=Path, metavar="DIR", help="recording folder to write")
+    rec.add_argument("--fps", type=float, default=10.0, help="frames per simulated second (default: 10)")
+    rec.add_argument("--size", type=_positive_int, default=224, help="image width and height (default: 224)")
+    rec.set_defaults(run=_sim_record)
 
     syn = commands.add_parser(
         "synthesize", help="write a synthetic similarity file with a known state change",

@@ -41,7 +41,8 @@ class VirtualClock:
         if self.speed is None:
             self._now = max(self._now, t)
             return
-        step = min(t - self._now, 0.1 * self.speed)
-        if step > 0:
+        remaining = t - self._now
+        if remaining > 0:
+            step = min(remaining, 0.1 * self.speed)
             time.sleep(step / self.speed)
-            self._now += step
+            self._now = t if step == remaining else self._now + step

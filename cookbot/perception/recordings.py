@@ -267,21 +267,36 @@ def report_corrupt(recording: Recording, frame: Frame, on_corrupt: str) -> None:
     print(f"cookbot: warning: {message}; skipped", file=sys.stderr)
 
 
+class FolderWriter:
+    """Writes a recording folder frame by frame (PNG + frames.csv), then its meta.yaml on `close`."""
+
+    def __init__(self, folder: str | Path):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self._sidecar = open(self.folder / "frames.csv", "w", newline="")
+        self._csv = csv.writer(self._sidecar)
+        self._csv.writerow(["file", "timestamp"])
+        self.count = 0
+
+    def add(self, image: np.ndarray, timestamp: float) -> None:
+        import cv2
+
+        name = f"frame_{self.count:06d}.png"
+        cv2.imwrite(str(self.folder / name), cv2.cvtColor(np.asarray(image, np.uint8), cv2.COLOR_RGB2BGR))
+        self._csv.writerow([name, repr(float(timestamp))])
+        self.count += 1
+
+    def close(self, fps: float | None = None, t_data: float | None = None, **meta: object) -> Path:
+        self._sidecar.close()
+        fields = {key: value for key, value in {"fps": fps, "t_data": t_data, **meta}.items() if value is not None}
+        (self.folder / "meta.yaml").write_text(yaml.safe_dump(fields, sort_keys=False))
+        return self.folder
+
+
 def write_folder(frames: list[tuple[np.ndarray, float]], folder: str | Path, fps: float | None = None,
                  t_data: float | None = None, **meta: object) -> Path:
     """Write RGB frames with their timestamps as a recording folder (PNG + frames.csv + meta.yaml)."""
-    import cv2
-
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    width = max(6, len(str(len(frames))))
-    with open(folder / "frames.csv", "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["file", "timestamp"])
-        for index, (image, stamp) in enumerate(frames):
-            name = f"frame_{index:0{width}d}.png"
-            cv2.imwrite(str(folder / name), cv2.cvtColor(np.asarray(image, np.uint8), cv2.COLOR_RGB2BGR))
-            writer.writerow([name, repr(float(stamp))])
-    fields = {key: value for key, value in {"fps": fps, "t_data": t_data, **meta}.items() if value is not None}
-    (folder / "meta.yaml").write_text(yaml.safe_dump(fields, sort_keys=False))
-    return folder
+    writer = FolderWriter(folder)
+    for image, stamp in frames:
+        writer.add(image, stamp)
+    return writer.close(fps, t_data, **meta)

@@ -1,0 +1,286 @@
+"""The ``sim`` backend: the PR2 in the PyBullet kitchen, on simulated time.
+
+The clock is the kitchen's: sleeping steps the food models, so a recipe
+runs as fast as the CPU allows. The camera renders the head camera only
+when a frame is due (10 per simulated second) while a ``wait_until`` reads
+it; robot actions move the arms smoothly in joint space (time passes and
+the food keeps cooking meanwhile). Ground truth goes to the journal as
+``sim_truth`` events.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cookbot.hal import POWERS, Frame, HardwareFault
+from cookbot.hal.sim.world import ARM_JOINTS, BURNERS, TUCKED, Kitchen, Variation, mirrored
+
+#: Where the head looks for each recognizer; by its name's first word otherwise.
+WATCHED = {"water": "pot", "butter": "pan", "egg": "pan", "onion": "pan", "broccoli": "pot"}
+#: Named arm poses (right arm; the left mirrors).
+POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}
+#: Objects with a handle the gripper can close on.
+GRASPABLE = ("broccoli_sieve", "spatula")
+GRASP_REACH = 0.06  # m: an object's grasp point this close to the tool frame is grasped
+IK_TOLERANCE = 0.03  # m: a target the arm gets no closer to than this is unreachable
+TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
+
+
+class SimClock:
+    """Simulated time: `sleep_until` steps the kitchen (0.1 s at a time) and reports ground truth."""
+
+    def __init__(self, kitchen: Kitchen, backend: SimBackend):
+        self.kitchen, self.backend = kitchen, backend
+        self._next_truth = 0.0
+
+    def now(self) -> float:
+        return self.kitchen.now
+
+    def sleep_until(self, t: float) -> None:
+        while self.kitchen.now < t:
+            self.kitchen.advance(min(0.1, t - self.kitchen.now))
+            if t - self.kitchen.now < 1e-9:  # land exactly on t, whatever the rounding of the steps
+                self.kitchen.now = t
+            if self.kitchen.now >= self._next_truth:
+                self._next_truth += TRUTH_EVERY
+                self.backend.report_truth()
+
+
+class SimStove:
+    def __init__(self, kitchen: Kitchen):
+        self.kitchen = kitchen
+        self.burners = tuple(BURNERS)
+
+    def set_power(self, burner: str, power: str) -> None:
+        if power not in POWERS:
+            raise HardwareFault(f"unknown power '{power}'")
+        self.kitchen.power[burner] = power
+
+    def all_off(self) -> None:
+        for burner in self.burners:
+            self.kitchen.power[burner] = "off"
+
+
+class SimCamera:
+    """The head camera at 10 frames per simulated second, rendered only when read."""
+
+    def __init__(self, kitchen: Kitchen, fps: float = 10.0, size: int = 224):
+        self.kitchen, self.period, self.size = kitchen, 1.0 / fps, size
+        self._next = 0.0
+
+    def watch(self, target: str) -> None:
+        vessel = WATCHED.get(target.split("_")[0], "pot" if "pot" in self.kitchen.bodies else "pan")
+        self.kitchen.aim_head(self.kitchen.position(vessel))
+        self._next = self.kitchen.now
+
+    def read(self) -> Frame | None:
+        if self.kitchen.now + 1e-9 < self._next:
+            return None
+        self._next = self.kitchen.now + self.period
+        return Frame(self.kitchen.render(self.size), self.kitchen.now)
+
+    def next_frame_time(self) -> float | None:
+        return self._next
+
+
+class SimRobot:
+    """Arm actions by inverse kinematics, smooth joint-space motion and kinematic grasping."""
+
+    def __init__(self, kitchen: Kitchen):
+        self.kitchen = kitchen
+        self.held: dict[str, str | None] = {"left": None, "right": None}
+        self._grip_offset: dict[str, np.ndarray] = {}
+        p, k = kitchen.p, kitchen
+        self._movable = [i for i in range(p.getNumJoints(k.robot, physicsClientId=k.client))
+                         if p.getJointInfo(k.robot, i, physicsClientId=k.client)[2] != p.JOINT_FIXED]
+        info = [p.getJointInfo(k.robot, i, physicsClientId=k.client) for i in self._movable]
+        self._lower = [j[8] if j[8] < j[9] else -math.pi for j in info]
+        self._upper = [j[9] if j[8] < j[9] else math.pi for j in info]
+        self._names = [j[1].decode() for j in info]
+
+    @staticmethod
+    def _side(arm: str) -> str:
+        return "l" if arm == "left" else "r"
+
+    def _solve(self, arm: str, target, down: bool = True) -> tuple[float, ...]:
+        """Joint angles putting the tool frame at ``target``, the gripper pointing down where it can; or a fault.
+
+        Damped least squares on this arm's seven joints (PyBullet's Jacobian),
+        within the joint limits; the result is checked by forward kinematics.
+        """
+        k, p, side = self.kitchen, self.kitchen.p, self._side(arm)
+        link = k.links[f"{side}_gripper_tool_frame"]
+        mine = [self._names.index(f"{side}_{n}_joint") for n in ARM_JOINTS]
+        lower, upper = np.array(self._lower)[mine], np.array(self._upper)[mine]
+        goal = np.array(p.getMatrixFromQuaternion(p.getQuaternionFromEuler((0, math.pi / 2, 0)))).reshape(3, 3)
+        target = np.asarray(target, float)
+        before = k.arm(side)
+        ready = POSES["ready"] if side == "r" else mirrored(POSES["ready"])
+        best, reached = None, np.inf
+        # From where the arm is, then from a neutral pose; the gripper pointing down
+        # if it can, else anyhow (position first: a stir or a pour tolerates a tilt).
+        for start, upright in ((before, down), (ready, down), (before, False), (ready, False)):
+            q = np.clip(np.array(start), lower, upper)
+            for _ in range(150):
+                k.set_arm(side, q)
+                position, orientation = k.link_pose(f"{side}_gripper_tool_frame")
+                error = target - position
+                rotation = np.array(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+                turn = 0.5 * sum(np.cross(rotation[:, i], goal[:, i]) for i in range(3)) if upright else np.zeros(3)
+                if np.linalg.norm(error) < 1e-3 and np.linalg.norm(turn) < 1e-2:
+                    break
+                angles = [k.joint(name) for name in self._names]
+                linear, angular = p.calculateJacobian(k.robot, link, [0, 0, 0], angles, [0.0] * len(angles),
+                                                      [0.0] * len(angles), physicsClientId=k.client)
+                jacobian = np.vstack([np.array(linear)[:, mine], 0.2 * np.array(angular)[:, mine]])
+                residual = np.concatenate([error, 0.2 * turn])
+                step = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + 1e-3 * np.eye(6), residual)
+                q = np.clip(q + np.clip(step, -0.3, 0.3), lower, upper)
+            k.set_arm(side, q)
+            distance = float(np.linalg.norm(k.link_pose(f"{side}_gripper_tool_frame")[0] - target))
+            if distance < reached:
+                best, reached = q, distance
+            if reached <= IK_TOLERANCE:
+                break
+        q = best
+        k.set_arm(side, before)
+        if reached > IK_TOLERANCE:
+            raise HardwareFault(f"{arm} arm cannot reach ({target[0]:.2f}, {target[1]:.2f}, {target[2]:.2f}): "
+                                f"closest {reached * 100:.0f} cm away")
+        return tuple(float(v) for v in q)
+
+    def _move(self, arm: str, q, speed: float = 0.8) -> None:
+        """Interpolate the arm to ``q`` in joint space; time passes, and what it holds moves with it."""
+        k, side = self.kitchen, self._side(arm)
+        start = np.array(k.arm(side))
+        goal = np.array(q)
+        duration = max(float(np.max(np.abs(goal - start))) / speed, 0.3)
+        steps = max(int(duration / 0.05), 1)
+        for i in range(1, steps + 1):
+            s = 0.5 - 0.5 * math.cos(math.pi * i / steps)  # smooth start and stop
+            k.set_arm(side, start + s * (goal - start))
+            self._carry(arm)
+            k.advance(duration / steps)
+
+    def _carry(self, arm: str) -> None:
+        held = self.held[arm]
+        if held is not None:
+            tool = self.kitchen.link_pose(f"{self._side(arm)}_gripper_tool_frame")[0]
+            self.kitchen.place(held, tool + self._grip_offset[arm])
+
+    def _grasp_point(self, obj: str) -> np.ndarray:
+        if obj not in self.kitchen.bodies:
+            raise HardwareFault(f"there is no '{obj}' in this kitchen")
+        return self.kitchen.position(obj) + np.array([0.0, 0.0, 0.05])
+
+    def _fingers(self, arm: str, opening: float) -> None:
+        side = self._side(arm)
+        for finger in ("l", "r"):
+            self.kitchen.set_joint(f"{side}_gripper_{finger}_finger_joint", opening)
+            self.kitchen.set_joint(f"{side}_gripper_{finger}_finger_tip_joint", opening)
+
+    def pick(self, obj: str, arm: str) -> None:
+        if self.held[arm] is not None:
+            raise HardwareFault(f"the {arm} gripper already holds '{self.held[arm]}'")
+        grasp = self._grasp_point(obj)
+        self._fingers(arm, 0.5)
+        self._move(arm, self._solve(arm, grasp + [0, 0, 0.12]))
+        self._move(arm, self._solve(arm, grasp))
+        tool = self.kitchen.link_pose(f"{self._side(arm)}_gripper_tool_frame")[0]
+        handle = self.kitchen.position(obj) + [0.0, 0.0, 0.05]
+        if obj not in GRASPABLE or np.linalg.norm(tool - handle) > GRASP_REACH:
+            self._fingers(arm, 0.0)
+            raise HardwareFault(f"nothing grasped: the {arm} gripper closed on nothing at '{obj}'")
+        self._fingers(arm, 0.1)
+        self.held[arm], self._grip_offset[arm] = obj, self.kitchen.position(obj) - tool
+        self._move(arm, self._solve(arm, grasp + [0, 0, 0.15]))
+
+    def _over(self, container: str) -> np.ndarray:
+        if container not in self.kitchen.bodies:
+            raise HardwareFault(f"there is no '{container}' in this kitchen")
+        return self.kitchen.position(container) + np.array([0.0, 0.0, 0.25])
+
+    def place(self, obj: str, into: str, arm: str) -> None:
+        if self.held[arm] != obj:
+            raise HardwareFault(f"the {arm} gripper does not hold '{obj}'")
+        self._move(arm, self._solve(arm, self._over(into)))
+        self._fingers(arm, 0.5)
+        self.held[arm] = None
+        base = self.kitchen.position(into)
+        self.kitchen.place(obj, (base[0], base[1], base[2] + 0.04))
+        broccoli = self.kitchen.contents.broccoli
+        if obj == "broccoli_sieve" and broccoli is not None:
+            broccoli.in_water = into == "pot"
+        self._move(arm, POSES["ready"] if arm == "right" else mirrored(POSES["ready"]))
+
+    def pour(self, obj: str, into: str, arm: str) -> None:
+        if self.held[arm] != obj:
+            raise HardwareFault(f"the {arm} gripper does not hold '{obj}'")
+        q = self._solve(arm, self._over(into))
+        self._move(arm, q)
+        tilted = (*q[:6], q[6] + 1.8)
+        self._move(arm, tilted)
+        broccoli = self.kitchen.contents.broccoli
+        if obj == "broccoli_sieve" and broccoli is not None:
+            broccoli.in_water = False
+            self.kitchen.florets_in = into
+        self._move(arm, q)
+
+    def stir(self, target: str, times: int, arm: str) -> None:
+        centre = self._over(target) - [0, 0, 0.1]  # the spatula reaches the rest of the way down
+        for stroke in range(times):
+            for a in np.linspace(0, 2 * math.pi, 5)[:-1]:
+                point = centre + 0.05 * np.array([math.cos(a), math.sin(a), 0.0])
+                self._move(arm, self._solve(arm, point), speed=2.0)
+            self.kitchen.stir()
+
+    def move_to(self, pose: str, arm: str) -> None:
+        if pose not in POSES:
+            raise HardwareFault(f"unknown pose '{pose}' (known: {', '.join(POSES)})")
+        self._move(arm, POSES[pose] if arm == "right" else mirrored(POSES[pose]))
+
+    def safe_pose(self) -> None:
+        for arm in ("right", "left"):
+            self.move_to("safe", arm)
+
+
+class SimBackend:
+    """The kitchen for a recipe: pot of water, pan with butter, a sieve of broccoli and a spatula."""
+
+    name = "sim"
+
+    def __init__(self, seed: int = 0, gui: bool = False,
+                 items: frozenset[str] = frozenset({"pot", "pan", "butter", "broccoli", "spatula"})):
+        self.kitchen = Kitchen(set(items), Variation.from_seed(seed), seed, gui)
+        self.clock = SimClock(self.kitchen, self)
+        self.stove = SimStove(self.kitchen)
+        self.robot = SimRobot(self.kitchen)
+        self.camera = SimCamera(self.kitchen)
+        self.journal = None
+
+    def truth(self) -> dict:
+        """The simulator's ground truth, for scoring recognizers against it."""
+        c = self.kitchen.contents
+        truth: dict = {"burners": dict(self.kitchen.power)}
+        if c.water is not None:
+            truth.update(water_temperature=round(c.water.temperature, 2), water_mass=round(c.water.mass, 4),
+                         boiling_since=c.water.boil_started_at, bubbles=round(c.water.bubbles, 3))
+        if c.pan is not None:
+            truth["pan_temperature"] = round(c.pan.temperature, 2)
+        if c.butter is not None:
+            truth.update(butter_melted=round(c.butter.melted, 4), butter_melted_at=c.butter.melted_at)
+        if c.broccoli is not None:
+            truth["broccoli_brightness"] = round(c.broccoli.brightness, 3)
+        return truth
+
+    def report_truth(self) -> None:
+        if self.journal is not None:
+            self.journal.emit("sim_truth", **self.truth())
+
+    def __enter__(self) -> SimBackend:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.kitchen.close()

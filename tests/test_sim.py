@@ -1,0 +1,238 @@
+"""The PyBullet PR2 kitchen: kinematics against the reference, food physics, actions, determinism, scenarios."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+pytest.importorskip("pybullet")
+
+from cookbot.hal import HardwareFault  # noqa: E402
+from cookbot.hal.sim.backend import SimBackend  # noqa: E402
+from cookbot.hal.sim.food import Butter, Egg, Onion, Pan, Water  # noqa: E402
+from cookbot.hal.sim.scenarios import SCENARIOS, record  # noqa: E402
+from cookbot.hal.sim.world import Kitchen, mirrored  # noqa: E402
+from cookbot.perception.recordings import checked_frames, open_recording  # noqa: E402
+
+# shared/reference/pr2_kinematics.md, section 6: right arm, torso 0.10 m, poses in base_link.
+REFERENCE = {
+    "C1": ((0, 0, 0, 0, 0, 0, 0), (0.951000, -0.188000, 0.839675), (0, 0, 0, 1)),
+    "C2": ((-0.5, 0.3, -1.0, -1.2, 0.8, -0.9, 0.5), (0.662387, -0.218453, 1.010112),
+           (0.220450, -0.529195, 0.372856, 0.729611)),
+    "C3": ((0.4, -0.2, 0.0, -0.5, -1.5, -0.3, 1.57), (0.727565, 0.198357, 1.239595),
+           (0.049981, -0.340726, 0.333171, 0.877727)),
+    "C4": ((-1.5, 1.0, -2.0, -2.0, 3.0, -1.8, -2.5), (0.273965, -0.408486, 0.407038),
+           (-0.157352, 0.554662, -0.236006, 0.782235)),
+    "C5": ((-0.023593, 1.10728, -1.5566882, -2.124408, -1.4175, -1.8417, 0.21436), (0.009273, 0.031214, 0.555091),
+           (0.024774, 0.770562, -0.577789, 0.267919)),
+}
+BASE_LINK_HEIGHT = 0.051
+
+
+@pytest.fixture(scope="module")
+def kitchen():
+    k = Kitchen({"pot", "pan", "butter", "broccoli", "spatula"})
+    yield k
+    k.close()
+
+
+def same_rotation(q1, q2):
+    return abs(abs(float(np.dot(q1, q2))) - 1.0) < 1e-5  # the reference gives 6 decimals
+
+
+@pytest.mark.parametrize("name", sorted(REFERENCE))
+def test_right_and_left_arm_forward_kinematics_match_the_reference(kitchen, name):
+    q, position, orientation = REFERENCE[name]
+    kitchen.set_joint("torso_lift_joint", 0.10)
+    kitchen.set_arm("r", q)
+    kitchen.set_arm("l", mirrored(q))
+    got, rotation = kitchen.link_pose("r_gripper_tool_frame")
+    assert np.allclose(got - [0, 0, BASE_LINK_HEIGHT], position, atol=1e-6)
+    assert same_rotation(rotation, orientation)
+    left, _ = kitchen.link_pose("l_gripper_tool_frame")
+    assert np.allclose(left - [0, 0, BASE_LINK_HEIGHT], np.array(position) * [1, -1, 1], atol=1e-6)
+    kitchen.set_joint("torso_lift_joint", 0.3)
+
+
+def test_head_camera_frame_matches_the_reference(kitchen):
+    kitchen.set_joint("torso_lift_joint", 0.10)
+    for pan_tilt, position, orientation in (((0, 0), (0.06913, 0.03, 1.335725), (-0.5, 0.5, -0.5, 0.5)),
+                                            ((0.5, 0.6), (0.08441, 0.11694, 1.27720),
+                                             (-0.76072, 0.45125, -0.23803, 0.40127))):
+        kitchen.set_joint("head_pan_joint", pan_tilt[0])
+        kitchen.set_joint("head_tilt_joint", pan_tilt[1])
+        got, rotation = kitchen.link_pose("wide_stereo_optical_frame")
+        assert np.allclose(got - [0, 0, BASE_LINK_HEIGHT], position, atol=1e-5)
+        assert abs(abs(float(np.dot(rotation, orientation))) - 1) < 1e-4
+    kitchen.set_joint("torso_lift_joint", 0.3)
+
+
+def test_joint_names_and_limits_are_the_pr2s(kitchen):
+    p = kitchen.p
+    limits = {p.getJointInfo(kitchen.robot, i)[1].decode(): p.getJointInfo(kitchen.robot, i)[8:10]
+              for i in range(p.getNumJoints(kitchen.robot))}
+    assert limits["r_shoulder_pan_joint"] == pytest.approx((-2.285398, 0.714602))
+    assert limits["l_shoulder_pan_joint"] == pytest.approx((-0.714602, 2.285398))
+    assert limits["r_elbow_flex_joint"] == pytest.approx((-2.3213, 0.0))
+    assert limits["torso_lift_joint"] == pytest.approx((0.0, 0.33))
+    assert limits["head_tilt_joint"] == pytest.approx((-0.471238, 1.39626))
+    for side in "rl":
+        for part in ("shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex", "forearm_roll",
+                     "wrist_flex", "wrist_roll"):
+            assert f"{side}_{part}_joint" in limits
+
+
+def run_for(model_step, seconds, dt=0.5):
+    for i in range(int(seconds / dt)):
+        model_step(dt, i * dt)
+
+
+def test_water_heats_plateaus_at_boiling_loses_mass_and_cools_when_off():
+    water = Water(mass=1.5, temperature=20.0)
+    run_for(lambda dt, t: water.step(dt, 1300.0, t), 60)
+    assert 28 < water.temperature < 34  # about 1300 W / 6779 J/K * 60 s = 11.5 K, less losses
+    run_for(lambda dt, t: water.step(dt, 1300.0, t), 900)
+    assert water.temperature == 100.0 and water.boil_started_at is not None
+    assert water.mass < 1.5 and water.bubbles == pytest.approx(1.0)
+    mass = water.mass
+    run_for(lambda dt, t: water.step(dt, 0.0, t), 300)
+    assert water.temperature < 97 and water.mass == mass and water.bubbles < 0.5
+
+
+def test_bubbles_appear_near_boiling_before_the_rolling_boil():
+    assert Water(temperature=60).bubbles == 0.0
+    assert 0 < Water(temperature=95).bubbles < 0.5
+
+
+def test_butter_warms_then_melts_at_its_melting_point():
+    pan, butter = Pan(temperature=20.0), Butter(mass=0.04, temperature=8.0)
+    melt_curve = []
+    for i in range(400):
+        drawn = butter.step(0.5, pan, i * 0.5)
+        pan.step(0.5, 800.0, drawn)
+        melt_curve.append(butter.melted)
+    assert melt_curve[20] == 0.0  # flat while the butter warms up
+    assert butter.melted == 1.0 and butter.melted_at is not None
+    assert np.all(np.diff(melt_curve) >= 0)
+
+
+def test_egg_white_sets_early_and_then_changes_little():
+    pan, egg = Pan(temperature=150.0), Egg(temperature=8.0)
+    opacity = []
+    for i in range(240):
+        pan.step(0.5, 800.0, egg.step(0.5, pan, i * 0.5))
+        opacity.append(egg.opacity)
+    assert opacity[10] < 0.2 and egg.set_at is not None and egg.set_at < 60
+    assert opacity[-1] - opacity[len(opacity) // 2] < 0.05
+
+
+def test_onion_browns_gradually_and_faster_when_stirred():
+    def brown(stirred):
+        pan, onion = Pan(temperature=140.0), Onion()
+        for i in range(1200):
+            pan.step(0.5, 1300.0, onion.step(0.5, pan, i * 0.5, stirred))
+        return onion.browning
+
+    assert 0.3 < brown(False) < brown(True)
+
+
+def test_robot_actions_and_their_failures():
+    backend = SimBackend(seed=1)
+    try:
+        robot, kitchen = backend.robot, backend.kitchen
+        start = backend.clock.now()
+        robot.pick("broccoli_sieve", "right")
+        assert robot.held["right"] == "broccoli_sieve" and backend.clock.now() > start  # motions take time
+        tool = kitchen.link_pose("r_gripper_tool_frame")[0]
+        assert np.linalg.norm(kitchen.position("broccoli_sieve") - tool) < 0.1  # carried
+        robot.place("broccoli_sieve", "pot", "right")
+        assert kitchen.contents.broccoli.in_water and robot.held["right"] is None
+        with pytest.raises(HardwareFault, match="does not hold"):
+            robot.place("broccoli_sieve", "pan", "right")
+        with pytest.raises(HardwareFault, match="no 'wok'"):
+            robot.pick("wok", "right")
+        kitchen.place("spatula", (2.0, 0.0, 0.9))
+        with pytest.raises(HardwareFault, match="cannot reach"):
+            robot.pick("spatula", "left")
+        robot.stir("pan", 2, "right")
+        robot.safe_pose()
+        assert np.allclose(kitchen.arm("r"), (-0.023593, 1.10728, -1.5566882, -2.124408, -1.4175, -1.8417, 0.21436))
+        with pytest.raises(HardwareFault, match="unknown pose"):
+            robot.move_to("dance", "right")
+    finally:
+        backend.kitchen.close()
+
+
+def test_nothing_grasped_when_the_gripper_closes_on_nothing():
+    backend = SimBackend(seed=2)
+    try:
+        with pytest.raises(HardwareFault, match="nothing grasped: the right gripper closed on nothing at 'pot'"):
+            backend.robot.pick("pot", "right")  # reachable, but it has no handle to close on
+        assert backend.robot.held["right"] is None
+    finally:
+        backend.kitchen.close()
+
+
+def frames_of(folder):
+    return [f.image() for f in checked_frames(open_recording(folder))]
+
+
+def test_same_seed_same_recording_other_seed_other_recording(tmp_path):
+    a = record("egg_frying", 5, tmp_path / "a", size=48, fps=4)
+    b = record("egg_frying", 5, tmp_path / "b", size=48, fps=4)
+    c = record("egg_frying", 6, tmp_path / "c", size=48, fps=4)
+    frames_a, frames_b, frames_c = frames_of(a), frames_of(b), frames_of(c)
+    assert len(frames_a) == len(frames_b) and all(np.array_equal(x, y) for x, y in zip(frames_a, frames_b))
+    assert (a / "meta.yaml").read_text() == (b / "meta.yaml").read_text()
+    assert not np.array_equal(frames_a[0], frames_c[0])
+
+
+@pytest.mark.parametrize("scenario", sorted(SCENARIOS))
+def test_each_scenario_changes_visibly_with_its_state(tmp_path, scenario):
+    folder = record(scenario, 0, tmp_path / scenario, size=64, fps=2)
+    meta = yaml.safe_load((folder / "meta.yaml").read_text())
+    frames = frames_of(folder)
+    stamps = [f.timestamp for f in checked_frames(open_recording(folder))]
+    assert meta["t_data"] is not None and stamps[-1] > meta["t_data"]
+    colour = [frame.reshape(-1, 3).mean(axis=0) for frame in frames]  # stirring moves pieces, not colour
+    change = np.linalg.norm(colour[-1] - colour[0])
+    flicker = np.linalg.norm(colour[1] - colour[0])
+    assert change > 1.0 and change > 3 * flicker, (change, flicker)
+    if scenario == "onion_stir_frying":
+        assert meta.get("fps") is None and 2.9 < np.median(np.diff(stamps)) < 5.1  # one frame per stir
+
+
+def test_sim_record_cli_and_a_recipe_on_the_sim_backend(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "sim", "record", "--scenario", "butter_melting",
+                             "--seed", "3", "--out", str(tmp_path / "butter"), "--size", "32"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert "t_data" in result.stdout and (tmp_path / "butter" / "meta.yaml").exists()
+    again = subprocess.run([sys.executable, "-m", "cookbot.cli", "sim", "record", "--scenario", "butter_melting",
+                            "--out", str(tmp_path / "butter")], capture_output=True, text=True, timeout=300)
+    assert again.returncode == 2 and "not empty" in again.stderr
+
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text("name: heat and move\nsteps:\n  - stove: {burner: front_left, power: high}\n"
+                      "  - robot: {do: pick, object: broccoli_sieve}\n"
+                      "  - robot: {do: place, object: broccoli_sieve, into: pot}\n"
+                      "  - wait: 2min\n  - robot: {do: pick, object: spatula, arm: left}\n")
+    log = tmp_path / "run.jsonl"
+    run = subprocess.run([sys.executable, "-m", "cookbot.cli", "run", str(recipe), "--backend", "sim", "--log",
+                          str(log)], capture_output=True, text=True, timeout=300)
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    truths = [e for e in events if e["event"] == "sim_truth"]
+    assert run.returncode == 0, run.stderr + run.stdout
+    assert truths[-1]["water_temperature"] > truths[0]["water_temperature"] + 10
+    assert truths[-1]["burners"]["front_left"] == "high"
+
+    recipe.write_text("name: reach too far\nsteps:\n  - stove: {burner: front_right, power: high}\n"
+                      "  - robot: {do: pick, object: broccoli_sieve, arm: left}\n")
+    run = subprocess.run([sys.executable, "-m", "cookbot.cli", "run", str(recipe), "--backend", "sim", "--log",
+                          str(log)], capture_output=True, text=True, timeout=300)
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    assert run.returncode == 1 and events[-1]["outcome"] == "failed" and "cannot reach" in events[-1]["reason"]
+    assert [e["device"] for e in events if e["event"] == "safe_stop"][-2:] == ["stove", "robot"]
