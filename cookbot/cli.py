@@ -333,6 +333,14 @@ def _sim_record(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train_encoder(args: argparse.Namespace) -> int:
+    from cookbot.hal.sim.encoder_training import train
+
+    train(args.out, seed=args.seed, seeds=args.scene_seeds, states=args.states, steps=args.steps,
+          batch=args.batch_size, log=lambda line: print(line, flush=True))
+    return 0
+
+
 def _synthesize(args: argparse.Namespace) -> int:
     from cookbot.perception.similarity import save_similarities
     from cookbot.perception.synthetic import synthetic_similarities
@@ -513,6 +521,21 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument("--fps", type=float, default=10.0, help="frames per simulated second (default: 10)")
     rec.add_argument("--size", type=_positive_int, default=224, help="image width and height (default: 224)")
     rec.set_defaults(run=_sim_record)
+
+    tr = commands.add_parser(
+        "train-encoder", help="train the small sim image-text model (openclip:cookbot-sim) on the CPU",
+        description="Render every sim scene over its whole state range with many seeds, caption each frame "
+                    "from the simulator's ground truth (synonyms, articles, negations, containers, distractors), "
+                    "and train a small OpenCLIP model with the contrastive loss. A model of simulator images, "
+                    "for the sim and tests: not a substitute for CLIP or ImageBind on a real robot.")
+    tr.add_argument("--out", type=Path, default=Path("weights"), help="folder for cookbot-sim.json/.pt "
+                                                                      "(default: weights)")
+    tr.add_argument("--seed", type=int, default=0, help="(default: 0)")
+    tr.add_argument("--scene-seeds", type=_positive_int, default=24, help="variations per scene (default: 24)")
+    tr.add_argument("--states", type=_positive_int, default=60, help="random states per variation (default: 60)")
+    tr.add_argument("--steps", type=_positive_int, default=700, help="training steps (default: 700)")
+    tr.add_argument("--batch-size", type=_positive_int, default=128, help="(default: 128)")
+    tr.set_defaults(run=_train_encoder)
 
     syn = commands.add_parser(
         "synthesize", help="write a synthetic similarity file with a known state change",

@@ -10,18 +10,12 @@ from cookbot.perception.calibration import Judgement
 from cookbot.perception.sigmoid import frame_index, sigmoid
 
 
-def plot_judgement(judgement: Judgement, path: str | Path, title: str = "") -> None:
-    """Draw raw scaled similarity, its trailing average, the fitted sigmoid, the
-    detection step and an arrow at ``t_data`` (the paper's Figs. 5-8) to a PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def draw_judgement(ax, judgement: Judgement, title: str = "") -> None:
+    """Raw scaled similarity, its trailing average, the fitted sigmoid, the detection step and an
+    arrow at ``t_data`` (the paper's Figs. 5-8) on one matplotlib axes."""
     t = judgement.timestamps
     fit = judgement.fit
     detected = np.zeros_like(t) if judgement.t_detected is None else (t >= judgement.t_detected).astype(float)
-    fig, ax = plt.subplots(figsize=(7, 3.2), dpi=120)
     ax.plot(t, judgement.values, color="0.75", lw=0.8, label="raw")
     ax.plot(t, judgement.averages, color="tab:blue", lw=1.5, label="average")
     ax.plot(t, sigmoid(frame_index(t.size), fit.alpha[0], fit.beta[0]), color="tab:orange", lw=1.5, label="sigmoid")
@@ -32,8 +26,19 @@ def plot_judgement(judgement: Judgement, path: str | Path, title: str = "") -> N
     ax.set_xlabel("time [s]")
     ax.set_ylabel("scaled similarity")
     diff = "none" if judgement.t_diff is None else f"{judgement.t_diff:.1f} s"
-    ax.set_title(f"{title}  E = {judgement.score:.1f}, t_diff = {diff}".strip(), fontsize=10)
+    ax.set_title(f"{title}  E = {judgement.score:.1f}, t_diff = {diff}".strip(), fontsize=9)
     ax.set_ylim(min(-0.4, float(np.min(judgement.values))), max(1.2, float(np.max(judgement.values))))
+
+
+def plot_judgement(judgement: Judgement, path: str | Path, title: str = "") -> None:
+    """One recognizer on one recording, as the paper's result figures, to a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 3.2), dpi=120)
+    draw_judgement(ax, judgement, title)
     ax.legend(loc="upper left", fontsize=8, ncol=4)
     fig.tight_layout()
     fig.savefig(path)

@@ -196,6 +196,12 @@ class SimRobot:
         self._fingers(arm, 0.1)
         self.held[arm], self._grip_offset[arm] = obj, self.kitchen.position(obj) - tool
         self._move(arm, self._solve(arm, grasp + [0, 0, 0.15]))
+        self._move(arm, self._solve(arm, self._carry_point(arm)))
+
+    @staticmethod
+    def _carry_point(arm: str) -> np.ndarray:
+        """Where a held object waits: beside the body, out of the head camera's view of the stove."""
+        return np.array([0.3, 0.5 if arm == "left" else -0.5, 1.1])
 
     def _over(self, container: str) -> np.ndarray:
         if container not in self.kitchen.bodies:
@@ -213,7 +219,7 @@ class SimRobot:
         broccoli = self.kitchen.contents.broccoli
         if obj == "broccoli_sieve" and broccoli is not None:
             broccoli.in_water = into == "pot"
-        self._move(arm, POSES["ready"] if arm == "right" else mirrored(POSES["ready"]))
+        self.move_to("tuck", arm)
 
     def pour(self, obj: str, into: str, arm: str) -> None:
         if self.held[arm] != obj:

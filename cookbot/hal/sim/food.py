@@ -20,7 +20,7 @@ BUTTER_LATENT_HEAT = 90e3  # J/kg: milk fat ~110 J/g times ~0.8 fat content
 BUTTER_MELTING_POINT = 34.0  # C, end of milk fat's melting range
 EGG_WHITE_SETS = (60.0, 75.0)  # C: ovotransferrin gels first, ovalbumin by ~80 C
 EGG_TIME_CONSTANT = 60.0  # s, egg white following the pan through a thin layer
-ROLLING_BOIL_SECONDS = 20.0  # s at 100 C for the boil to become rolling
+ROLLING_BOIL_SECONDS = 8.0  # s at 100 C for the first bubbles to grow into a rolling boil
 BROCCOLI_BLANCH_SECONDS = 40.0  # s time constant of the colour change in boiling water
 
 #: Burner output (W) at each power level, before the per-seed factor.
@@ -61,9 +61,9 @@ class Water:
 
     @property
     def bubbles(self) -> float:
-        """0 still, about 0.5 when the first bubbles rise near 100 C, 1 at a rolling boil."""
-        rising = 0.5 * smoothstep((self.temperature - 85.0) / 15.0)
-        return rising + 0.5 * min(self.boiling_for / ROLLING_BOIL_SECONDS, 1.0)
+        """0 still; a few small bubbles (0.3) from 90 C; 1 at the rolling boil, soon after reaching 100 C."""
+        rising = 0.3 * smoothstep((self.temperature - 90.0) / 10.0)
+        return rising + 0.7 * min(self.boiling_for / ROLLING_BOIL_SECONDS, 1.0)
 
 
 @dataclass
@@ -87,7 +87,7 @@ class Butter:
     mass: float = 0.04
     temperature: float = 8.0  # from the fridge
     melted: float = 0.0  # fraction
-    coupling: float = 3.0  # W/K to the pan
+    coupling: float = 6.0  # W/K to the pan: ~24 cm2 of contact at ~2500 W/(m2 K)
     melted_at: float | None = None
 
     def step(self, dt: float, pan: Pan, now: float) -> float:

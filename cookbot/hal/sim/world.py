@@ -163,9 +163,9 @@ class Kitchen:
         if "butter" in items:
             self.contents.butter = Butter(mass=v.butter_mass)
             self.butter_sizes = [self._body("box", (0.06 * s, 0.04 * s, 0.025 * s), self.hidden, (0.98, 0.9, 0.55, 1))
-                                 for s in np.linspace(1.0, 0.15, 12) ** (1 / 3)]
+                                 for s in np.linspace(1.0, 0.1, 24) ** (1 / 3)]
             self.butter_pools = [self._body("cyl", (0.095 * math.sqrt(f), 0.002), self.hidden, (0.95, 0.8, 0.3, 1))
-                                 for f in np.linspace(0.08, 1.0, 12)]
+                                 for f in np.linspace(0.04, 1.0, 24)]
         if "egg" in items:
             self.contents.egg = Egg(temperature=8.0)
             x, y = BURNERS["front_right"][0] + dx, BURNERS["front_right"][1] + dy
@@ -293,6 +293,11 @@ class Kitchen:
             for i, body in enumerate(self.butter_pools):
                 p.resetBasePositionAndOrientation(body, (pan[0], pan[1], self.pan_top + 0.001) if i == pool
                                                   else self.hidden, (0, 0, 0, 1), physicsClientId=cid)
+            if pool >= 0:  # a thin film shows the dark pan through it; the pool turns yellow as it deepens
+                depth = c.butter.melted ** 2
+                p.changeVisualShape(self.butter_pools[pool], -1, rgbaColor=(0.2 + 0.75 * depth, 0.2 + 0.6 * depth,
+                                                                            0.19 + 0.11 * depth, 1),
+                                    physicsClientId=cid)
         if c.egg is not None:
             o = c.egg.opacity
             p.changeVisualShape(self.bodies["egg_white"], -1, rgbaColor=(0.3 + 0.66 * o, 0.3 + 0.66 * o,

@@ -6,6 +6,7 @@ An encoder is named on the command line by a spec string (`load_encoder`):
     openclip:ViT-B-32/path/to/checkpoint.pt   an architecture with a local checkpoint
     openclip:path/to/Tiny.json/tiny.pt        a custom model config with its checkpoint
     openclip:ViT-B-32                         random weights (timing only)
+    openclip:cookbot-sim                      the small model shipped in weights/, trained on sim images
     imagebind:huge                            ImageBind, an optional extra
 
 Each backend imports its heavy libraries only when loaded.
@@ -64,8 +65,16 @@ def encoder_id(spec: str, base: Path | None = None) -> str:
     return f"openclip:{name}/{weights}"
 
 
+#: Models that ship with cookbot: name -> (config, checkpoint) in weights/.
+WEIGHTS = Path(__file__).resolve().parents[3] / "weights"
+SHIPPED = {"cookbot-sim": (WEIGHTS / "cookbot-sim.json", WEIGHTS / "cookbot-sim.pt")}
+
+
 def split_openclip_spec(rest: str, base: Path | None = None) -> tuple[str, str | None]:
-    """``ARCH[/WEIGHTS]`` where ARCH is a model name or a ``.json`` config path."""
+    """``ARCH[/WEIGHTS]`` where ARCH is a model name or a ``.json`` config path, or a shipped model's name."""
+    if rest in SHIPPED:
+        config, checkpoint = SHIPPED[rest]
+        return str(config), str(checkpoint)
     if ".json" in rest:
         arch, _, weights = rest.partition(".json")
         arch, weights = arch + ".json", weights.removeprefix("/") or None
