@@ -5,7 +5,7 @@ runs as fast as the CPU allows. The camera renders the head camera only
 when a frame is due (10 per simulated second) while a ``wait_until`` reads
 it; robot actions move the arms smoothly in joint space (time passes and
 the food keeps cooking meanwhile). Ground truth goes to the journal as
-``sim_truth`` events.
+``sim_truth`` events every 5 simulated seconds.
 """
 
 from __future__ import annotations
@@ -29,11 +29,10 @@ TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
 
 
 class SimClock:
-    """Simulated time: `sleep_until` steps the kitchen (0.1 s at a time) and reports ground truth."""
+    """Simulated time: `sleep_until` steps the kitchen 0.1 s at a time."""
 
-    def __init__(self, kitchen: Kitchen, backend: SimBackend):
-        self.kitchen, self.backend = kitchen, backend
-        self._next_truth = 0.0
+    def __init__(self, kitchen: Kitchen):
+        self.kitchen = kitchen
 
     def now(self) -> float:
         return self.kitchen.now
@@ -43,9 +42,6 @@ class SimClock:
             self.kitchen.advance(min(0.1, t - self.kitchen.now))
             if t - self.kitchen.now < 1e-9:  # land exactly on t, whatever the rounding of the steps
                 self.kitchen.now = t
-            if self.kitchen.now >= self._next_truth:
-                self._next_truth += TRUTH_EVERY
-                self.backend.report_truth()
 
 
 class SimStove:
@@ -260,7 +256,9 @@ class SimBackend:
     def __init__(self, seed: int = 0, gui: bool = False,
                  items: frozenset[str] = frozenset({"pot", "pan", "butter", "broccoli", "spatula"})):
         self.kitchen = Kitchen(set(items), Variation.from_seed(seed), seed, gui)
-        self.clock = SimClock(self.kitchen, self)
+        self.clock = SimClock(self.kitchen)
+        self.kitchen.observer = self._observe
+        self._next_truth = 0.0
         self.stove = SimStove(self.kitchen)
         self.robot = SimRobot(self.kitchen)
         self.camera = SimCamera(self.kitchen)
@@ -280,6 +278,12 @@ class SimBackend:
         if c.broccoli is not None:
             truth["broccoli_brightness"] = round(c.broccoli.brightness, 3)
         return truth
+
+    def _observe(self) -> None:
+        """Every ``TRUTH_EVERY`` simulated seconds, whatever is running (a wait or an arm motion)."""
+        if self.kitchen.now >= self._next_truth:
+            self._next_truth += TRUTH_EVERY
+            self.report_truth()
 
     def report_truth(self) -> None:
         if self.journal is not None:

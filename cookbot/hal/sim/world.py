@@ -113,6 +113,7 @@ class Kitchen:
         self.bodies: dict[str, int] = {}
         self.contents = Contents()
         self.florets_in: str | None = None  # the florets lie in the sieve until poured into a vessel
+        self.observer = None  # called after every step of time (the backend reports ground truth)
         self._build(items)
 
     # ----- scene -----
@@ -249,6 +250,8 @@ class Kitchen:
             if c.onion is not None:
                 drawn += c.onion.step(dt, c.pan, self.now, self.now < c.stirred_until)
             c.pan.step(dt, self.heat("front_right"), drawn)
+        if self.observer is not None:
+            self.observer()
 
     # ----- looks -----
     def _update_visuals(self) -> None:
