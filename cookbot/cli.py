@@ -193,13 +193,14 @@ def _prompts_show(args: argparse.Namespace) -> int:
 
 
 def _validate(args: argparse.Namespace) -> int:
-    from cookbot.recipe.loader import RecipeErrors, walk_steps, load_recipe
+    from cookbot.recipe.loader import load_recipe, walk_steps
+    from cookbot.yamlsource import SourceErrors
 
     failed = False
     for path in args.recipes:
         try:
             loaded = load_recipe(path)
-        except RecipeErrors as err:
+        except SourceErrors as err:
             print(err, file=sys.stderr)
             failed = True
             continue
@@ -558,9 +559,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.run(args)
     except CookbotError as err:
-        from cookbot.recipe.loader import RecipeErrors
+        from cookbot.yamlsource import SourceErrors
 
-        print(err if isinstance(err, RecipeErrors) else f"cookbot: error: {err}", file=sys.stderr)
+        print(err if isinstance(err, SourceErrors) else f"cookbot: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("cookbot: interrupted", file=sys.stderr)

@@ -13,7 +13,8 @@ from cookbot.perception.calibration import calibrate
 from cookbot.perception.optimize import GASettings
 from cookbot.perception.synthetic import synthetic_similarities
 from cookbot.recipe.compiler import compile_recipe, graph
-from cookbot.recipe.loader import RecipeErrors, load_recipe
+from cookbot.recipe.loader import load_recipe
+from cookbot.yamlsource import SourceErrors
 from cookbot.recipe.schema import parse_duration, recipe_json_schema
 
 CORPUS = Path(__file__).parent / "bad_recipes"
@@ -41,7 +42,7 @@ def expectations(path: Path) -> list[tuple[int, int, str]]:
 @pytest.mark.parametrize("name", [p.name for p in BAD])
 def test_each_malformed_recipe_reports_its_error_where_it_is(corpus, name):
     path = corpus / name
-    with pytest.raises(RecipeErrors) as raised:
+    with pytest.raises(SourceErrors) as raised:
         load_recipe(path)
     problems = raised.value.problems
     for line, column, text in expectations(CORPUS / name):
