@@ -249,8 +249,18 @@ def _backend(args: argparse.Namespace, loaded):
     if args.backend == "replay":
         return _replay_backend(args, loaded)
     if args.backend == "ros2":
-        raise CookbotError("the ros2 backend needs ROS 2 Jazzy's rclpy, and is not built yet; "
-                           "dry-run with --backend replay --frames PATH")
+        import importlib.util
+
+        from cookbot.hal.ros2.config import load_robot_config
+
+        if args.config is None:
+            raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
+        load_robot_config(args.config)
+        if importlib.util.find_spec("rclpy") is None:
+            raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: install ROS 2 Jazzy and "
+                               "'source /opt/ros/jazzy/setup.bash' before running cookbot")
+        raise CookbotError("the ros2 backend's node is not written yet: the config is valid; "
+                           "dry-run with --backend replay --frames PATH meanwhile")
     from cookbot.hal.sim.backend import SimBackend
 
     return SimBackend(seed=args.seed, gui=args.gui)
@@ -480,6 +490,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="replay: recorded frames, nothing performed (default: replay)")
     run_.add_argument("--frames", action="append", metavar="[NAME=]PATH",
                       help="replay: a recording for every wait_until, or NAME=PATH for one recognizer; repeatable")
+    run_.add_argument("--config", type=Path, metavar="ROBOT.yaml", help="ros2: the robot config (docs/ros2.md)")
     run_.add_argument("--seed", type=int, default=0, help="sim: the kitchen's variation (default: 0)")
     run_.add_argument("--gui", action="store_true", help="sim: show PyBullet's window")
     run_.add_argument("--speed", type=float, metavar="FACTOR",

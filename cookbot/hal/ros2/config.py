@@ -1,0 +1,125 @@
+"""The robot config for ``--backend ros2``: topics, controllers, poses and the stove, checked on load.
+
+Defaults are the PR2's (pr2_controller_configuration names); a lab with
+another arm names its own controllers and joints. Errors are reported as
+``file:line:column: message``, every one of them, like recipes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from cookbot.errors import CookbotError
+from cookbot.yamlsource import Document, SourceErrors, pydantic_problems
+
+ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex", "forearm_roll", "wrist_flex",
+              "wrist_roll")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Camera(_Strict):
+    """The image topic the recognizers watch (sensor-data QoS)."""
+
+    topic: str = "/wide_stereo/left/image_color"
+    compressed: bool = False
+    timeout: float = Field(default=5.0, gt=0, description="s without a frame before the run stops safely")
+
+
+class Arm(_Strict):
+    """One arm's controllers: control_msgs FollowJointTrajectory and GripperCommand actions."""
+
+    trajectory_action: str
+    joints: list[str] = Field(min_length=1)
+    gripper_action: str
+    gripper_open: float = 0.08  # m
+    gripper_closed: float = 0.0
+    gripper_effort: float = 50.0  # N
+
+
+def _pr2_arm(side: str) -> Arm:
+    return Arm(trajectory_action=f"/{side}_arm_controller/follow_joint_trajectory",
+               joints=[f"{side}_{j}_joint" for j in ARM_JOINTS],
+               gripper_action=f"/{side}_gripper_controller/gripper_action")
+
+
+class Burner(_Strict):
+    """How one burner is driven: stoves have no standard message, so each lab says.
+
+    ``topic``: a std_msgs/String with the power word (off, low, medium, high);
+    ``service``: a std_srvs/SetBool, on for any power but off.
+    """
+
+    interface: Literal["topic", "service"]
+    name: str = Field(min_length=1)
+
+
+class Heartbeat(_Strict):
+    """Published while a run is alive; a stove driver switches off when it stops (the dead-man contract)."""
+
+    topic: str = "/cookbot/heartbeat"
+    period: float = Field(default=0.5, gt=0)
+    dead_man: float = Field(default=2.0, gt=0, description="s of silence after which the driver must cut the heat")
+
+    @model_validator(mode="after")
+    def _dead_man_outlasts_beats(self) -> Heartbeat:
+        if self.dead_man <= 2 * self.period:
+            raise ValueError(f"dead_man ({self.dead_man} s) must be longer than two heartbeat periods "
+                             f"({2 * self.period} s)")
+        return self
+
+
+class RobotConfig(_Strict):
+    """The whole file."""
+
+    cookbot_robot: Literal[1] = 1
+    camera: Camera = Camera()
+    arms: dict[Literal["left", "right"], Arm] = Field(default_factory=lambda: {"left": _pr2_arm("l"),
+                                                                                "right": _pr2_arm("r")})
+    poses: dict[str, dict[Literal["left", "right"], list[float]]] = Field(default_factory=dict)
+    ik_service: str | None = Field(default=None, description="moveit_msgs GetPositionIK service for Cartesian targets")
+    objects: dict[str, list[float]] = Field(default_factory=dict,
+                                            description="name -> [x, y, z] in the base frame, for pick and place")
+    stove: dict[str, Burner] = Field(min_length=1)
+    heartbeat: Heartbeat = Heartbeat()
+    use_sim_time: bool = False
+    server_timeout: float = Field(default=5.0, gt=0, description="s to wait for each action server")
+    goal_timeout: float = Field(default=60.0, gt=0, description="s for a goal to finish")
+
+    @model_validator(mode="after")
+    def _poses_fit_the_arms(self) -> RobotConfig:
+        for name, pose in self.poses.items():
+            for arm, angles in pose.items():
+                if arm not in self.arms:
+                    raise ValueError(f"pose '{name}' is for the {arm} arm, which this robot has not")
+                if len(angles) != len(self.arms[arm].joints):
+                    raise ValueError(f"pose '{name}' gives {len(angles)} angles for the {arm} arm's "
+                                     f"{len(self.arms[arm].joints)} joints")
+        for name, position in self.objects.items():
+            if len(position) != 3:
+                raise ValueError(f"object '{name}' needs [x, y, z], got {len(position)} numbers")
+        return self
+
+
+def load_robot_config(path: str | Path) -> RobotConfig:
+    """Read and check a robot config; raise `SourceErrors` naming each bad field's line."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise CookbotError(f"{path}: cannot read the robot config ({err.strerror})") from None
+    document = Document(path, text)
+    if not document.problems and not isinstance(document.data, dict):
+        document.problem((), "a robot config is a mapping with 'cookbot_robot: 1', 'camera', 'arms', 'stove'")
+    if document.problems:
+        raise SourceErrors(document.problems)
+    try:
+        return RobotConfig.model_validate(document.data)
+    except ValidationError as err:
+        pydantic_problems(document, (), err)
+        raise SourceErrors(document.problems) from None

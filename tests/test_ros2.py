@@ -1,0 +1,111 @@
+"""The ROS 2 backend's parts that run without ROS: config checking, message conversions, the missing-rclpy path."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cookbot.hal import HardwareFault
+from cookbot.hal.ros2.config import load_robot_config
+from cookbot.hal.ros2.messages import (
+    TrajectoryTypes, frame_from_message, joint_trajectory, trajectory_end, waypoints,
+)
+from cookbot.yamlsource import SourceErrors
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "examples" / "pr2_robot.yaml"
+
+
+def test_the_documented_pr2_config_is_valid():
+    config = load_robot_config(EXAMPLE)
+    assert config.arms["right"].joints[0] == "r_shoulder_pan_joint" and config.camera.compressed
+    assert set(config.stove) == {"front_left", "front_right"} and config.heartbeat.dead_man == 2.0
+
+
+def test_a_minimal_config_gets_the_pr2_defaults(tmp_path):
+    path = tmp_path / "robot.yaml"
+    path.write_text("cookbot_robot: 1\nstove:\n  front_left: {interface: service, name: /stove/front_left}\n")
+    config = load_robot_config(path)
+    assert config.arms["left"].trajectory_action == "/l_arm_controller/follow_joint_trajectory"
+    assert config.arms["left"].joints[-1] == "l_wrist_roll_joint"
+
+
+@pytest.mark.parametrize("body, where, message", [
+    ("cookbot_robot: 1\nstove:\n  a: {interface: pigeon, name: /x}\n", "3:7:", "interface"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nposes:\n  tuck: {right: [0, 1]}\n", "1:1:",
+     "gives 2 angles for the right arm's 7 joints"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nheartbeat: {period: 1.0, dead_man: 1.5}\n",
+     "3:1:", "must be longer than two heartbeat periods"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\ncamera: {topic: /c, fps: 30}\n", "3:21:",
+     "unknown field 'fps'"),
+    ("cookbot_robot: 1\n", "1:1:", "stove: Field required"),
+])
+def test_bad_configs_name_the_line_and_field(tmp_path, body, where, message):
+    path = tmp_path / "robot.yaml"
+    path.write_text(body)
+    with pytest.raises(SourceErrors) as raised:
+        load_robot_config(path)
+    assert any(str(p).startswith(f"{path}:{where}") and message in p.message for p in raised.value.problems), \
+        str(raised.value)
+
+
+@pytest.fixture(scope="module")
+def typestore():
+    pytest.importorskip("rosbags")
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS2_HUMBLE)
+
+
+def test_trajectory_is_smooth_within_velocity_and_survives_cdr(typestore):
+    types = TrajectoryTypes(*(typestore.types[name] for name in (
+        "trajectory_msgs/msg/JointTrajectory", "trajectory_msgs/msg/JointTrajectoryPoint", "std_msgs/msg/Header",
+        "builtin_interfaces/msg/Time", "builtin_interfaces/msg/Duration")))
+    start, goal = np.zeros(7), np.array([0.5, -0.3, 0.0, -1.2, 0.2, -0.4, 1.0])
+    path = waypoints(start, goal, max_velocity=0.5)
+    speeds = [np.max(np.abs(b - a)) / (tb - ta) for (ta, a), (tb, b) in zip([(0.0, start)] + path[:-1], path)]
+    assert max(speeds) <= 0.5 + 1e-6 and np.allclose(path[-1][1], goal)
+    joints = [f"r_{j}_joint" for j in ("a", "b", "c", "d", "e", "f", "g")]
+    message = joint_trajectory(types, joints, path)
+    kind = "trajectory_msgs/msg/JointTrajectory"
+    decoded = typestore.deserialize_cdr(typestore.serialize_cdr(message, kind), kind)
+    end, angles = trajectory_end(decoded)
+    assert decoded.joint_names == joints and np.allclose(angles, goal)
+    assert end == pytest.approx(path[-1][0], abs=1e-9)
+
+
+def test_camera_messages_become_frames_with_their_stamps(typestore):
+    import cv2
+
+    Image, Compressed = typestore.types["sensor_msgs/msg/Image"], typestore.types["sensor_msgs/msg/CompressedImage"]
+    Header, Time = typestore.types["std_msgs/msg/Header"], typestore.types["builtin_interfaces/msg/Time"]
+    rgb = np.random.default_rng(0).integers(0, 255, (4, 5, 3), dtype=np.uint8)
+    header = Header(stamp=Time(sec=12, nanosec=500_000_000), frame_id="wide_stereo_optical_frame")
+    raw = Image(header=header, height=4, width=5, encoding="bgr8", is_bigendian=0, step=15,
+                data=rgb[..., ::-1].copy().ravel())
+    frame = frame_from_message(raw)
+    assert frame.timestamp == 12.5 and np.array_equal(frame.image, rgb)
+    ok, png = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+    assert np.array_equal(frame_from_message(Compressed(header=header, format="png", data=png.ravel())).image, rgb)
+    with pytest.raises(HardwareFault, match="'yuv422'"):
+        frame_from_message(Image(header=header, height=4, width=5, encoding="yuv422", is_bigendian=0, step=10,
+                                 data=np.zeros(40, np.uint8)))
+
+
+def test_ros2_backend_without_rclpy_is_one_clear_line(tmp_path):
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text("name: r\nsteps:\n  - stove: {burner: front_left, power: high}\n")
+    run = [sys.executable, "-m", "cookbot.cli", "run", str(recipe), "--backend", "ros2"]
+    missing = subprocess.run(run, capture_output=True, text=True, timeout=120)
+    assert missing.returncode == 2 and "needs --config" in missing.stderr
+    bad = tmp_path / "robot.yaml"
+    bad.write_text("cookbot_robot: 1\nstove: {a: {interface: pigeon, name: /x}}\n")
+    invalid = subprocess.run(run + ["--config", str(bad)], capture_output=True, text=True, timeout=120)
+    assert invalid.returncode == 2 and f"{bad}:2:" in invalid.stderr and "Traceback" not in invalid.stderr
+    result = subprocess.run(run + ["--config", str(EXAMPLE)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    try:
+        import rclpy  # noqa: F401
+    except ImportError:
+        assert "needs rclpy from ROS 2 Jazzy" in result.stderr and len(result.stderr.strip().splitlines()) == 1
