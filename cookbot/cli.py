@@ -255,12 +255,13 @@ def _backend(args: argparse.Namespace, loaded):
 
         if args.config is None:
             raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
-        load_robot_config(args.config)
+        config = load_robot_config(args.config)
         if importlib.util.find_spec("rclpy") is None:
             raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: install ROS 2 Jazzy and "
                                "'source /opt/ros/jazzy/setup.bash' before running cookbot")
-        raise CookbotError("the ros2 backend's node is not written yet: the config is valid; "
-                           "dry-run with --backend replay --frames PATH meanwhile")
+        from cookbot.hal.ros2.backend import Ros2Backend
+
+        return Ros2Backend(config)
     from cookbot.hal.sim.backend import SimBackend
 
     return SimBackend(seed=args.seed, gui=args.gui)

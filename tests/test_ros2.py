@@ -109,3 +109,33 @@ def test_ros2_backend_without_rclpy_is_one_clear_line(tmp_path):
         import rclpy  # noqa: F401
     except ImportError:
         assert "needs rclpy from ROS 2 Jazzy" in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+def test_the_node_beats_and_turns_camera_messages_into_frames():
+    rclpy = pytest.importorskip("rclpy", reason="ROS 2 Jazzy's rclpy is not installed on this machine")
+    import time
+
+    from sensor_msgs.msg import CompressedImage
+    from std_msgs.msg import Empty
+
+    from cookbot.hal.ros2.backend import Ros2Backend
+
+    config = load_robot_config(EXAMPLE)
+    with Ros2Backend(config) as backend:
+        beats = []
+        listener = rclpy.create_node("cookbot_test_listener")
+        listener.create_subscription(Empty, config.heartbeat.topic, beats.append, 10)
+        camera = listener.create_publisher(CompressedImage, config.camera.topic, 10)
+        import cv2
+
+        ok, png = cv2.imencode(".png", np.zeros((4, 4, 3), np.uint8))
+        frame = None
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and (not beats or frame is None):
+            rclpy.spin_once(listener, timeout_sec=0.1)
+            message = CompressedImage(format="png", data=png.ravel().tolist())
+            message.header.stamp = backend.node.get_clock().now().to_msg()
+            camera.publish(message)
+            frame = frame or backend.camera.read()
+        listener.destroy_node()
+    assert beats and frame is not None and frame.image.shape == (4, 4, 3)

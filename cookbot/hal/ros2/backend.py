@@ -1,0 +1,279 @@
+"""The ``ros2`` backend: the hardware interfaces over rclpy (ROS 2 Jazzy).
+
+Imported only by ``cookbot run --backend ros2``; everything it converts
+goes through `cookbot.hal.ros2.messages`, which is tested without ROS. The
+node spins in a background thread, so the executive's tick loop waits on
+futures with deadlines and never blocks on ROS itself. Untested here (no
+ROS 2 on the development machines): see docs/ros2.md.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+
+import numpy as np
+
+from cookbot.hal import Frame, HardwareFault
+from cookbot.hal.ros2.config import RobotConfig
+from cookbot.hal.ros2.messages import TrajectoryTypes, frame_from_message, joint_trajectory, waypoints
+
+
+def _wait(future, seconds: float, what: str):
+    deadline = time.monotonic() + seconds
+    while not future.done():
+        if time.monotonic() > deadline:
+            raise HardwareFault(f"{what}: no answer within {seconds:g} s")
+        time.sleep(0.01)
+    return future.result()
+
+
+class RosClock:
+    """ROS time (simulated time under ``use_sim_time``), in seconds since the run began."""
+
+    def __init__(self, node):
+        self.node = node
+        self._origin = self._ros_seconds()
+
+    def _ros_seconds(self) -> float:
+        return self.node.get_clock().now().nanoseconds * 1e-9
+
+    def now(self) -> float:
+        return self._ros_seconds() - self._origin
+
+    def to_clock(self, stamp_seconds: float) -> float:
+        return stamp_seconds - self._origin
+
+    def sleep_until(self, t: float) -> None:
+        remaining = t - self.now()
+        if remaining > 0:
+            time.sleep(min(remaining, 0.05))
+
+
+class RosCamera:
+    """The newest image on the configured topic, with sensor-data QoS, stamped by the message."""
+
+    def __init__(self, node, config: RobotConfig, clock: RosClock):
+        from rclpy.qos import qos_profile_sensor_data
+        from sensor_msgs.msg import CompressedImage, Image
+
+        self.clock, self._lock, self._latest, self._seen = clock, threading.Lock(), None, None
+        kind = CompressedImage if config.camera.compressed else Image
+        node.create_subscription(kind, config.camera.topic, self._receive, qos_profile_sensor_data)
+
+    def _receive(self, message) -> None:
+        with self._lock:
+            self._latest = message
+
+    def watch(self, target: str) -> None:
+        """One head camera: what it watches is where the robot looks."""
+
+    def read(self) -> Frame | None:
+        with self._lock:
+            message = self._latest
+        if message is None or message is self._seen:
+            return None
+        self._seen = message
+        frame = frame_from_message(message)
+        return Frame(frame.image, self.clock.to_clock(frame.timestamp))
+
+    def next_frame_time(self) -> float | None:
+        return None
+
+
+class RosStove:
+    """Each burner on its configured topic (std_msgs/String) or service (std_srvs/SetBool)."""
+
+    def __init__(self, node, config: RobotConfig):
+        from std_msgs.msg import String
+        from std_srvs.srv import SetBool
+
+        self.config, self.burners = config, tuple(config.stove)
+        self._String, self._SetBool = String, SetBool
+        self._topics = {n: node.create_publisher(String, b.name, 10)
+                        for n, b in config.stove.items() if b.interface == "topic"}
+        self._services = {n: node.create_client(SetBool, b.name)
+                          for n, b in config.stove.items() if b.interface == "service"}
+
+    def set_power(self, burner: str, power: str) -> None:
+        if burner in self._topics:
+            self._topics[burner].publish(self._String(data=power))
+            return
+        client = self._services[burner]
+        if not client.wait_for_service(timeout_sec=self.config.server_timeout):
+            raise HardwareFault(f"stove service {self.config.stove[burner].name} is not available")
+        answer = _wait(client.call_async(self._SetBool.Request(data=power != "off")), self.config.server_timeout,
+                       f"stove service {self.config.stove[burner].name}")
+        if not answer.success:
+            raise HardwareFault(f"stove refused {burner} {power}: {answer.message}")
+
+    def all_off(self) -> None:
+        for burner in self.burners:
+            self.set_power(burner, "off")
+
+
+class RosRobot:
+    """Arms through FollowJointTrajectory, grippers through GripperCommand, targets through an IK service."""
+
+    def __init__(self, node, config: RobotConfig):
+        from builtin_interfaces.msg import Duration, Time
+        from control_msgs.action import FollowJointTrajectory, GripperCommand
+        from rclpy.action import ActionClient
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import Header
+        from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+        self.node, self.config = node, config
+        self._types = TrajectoryTypes(JointTrajectory, JointTrajectoryPoint, Header, Time, Duration)
+        self._Follow, self._Grip = FollowJointTrajectory, GripperCommand
+        self._arms = {arm: ActionClient(node, FollowJointTrajectory, c.trajectory_action)
+                      for arm, c in config.arms.items()}
+        self._grippers = {arm: ActionClient(node, GripperCommand, c.gripper_action) for arm, c in config.arms.items()}
+        self._joints: dict[str, float] = {}
+        self._active: list = []
+        node.create_subscription(JointState, "/joint_states", self._receive_joints, 10)
+
+    def _receive_joints(self, message) -> None:
+        self._joints.update(zip(message.name, message.position))
+
+    def _server(self, client, name: str) -> None:
+        if not client.wait_for_server(timeout_sec=self.config.server_timeout):
+            raise HardwareFault(f"action server {name} is not available within {self.config.server_timeout:g} s")
+
+    def _send(self, client, name: str, goal) -> object:
+        self._server(client, name)
+        handle = _wait(client.send_goal_async(goal), self.config.server_timeout, f"{name} goal")
+        if not handle.accepted:
+            raise HardwareFault(f"{name} rejected the goal")
+        self._active.append(handle)
+        try:
+            result = _wait(handle.get_result_async(), self.config.goal_timeout, f"{name} result")
+        finally:
+            self._active.remove(handle)
+        return result
+
+    def _arm(self, arm: str):
+        if arm not in self.config.arms:
+            raise HardwareFault(f"this robot has no {arm} arm")
+        return self.config.arms[arm]
+
+    def _move_joints(self, arm: str, goal) -> None:
+        config = self._arm(arm)
+        missing = [j for j in config.joints if j not in self._joints]
+        if missing:
+            raise HardwareFault(f"no joint state for {missing[0]} on /joint_states")
+        start = [self._joints[j] for j in config.joints]
+        request = self._Follow.Goal(trajectory=joint_trajectory(self._types, config.joints, waypoints(start, goal)))
+        result = self._send(self._arms[arm], config.trajectory_action, request).result
+        if result.error_code != 0:
+            raise HardwareFault(f"{config.trajectory_action} aborted the motion (error {result.error_code}: "
+                                f"{result.error_string})")
+
+    def _gripper(self, arm: str, position: float) -> float:
+        config = self._arm(arm)
+        goal = self._Grip.Goal()
+        goal.command.position, goal.command.max_effort = position, config.gripper_effort
+        return self._send(self._grippers[arm], config.gripper_action, goal).result.position
+
+    def _solve(self, arm: str, xyz) -> list[float]:
+        """Joint angles for the tool at ``xyz`` (gripper down) from the configured IK service."""
+        from geometry_msgs.msg import PoseStamped
+        from moveit_msgs.srv import GetPositionIK
+
+        if self.config.ik_service is None:
+            raise HardwareFault("Cartesian targets need 'ik_service' in the robot config")
+        client = self.node.create_client(GetPositionIK, self.config.ik_service)
+        if not client.wait_for_service(timeout_sec=self.config.server_timeout):
+            raise HardwareFault(f"IK service {self.config.ik_service} is not available")
+        request = GetPositionIK.Request()
+        request.ik_request.group_name = f"{arm}_arm"
+        target = PoseStamped()
+        target.header.frame_id = "base_footprint"
+        target.pose.position.x, target.pose.position.y, target.pose.position.z = (float(v) for v in xyz)
+        target.pose.orientation.y = target.pose.orientation.w = math.sqrt(0.5)  # x axis pointing down
+        request.ik_request.pose_stamped = target
+        answer = _wait(client.call_async(request), self.config.server_timeout, "IK service")
+        if answer.error_code.val != 1:
+            raise HardwareFault(f"{arm} arm cannot reach ({xyz[0]:.2f}, {xyz[1]:.2f}, {xyz[2]:.2f})")
+        solution = dict(zip(answer.solution.joint_state.name, answer.solution.joint_state.position))
+        return [solution[j] for j in self._arm(arm).joints]
+
+    def _where(self, obj: str) -> np.ndarray:
+        if obj not in self.config.objects:
+            raise HardwareFault(f"the robot config gives no position for '{obj}' (add it under 'objects')")
+        return np.array(self.config.objects[obj], float)
+
+    def pick(self, obj: str, arm: str) -> None:
+        spot = self._where(obj)
+        self._gripper(arm, self._arm(arm).gripper_open)
+        self._move_joints(arm, self._solve(arm, spot + [0, 0, 0.12]))
+        self._move_joints(arm, self._solve(arm, spot))
+        if self._gripper(arm, self._arm(arm).gripper_closed) <= self._arm(arm).gripper_closed + 0.003:
+            raise HardwareFault(f"nothing grasped: the {arm} gripper closed on nothing at '{obj}'")
+        self._move_joints(arm, self._solve(arm, spot + [0, 0, 0.15]))
+
+    def place(self, obj: str, into: str, arm: str) -> None:
+        self._move_joints(arm, self._solve(arm, self._where(into) + [0, 0, 0.25]))
+        self._gripper(arm, self._arm(arm).gripper_open)
+
+    def pour(self, obj: str, into: str, arm: str) -> None:
+        above = self._solve(arm, self._where(into) + [0, 0, 0.25])
+        self._move_joints(arm, above)
+        self._move_joints(arm, above[:-1] + [above[-1] + 1.8])
+        self._move_joints(arm, above)
+
+    def stir(self, target: str, times: int, arm: str) -> None:
+        centre = self._where(target) + [0, 0, 0.15]
+        for _ in range(times):
+            for a in np.linspace(0, 2 * math.pi, 5)[:-1]:
+                self._move_joints(arm, self._solve(arm, centre + 0.05 * np.array([math.cos(a), math.sin(a), 0])))
+
+    def move_to(self, pose: str, arm: str) -> None:
+        if pose not in self.config.poses or arm not in self.config.poses[pose]:
+            raise HardwareFault(f"the robot config has no pose '{pose}' for the {arm} arm")
+        self._move_joints(arm, self.config.poses[pose][arm])
+
+    def safe_pose(self) -> None:
+        """Cancel every goal still running, then both arms to the 'safe' pose."""
+        for handle in list(self._active):
+            handle.cancel_goal_async()
+        for arm in self.config.arms:
+            if "safe" in self.config.poses and arm in self.config.poses["safe"]:
+                self.move_to("safe", arm)
+
+
+class Ros2Backend:
+    """One rclpy node, spun in a background thread, with a heartbeat while the run is alive."""
+
+    name = "ros2"
+
+    def __init__(self, config: RobotConfig):
+        import rclpy
+        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.parameter import Parameter
+        from std_msgs.msg import Empty
+
+        rclpy.init()
+        self.node = rclpy.create_node("cookbot", parameter_overrides=[
+            Parameter("use_sim_time", Parameter.Type.BOOL, config.use_sim_time)])
+        self._executor = MultiThreadedExecutor()
+        self._executor.add_node(self.node)
+        self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
+        self._spinner.start()
+        self.clock = RosClock(self.node)
+        self.camera = RosCamera(self.node, config, self.clock)
+        self.stove = RosStove(self.node, config)
+        self.robot = RosRobot(self.node, config)
+        beat = self.node.create_publisher(Empty, config.heartbeat.topic, 10)
+        self.node.create_timer(config.heartbeat.period, lambda: beat.publish(Empty()))
+
+    def __enter__(self) -> Ros2Backend:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        import rclpy
+
+        self._executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown()
