@@ -12,16 +12,21 @@ from cookbot.perception.encoding import EmbeddingCache, RegionOfInterest, embed_
 from cookbot.perception.recognizer import Reading, Recognizer, RecognizerSpec
 
 
+#: Below this averaged value the change has not visibly begun, and no ETA is given.
+ETA_FROM = 0.05
+
+
 def sigmoid_eta(average: float, alpha_per_second: float, beta_seconds: float, threshold: float) -> float | None:
     """Seconds until the average should reach ``threshold``, read off the calibrated sigmoid.
 
     The current average is placed on the sigmoid (``t = beta + logit(a) / alpha``);
     the time left is the distance to where the sigmoid reaches the threshold.
-    None when the fit has no slope.
+    None when the fit has no slope, or while the average still sits on the
+    flat start (below ``ETA_FROM``), where it says nothing about when the change will come.
     """
-    if alpha_per_second <= 0:
+    if alpha_per_second <= 0 or average < ETA_FROM:
         return None
-    clipped = min(max(average, 1e-3), 1 - 1e-3)
+    clipped = min(average, 1 - 1e-3)
     now_on_curve = math.log(clipped / (1 - clipped)) / alpha_per_second
     target = math.log(threshold / (1 - threshold)) / alpha_per_second
     return max(target - now_on_curve, 0.0)
