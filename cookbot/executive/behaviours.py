@@ -91,11 +91,13 @@ class WaitUntil(State):
     def __init__(self, label: str, name: str, watcher, threshold: float | None = None, line: int | None = None):
         super().__init__(label, line)
         self.name, self.watcher, self.threshold = name, watcher, threshold
+        self.target = 0.0
         self.last_frame_at = 0.0
         self.reading = None
 
     def start(self, ctx: Context) -> None:
         self.watcher.recognizer.reset()
+        self.target = self.threshold or self.watcher.recognizer.spec.threshold
         ctx.backend.camera.watch(self.name)
         self.last_frame_at = ctx.now()
         self.reading = None
@@ -110,8 +112,7 @@ class WaitUntil(State):
             ctx.journal.emit("reading", recognizer=self.name, frame_time=round(frame.timestamp, 6),
                              value=round(self.reading.value, 6), average=round(self.reading.average, 6),
                              eta=None if eta is None else round(eta, 3))
-            threshold = self.threshold or self.watcher.recognizer.spec.threshold
-            if self.reading.average >= threshold:
+            if self.reading.average >= self.target:
                 ctx.journal.emit("recognized", recognizer=self.name, average=round(self.reading.average, 6))
                 return Outcome.SUCCEEDED
             frame = camera.read()
@@ -125,8 +126,7 @@ class WaitUntil(State):
     def progress(self, ctx: Context) -> dict:
         if self.reading is None:
             return {"fraction": 0.0}
-        threshold = self.threshold or self.watcher.recognizer.spec.threshold
         eta = self.watcher.eta(self.reading.average)
-        return {"fraction": min(max(self.reading.average / threshold, 0.0), 1.0),
+        return {"fraction": min(max(self.reading.average / self.target, 0.0), 1.0),
                 "value": self.reading.average, "eta": eta}
 

@@ -54,7 +54,6 @@ class State:
         self.label = label
         self.line = line
         self.running = False
-        self.started_at: float | None = None
 
     def start(self, ctx: Context) -> None:
         """Called once on entry."""
@@ -78,7 +77,6 @@ class State:
         try:
             if not self.running:
                 self.running = True
-                self.started_at = ctx.now()
                 ctx.journal.emit("step_started", step=self.label, kind=self.kind, line=self.line)
                 self.start(ctx)
             outcome = self.tick(ctx)

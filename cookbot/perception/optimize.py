@@ -21,9 +21,6 @@ from deap.algorithms import varAnd
 #: ``E`` for each row of a (P x N) weight matrix.
 Fitness = Callable[[np.ndarray], np.ndarray]
 
-METHODS = ("ga", "one", "all")
-
-
 @dataclass(frozen=True)
 class GASettings:
     """The genetic algorithm's settings; the defaults are the paper's (``method.md``)."""

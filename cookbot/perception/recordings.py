@@ -25,7 +25,6 @@ from cookbot.errors import CookbotError
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
 VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm")
 BAG_SUFFIXES = (".mcap", ".db3")
-ON_CORRUPT = ("skip", "fail")
 
 
 @dataclass
@@ -51,12 +50,7 @@ def content_key(*parts: bytes) -> str:
 
 @dataclass
 class Recording:
-    """A readable recording; iterate `frames()` as often as needed.
-
-    ``on_corrupt`` decides what a frame that does not decode does: ``skip``
-    reports it (index and name) on stderr and leaves it out, ``fail`` stops
-    with a `CookbotError`.
-    """
+    """A readable recording; iterate `frames()` as often as needed."""
 
     path: Path
     kind: str
@@ -244,8 +238,8 @@ def open_recording(path: str | Path, fps: float | None = None, topic: str | None
                        f"or a rosbag2 folder, .mcap or .db3)")
 
 
-def checked_frames(recording: Recording, on_corrupt: str = "skip") -> Iterator[Frame]:
-    """The recording's frames in strictly increasing time; see `Recording` for ``on_corrupt``."""
+def checked_frames(recording: Recording) -> Iterator[Frame]:
+    """The recording's frames, refusing any not later than the one before it, or none at all."""
     previous = -np.inf
     count = 0
     for frame in recording.frames():
@@ -260,7 +254,7 @@ def checked_frames(recording: Recording, on_corrupt: str = "skip") -> Iterator[F
 
 
 def report_corrupt(recording: Recording, frame: Frame, on_corrupt: str) -> None:
-    """A frame did not decode: refuse the recording, or say so and go on without it."""
+    """A frame did not decode: ``fail`` refuses the recording, ``skip`` says so on stderr and goes on."""
     message = f"{recording.path}: frame {frame.index} (t = {frame.timestamp:.3f} s) does not decode"
     if on_corrupt == "fail":
         raise CookbotError(message + " (use --on-corrupt skip to leave such frames out)")

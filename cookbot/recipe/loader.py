@@ -83,15 +83,11 @@ def walk_steps(steps: list[Step], location: Location):
 
 
 def resources(step: Step) -> set[str]:
-    """The burners and arms a step holds while it runs (``burner:all`` stands for every burner)."""
+    """The burners and arms a leaf step holds while it runs (``burner:all`` stands for every burner)."""
     if isinstance(step, StoveStep):
         return {f"burner:{step.stove.burner}"}
     if isinstance(step, RobotStep):
         return {f"arm:{step.robot.arm}"}
-    if isinstance(step, SequenceStep):
-        return set().union(*(resources(s) for s in step.sequence))
-    if isinstance(step, ParallelStep):
-        return set().union(*(resources(s) for branch in step.parallel for s in branch))
     return set()
 
 

@@ -232,7 +232,7 @@ class SimRobot:
 
     def stir(self, target: str, times: int, arm: str) -> None:
         centre = self._over(target) - [0, 0, 0.1]  # the spatula reaches the rest of the way down
-        for stroke in range(times):
+        for _ in range(times):
             for a in np.linspace(0, 2 * math.pi, 5)[:-1]:
                 point = centre + 0.05 * np.array([math.cos(a), math.sin(a), 0.0])
                 self._move(arm, self._solve(arm, point), speed=2.0)

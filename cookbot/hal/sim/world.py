@@ -9,7 +9,7 @@ food models; `Kitchen.render` draws the head camera (TinyRenderer, headless).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -89,7 +89,6 @@ class Contents:
     onion: Onion | None = None
     broccoli: Broccoli | None = None
     stirred_until: float = -1.0
-    extras: dict = field(default_factory=dict)
 
 
 class Kitchen:
