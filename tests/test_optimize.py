@@ -38,19 +38,27 @@ def test_all_weights_every_prompt_equally():
     assert optimize_all(lambda w: w.sum(axis=1), 7).tolist() == [1.0] * 7
 
 
-def test_toolbox_registers_the_papers_operators_and_keeps_genes_in_unit_range():
+def test_toolbox_registers_the_papers_operators():
     toolbox = ga_toolbox(5, GASettings())
-    assert toolbox.mate.func.__wrapped__ is tools.cxBlend and toolbox.mate.keywords == {"alpha": 0.5}
-    assert toolbox.mutate.func.__wrapped__ is tools.mutGaussian
+    assert toolbox.mate.func is tools.cxBlend and toolbox.mate.keywords == {"alpha": 0.5}
+    assert toolbox.mutate.func is tools.mutGaussian
     assert toolbox.mutate.keywords == {"mu": 0.0, "sigma": 0.1, "indpb": 0.2}
     assert toolbox.select.func is tools.selTournament
     assert toolbox.select.keywords == {"tournsize": 5}
-    a, b = toolbox.individual(), toolbox.individual()
-    a[:], b[:] = [1.0] * 5, [0.0] * 5
-    for _ in range(50):
-        toolbox.mate(a, b)
-        toolbox.mutate(a)
-    assert all(0.0 <= g <= 1.0 for g in a + b)
+
+
+def test_every_scored_gene_lies_in_unit_range():
+    # Favours weight on prompt 0 without bound, so blends and mutations push genes out of [0, 1].
+    batches = []
+
+    def fitness(weights):
+        batches.append(weights.copy())
+        return weights[:, 0] - weights[:, 1:].sum(axis=1)
+
+    best = optimize_ga(fitness, 4, GASettings(population=30, generations=20), seed=1)
+    genes = np.concatenate(batches)
+    assert genes.min() == 0.0 and genes.max() == 1.0
+    assert best.tolist() == [1.0, 0.0, 0.0, 0.0]
 
 
 def test_paper_defaults():

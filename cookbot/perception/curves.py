@@ -9,9 +9,11 @@ population of weight vectors then costs a single matrix product.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
+from threadpoolctl import ThreadpoolController
 
 from cookbot.errors import CookbotError
 from cookbot.perception.sigmoid import SigmoidFit, fit_sigmoids
@@ -98,11 +100,17 @@ class SimilarityCurves:
         return _weighted(self.signed_averaged, weights)
 
     def evaluate(self, weights: np.ndarray) -> Evaluation:
-        """Scale each weight vector's averaged curve to [0, 1] and fit the sigmoid."""
-        averaged = self.averaged(np.atleast_2d(weights))
-        low, high = averaged.min(axis=1), averaged.max(axis=1)
-        span = np.where(high > low, high - low, 1.0)
-        fit = fit_sigmoids((averaged - low[:, None]) / span[:, None])
+        """Scale each weight vector's averaged curve to [0, 1] and fit the sigmoid.
+
+        Runs on one BLAS thread: its matrix products are small, and waking a
+        second thread for each costs more than it saves (measured 1.5x slower
+        on 2 cores).
+        """
+        with _blas_controller().limit(limits=1, user_api="blas"):
+            averaged = self.averaged(np.atleast_2d(weights))
+            low, high = averaged.min(axis=1), averaged.max(axis=1)
+            span = np.where(high > low, high - low, 1.0)
+            fit = fit_sigmoids((averaged - low[:, None]) / span[:, None])
         return Evaluation(averaged, low, high, fit)
 
     def score(self, weights: np.ndarray) -> np.ndarray:
@@ -110,9 +118,14 @@ class SimilarityCurves:
         return self.evaluate(weights).score
 
 
+@functools.cache
+def _blas_controller() -> ThreadpoolController:
+    return ThreadpoolController()
+
+
 def _weighted(signed: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """``sum_i w_i s_ti / sum_i w_i`` per row of ``weights``; 0 where the weights sum to 0."""
     weights = np.atleast_2d(np.asarray(weights, dtype=np.float64))
-    totals = weights.sum(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        curves = (weights @ signed.T) / totals[:, None]
-    return np.where(totals[:, None] > 0, curves, 0.0)
+    totals = weights.sum(axis=1, keepdims=True)
+    normalised = np.divide(weights, totals, out=np.zeros_like(weights), where=totals > 0)
+    return normalised @ signed.T

@@ -9,7 +9,6 @@ single batch rather than one ``map`` call apiece.
 
 from __future__ import annotations
 
-import functools
 import random
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -43,19 +42,6 @@ if not hasattr(creator, "PromptFitness"):
     creator.create("PromptWeights", list, fitness=creator.PromptFitness)
 
 
-def _clip_to_unit(variation: Callable) -> Callable:
-    """Decorate a DEAP operator so that every gene it returns lies in [0, 1]."""
-
-    @functools.wraps(variation)
-    def clipped(*args, **kwargs):
-        offspring = variation(*args, **kwargs)
-        for individual in offspring:
-            individual[:] = [min(max(gene, 0.0), 1.0) for gene in individual]
-        return offspring
-
-    return clipped
-
-
 def _clone(individual: list) -> list:
     """A cheaper `copy.deepcopy` for a flat list of floats and its fitness."""
     twin = creator.PromptWeights(individual)
@@ -73,15 +59,17 @@ def ga_toolbox(n_prompts: int, settings: GASettings) -> base.Toolbox:
     toolbox.register("mate", tools.cxBlend, alpha=settings.blend_alpha)
     toolbox.register("mutate", tools.mutGaussian, mu=0.0, sigma=settings.mutation_sigma,
                      indpb=settings.gene_mutation_probability)
-    toolbox.decorate("mate", _clip_to_unit)
-    toolbox.decorate("mutate", _clip_to_unit)
     toolbox.register("select", tools.selTournament, tournsize=settings.tournament_size)
     return toolbox
 
 
-def _score(fitness: Fitness, individuals: list) -> None:
+def _clip_and_score(fitness: Fitness, individuals: list) -> None:
+    """Clip the genes of new individuals back into [0, 1] (``method.md``: after
+    variation) and score them all in one call of ``fitness``."""
     if individuals:
-        for individual, value in zip(individuals, fitness(np.asarray(individuals, dtype=np.float64))):
+        genes = np.clip(np.asarray(individuals, dtype=np.float64), 0.0, 1.0)
+        for individual, clipped, value in zip(individuals, genes.tolist(), fitness(genes)):
+            individual[:] = clipped
             individual.fitness.values = (float(value),)
 
 
@@ -95,12 +83,12 @@ def optimize_ga(fitness: Fitness, n_prompts: int, settings: GASettings = GASetti
     toolbox = ga_toolbox(n_prompts, settings)
     population = toolbox.population(n=settings.population)
     best = tools.HallOfFame(1)
-    _score(fitness, population)
+    _clip_and_score(fitness, population)
     best.update(population)
     for _ in range(settings.generations):
         offspring = toolbox.select(population, len(population))
         offspring = varAnd(offspring, toolbox, settings.crossover_probability, settings.mutation_probability)
-        _score(fitness, [individual for individual in offspring if not individual.fitness.valid])
+        _clip_and_score(fitness, [individual for individual in offspring if not individual.fitness.valid])
         best.update(offspring)
         population[:] = offspring
     return np.asarray(best[0], dtype=np.float64)
