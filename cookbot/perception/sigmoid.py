@@ -95,20 +95,29 @@ def initial_guess(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return alpha, beta
 
 
-#: Elements per block in `_derivatives`: each block's five temporaries
-#: (about 1.3 MB of float64) stay in a core's L2 cache (measured 2x faster
-#: than 64 K elements, which spill it).
-_BLOCK_ELEMENTS = 32768
+#: Frames times curves per block in `_derivatives`: the block's five work
+#: arrays (about 650 KB of float64) stay in a core's L2 cache (measured
+#: fastest on this project's 2-core machine).
+_BLOCK_ELEMENTS = 16384
+#: The factors 16, 8, 8 that `_derivatives`' three per-frame terms carry.
+_TERM_FACTORS = np.array([16.0, 8.0, 8.0])[:, None]
 
 
-def _derivatives(doubled: np.ndarray, rows: np.ndarray, t: np.ndarray, alpha: np.ndarray,
-                 beta: np.ndarray) -> np.ndarray:
-    """Squared error, exact Hessian, Gauss-Newton matrix and gradient of each curve's fit.
+def _time_basis(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(t, 1)`` for the sigmoid's argument and ``(1, t, t^2)`` for the sums, built once per fit."""
+    ones = np.ones_like(t)
+    return np.stack([t, ones]), np.stack([ones, t, t * t], axis=1)
 
-    ``doubled`` is ``2 y - 1`` sampled at frame indices ``t``, of which the
-    curves ``rows`` are evaluated at their ``alpha``, ``beta``. Returns a (9, len(rows)) array: ``sse``, the
-    Hessian ``(h11, h12, h22)`` of ``sse / 2``, Gauss-Newton's ``J^T J`` as
-    ``(n11, n12, n22)``, and the descent direction ``J^T r`` as ``(g1, g2)``.
+
+def _derivatives(doubled: np.ndarray, rows: np.ndarray, basis: tuple[np.ndarray, np.ndarray],
+                 alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """Squared error, exact Hessian, Gauss-Newton diagonal and gradient of each curve's fit.
+
+    ``doubled`` is ``2 y - 1`` sampled at the frame indices of ``basis``
+    (`_time_basis`), of which the curves ``rows`` are evaluated at their
+    ``alpha``, ``beta``. Returns an (8, len(rows)) array: ``sse``, the
+    Hessian ``(h11, h12, h22)`` of ``sse / 2``, the diagonal ``(n11, n22)`` of
+    Gauss-Newton's ``J^T J``, and the descent direction ``J^T r`` as ``(g1, g2)``.
 
     The exact Hessian (``J^T J`` less the residuals' curvature) makes steps
     near the optimum converge quadratically on noisy curves, where
@@ -116,47 +125,45 @@ def _derivatives(doubled: np.ndarray, rows: np.ndarray, t: np.ndarray, alpha: np
     passes: with ``H = tanh(alpha (t - beta) / 2)``, ``f = (1 + H) / 2``,
     ``2 r = 2 y - 1 - H``, ``4 df/dz = 1 - H^2`` and ``d2f/dz2 = -H df/dz``,
     and every sum over ``t`` of a term times ``(t - beta)^k`` follows from
-    one matrix product with ``(1, t, t^2)``; the per-frame work runs in
-    cache-sized blocks, the per-curve algebra once for all of them.
+    one matrix product with ``(1, t, t^2)``. The per-frame work runs in
+    cache-sized blocks on reused arrays, the per-curve algebra once for all.
     """
-    powers = np.stack([np.ones_like(t), t, t * t], axis=1)
-    size = max(1, _BLOCK_ELEMENTS // t.size)
-    sums = np.empty((3, rows.size, 3))
-    sse = np.empty(rows.size)
-    for lo in range(0, rows.size, size):
-        block = slice(lo, lo + size)
-        sums[:, block], sse[block] = _block_sums(doubled[rows[block]], alpha[block], beta[block], t, powers)
-    # Centre each sum of x (1, t, t^2) into sums of x (t - beta)^k, k = 0, 1, 2.
+    arguments, powers = basis
+    n_curves, n_frames = rows.size, arguments.shape[1]
+    size = max(1, _BLOCK_ELEMENTS // n_frames)
+    sums = np.empty((3, n_curves, 3))
+    sse = np.empty(n_curves)
+    work = np.empty((5, min(size, n_curves), n_frames))
+    coefficients = np.stack([0.5 * alpha, -0.5 * alpha * beta], axis=1)
+    for lo in range(0, n_curves, size):
+        hi = min(lo + size, n_curves)
+        tanh, residual2, slope4, rg8, rc8 = work[:, :hi - lo]
+        np.matmul(coefficients[lo:hi], arguments, out=tanh)
+        np.tanh(tanh, out=tanh)
+        np.subtract(doubled[rows[lo:hi]], tanh, out=residual2)  # 2 r
+        np.multiply(tanh, tanh, out=slope4)
+        np.subtract(1.0, slope4, out=slope4)  # 4 df/dz
+        np.multiply(slope4, residual2, out=rg8)  # 8 r df/dz
+        np.multiply(rg8, tanh, out=rc8)  # -8 r d2f/dz2
+        np.multiply(slope4, slope4, out=slope4)  # 16 (df/dz)^2
+        sums[:, lo:hi] = (work[2:, :hi - lo].reshape(-1, n_frames) @ powers).reshape(3, hi - lo, 3)
+        sse[lo:hi] = np.einsum("ij,ij->i", residual2, residual2)
+    # Centre each sum of x (1, t, t^2) into sums of x (t - beta)^k, k = 0, 1, 2,
+    # and undo the factors 16, 8, 8 of the three terms.
     s0, s1, s2 = sums[..., 0], sums[..., 1], sums[..., 2]
     k0, k1, k2 = s0, s1 - beta * s0, s2 - 2 * beta * s1 + beta * beta * s0
-    gg0, gg1, gg2 = k0[0] / 16, k1[0] / 16, k2[0] / 16  # sum g^2 (t - beta)^k
-    gr0, gr1 = k0[1] / 8, k1[1] / 8  # sum g r (t - beta)^k
-    rc0, rc1, rc2 = k0[2] / 8, k1[2] / 8, k2[2] / 8  # -sum r d2f/dz2 (t - beta)^k
+    k0, k1, k2 = (k / _TERM_FACTORS for k in (k0, k1, k2))
+    gg0, gg1, gg2 = k0[0], k1[0], k2[0]  # sum g^2 (t - beta)^k
+    gr0, gr1 = k0[1], k1[1]  # sum g r (t - beta)^k
+    rc0, rc1, rc2 = k0[2], k1[2], k2[2]  # -sum r d2f/dz2 (t - beta)^k
     # Jacobian columns: df/dalpha = g (t - beta), df/dbeta = -alpha g, and
     # d2z/dalpha dbeta = -1, so the cross term gains sum g r.
     return np.stack([
-        sse,
+        sse / 4,
         gg2 + rc2, -alpha * (gg1 + rc1) + gr0, alpha * alpha * (gg0 + rc0),
-        gg2, -alpha * gg1, alpha * alpha * gg0,
+        gg2, alpha * alpha * gg0,
         gr1, -alpha * gr0,
     ])
-
-
-def _block_sums(doubled, alpha, beta, t, powers) -> tuple[np.ndarray, np.ndarray]:
-    """Per curve: the sums over frames of ``16 g^2``, ``8 g r`` and ``-8 r d2f/dz2``
-    against ``(1, t, t^2)`` (shape (3, curves, 3)), and the squared error."""
-    half = 0.5 * alpha
-    tanh = np.stack([half, -half * beta], axis=1) @ np.stack([t, np.ones_like(t)])
-    np.tanh(tanh, out=tanh)
-    residual2 = doubled - tanh  # 2 r
-    slope4 = tanh * tanh
-    np.subtract(1.0, slope4, out=slope4)  # 4 df/dz
-    terms = np.empty((3,) + tanh.shape)
-    np.multiply(slope4, slope4, out=terms[0])  # 16 (df/dz)^2
-    np.multiply(slope4, residual2, out=terms[1])  # 8 r df/dz
-    np.multiply(terms[1], tanh, out=terms[2])  # -8 r d2f/dz2
-    sums = (terms.reshape(-1, t.size) @ powers).reshape(3, -1, 3)
-    return sums, np.einsum("ij,ij->i", residual2, residual2) / 4
 
 
 def fit_sigmoids(
@@ -235,69 +242,77 @@ def _levenberg_marquardt(
     n_curves = curves.shape[0]
     alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
     doubled = 2.0 * curves - 1.0
-    state = _derivatives(doubled, np.arange(n_curves), t, alpha, beta)
+    basis = _time_basis(t)
+    state = _derivatives(doubled, np.arange(n_curves), basis, alpha, beta)
     # Marquardt's damping scaled by the largest curvature seen so far (as MINPACK
     # does), so a parameter whose column vanishes for a moment is still damped.
-    scale = state[[4, 6]].copy()
+    scale = state[4:6].copy()
     damping = np.full(n_curves, 1e-3)
     active = np.arange(n_curves)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(max_iterations):
-            if active.size == 0:
-                break
             current = state[:, active]
-            step_a, step_b = _damped_step(current, damping[active] * scale[:, active], alpha[active], beta[active])
+            a, b = alpha[active], beta[active]
+            step_a, step_b = _damped_step(current, damping[active], scale[:, active], a, b)
             # Near the optimum the Newton step's predicted gain is exact up to
             # cubic terms: once it is below ``newton_tolerance`` of the error and
             # the step below 1e-3 of each parameter (so the remaining error is
             # of order 1e-6), take the step and its predicted error unevaluated.
             h11, h12, h22 = current[1:4]
-            predicted = 2 * (current[7] * step_a + current[8] * step_b) - (
+            predicted = 2 * (current[6] * step_a + current[7] * step_b) - (
                 h11 * step_a ** 2 + 2 * h12 * step_a * step_b + h22 * step_b ** 2)
             settled = ((h11 > 0) & (h11 * h22 > h12 ** 2) & (predicted >= 0)
                        & (predicted <= newton_tolerance * current[0])
-                       & (np.abs(step_a) <= 1e-3 * alpha[active]) & (np.abs(step_b) <= 1e-3 * beta[active]))
-            final = active[settled]
-            alpha[final] += step_a[settled]
-            beta[final] += step_b[settled]
-            state[0, final] -= predicted[settled]
-            active, step_a, step_b, current = active[~settled], step_a[~settled], step_b[~settled], current[:, ~settled]
-            if active.size == 0:
-                break
-            a, b, lam = alpha[active], beta[active], damping[active]
+                       & (np.abs(step_a) <= 1e-3 * a) & (np.abs(step_b) <= 1e-3 * b))
+            if settled.any():
+                final = active[settled]
+                alpha[final] = a[settled] + step_a[settled]
+                beta[final] = b[settled] + step_b[settled]
+                state[0, final] -= predicted[settled]
+                keep = ~settled
+                active, a, b, step_a, step_b, current = (
+                    active[keep], a[keep], b[keep], step_a[keep], step_b[keep], current[:, keep])
+                if active.size == 0:
+                    break
+            lam = damping[active]
             new_a, new_b = np.maximum(a + step_a, 0.0), np.maximum(b + step_b, 0.0)
-            trial = _derivatives(doubled, active, t, new_a, new_b)
+            trial = _derivatives(doubled, active, basis, new_a, new_b)
             better = trial[0] < current[0]
             moved = (np.abs(new_a - a) > step_tolerance * (a + 1e-300)) | (
                 np.abs(new_b - b) > step_tolerance * (b + 1e-300))
             done = ~moved | (better & (current[0] - trial[0] <= tolerance * current[0])) | (lam > 1e12)
             take = active[better]
             alpha[take], beta[take], state[:, take] = new_a[better], new_b[better], trial[:, better]
-            scale[:, take] = np.maximum(scale[:, take], state[[4, 6]][:, take])
+            scale[:, take] = np.maximum(scale[:, take], trial[4:6, better])
             damping[active] = np.where(better, np.maximum(lam * 0.3, 1e-12), lam * 10.0)
             active = active[~done]
+            if active.size == 0:
+                break
     return alpha, beta, state[0]
 
 
-def _damped_step(state: np.ndarray, damping: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The damped Newton step of each curve (Gauss-Newton's where the Hessian is not
-    positive definite), with a parameter held on its bound when the step pushes it out."""
-    newton = state[1:4].copy()
-    fallback = state[4:7].copy()
-    for matrix in (newton, fallback):
-        matrix[0] += damping[0]
-        matrix[2] += damping[1]
-    newton_det = newton[0] * newton[2] - newton[1] ** 2
-    definite = (newton[0] > 0) & (newton_det > 0)
-    d11, d12, d22 = np.where(definite, newton, fallback)
-    det = d11 * d22 - d12 * d12
-    r1, r2 = state[7], state[8]
-    step_a = (r1 * d22 - d12 * r2) / det
-    step_b = (d11 * r2 - d12 * r1) / det
+def _damped_step(state: np.ndarray, damping: np.ndarray, scale: np.ndarray, a: np.ndarray,
+                 b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The damped Newton step of each curve, a parameter held on its bound when the step pushes it out.
+
+    Where the exact Hessian is not positive definite (far from the optimum, or
+    along the curved valleys of noisy curves), the damping is raised past its
+    most negative curvature, measured in the damping's scaling: such a valley
+    is then crossed in a few steps, where Gauss-Newton's would creep along it.
+    """
+    h11, h12, h22, r1, r2 = state[1], state[2], state[3], state[6], state[7]
+    s1, s2 = scale
+    u, v = h11 / s1, h22 / s2
+    lowest = 0.5 * (u + v) - np.hypot(0.5 * (u - v), h12 / np.sqrt(s1 * s2))
+    shift = damping + np.maximum(-lowest, 0.0)
+    d11, d22 = h11 + shift * s1, h22 + shift * s2
+    det = d11 * d22 - h12 * h12
+    step_a = (r1 * d22 - h12 * r2) / det
+    step_b = (d11 * r2 - h12 * r1) / det
     # A parameter on its bound that the step pushes further out stays there,
     # and the other is solved alone (an active-set step).
     hold_a = (a <= 0) & (step_a < 0)
     hold_b = (b <= 0) & (step_b < 0)
-    step_a = np.where(hold_b, r1 / d11, step_a)
-    step_b = np.where(hold_a, r2 / d22, step_b)
-    return np.nan_to_num(np.where(hold_a, 0.0, step_a)), np.nan_to_num(np.where(hold_b, 0.0, step_b))
+    step_a = np.where(hold_a, 0.0, np.where(hold_b, r1 / d11, step_a))
+    step_b = np.where(hold_b, 0.0, np.where(hold_a, r2 / d22, step_b))
+    return np.nan_to_num(step_a), np.nan_to_num(step_b)
