@@ -34,9 +34,12 @@ def test_weighted_similarity_is_the_papers_formula(boiling):
 
 
 def test_scaling_uses_min_and_max_of_the_average(boiling):
-    result = SimilarityCurves(boiling).evaluate(np.ones((1, boiling.n_prompts)))
-    assert result.low[0] == pytest.approx(result.averaged[0].min())
-    assert result.high[0] == pytest.approx(result.averaged[0].max())
+    curves = SimilarityCurves(boiling)
+    w = np.linspace(1.0, 0.1, boiling.n_prompts)[None]
+    averaged = curves.averaged(w)[0]
+    result = curves.evaluate(w)
+    assert result.low[0] == pytest.approx(averaged.min()) and result.high[0] == pytest.approx(averaged.max())
+    assert result.scaled[0] == pytest.approx((averaged - averaged.min()) / (averaged.max() - averaged.min()))
 
 
 def test_zero_weights_give_zero_score(boiling):

@@ -43,9 +43,8 @@ def test_batched_fit_reaches_scipy_or_better_on_weighted_curves(shape):
     weights = rng.uniform(0, 1, (40, data.n_prompts))
     weights[:15] **= 6  # a few dominant prompts, as in a late GA population
     result = curves.evaluate(weights)
-    scaled = (result.averaged - result.low[:, None]) / (result.high - result.low)[:, None]
-    fit = fit_sigmoids(scaled)
-    for k, y in enumerate(scaled):
+    fit = result.fit
+    for k, y in enumerate(result.scaled):
         reference = fit_sigmoid_scipy(y)
         if reference.ok:
             assert _matches_reference(fit, k, reference), (k, fit.alpha[k], fit.beta[k], reference)

@@ -61,12 +61,13 @@ def check_window(data: SimilarityData, window_seconds: float, source: str) -> No
 class Evaluation:
     """The curves of a population of weight vectors and their sigmoid fits.
 
-    ``averaged`` is ``m_t(w)`` (P x T), ``low``/``high`` its min and max per
-    weight vector (``a_min``, ``a_max``), ``fit`` the sigmoid fit of the scaled
-    curve; ``score`` is ``E``, 0 where the curve is flat or the fit failed.
+    ``low``/``high`` are the min and max of ``m_t(w)`` per weight vector
+    (``a_min``, ``a_max``), ``scaled`` is ``(m_t(w) - low) / (high - low)``
+    (P x T), ``fit`` its sigmoid fit; ``score`` is ``E``, 0 where the curve
+    is flat or the fit failed.
     """
 
-    averaged: np.ndarray
+    scaled: np.ndarray
     low: np.ndarray
     high: np.ndarray
     fit: SigmoidFit
@@ -107,11 +108,12 @@ class SimilarityCurves:
         on 2 cores).
         """
         with _blas_controller().limit(limits=1, user_api="blas"):
-            averaged = self.averaged(np.atleast_2d(weights))
-            low, high = averaged.min(axis=1), averaged.max(axis=1)
-            span = np.where(high > low, high - low, 1.0)
-            fit = fit_sigmoids((averaged - low[:, None]) / span[:, None])
-        return Evaluation(averaged, low, high, fit)
+            scaled = self.averaged(np.atleast_2d(weights))
+            low, high = scaled.min(axis=1), scaled.max(axis=1)
+            scaled -= low[:, None]
+            scaled /= np.where(high > low, high - low, 1.0)[:, None]
+            fit = fit_sigmoids(scaled)
+        return Evaluation(scaled, low, high, fit)
 
     def score(self, weights: np.ndarray) -> np.ndarray:
         """``E(w)`` for each row of ``weights``: the genetic algorithm's fitness."""

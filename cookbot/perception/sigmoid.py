@@ -241,7 +241,8 @@ def _levenberg_marquardt(
     """Batched projected Levenberg-Marquardt from ``(alpha, beta)``; returns the fit and its squared error."""
     n_curves = curves.shape[0]
     alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
-    doubled = 2.0 * curves - 1.0
+    doubled = np.multiply(curves, 2.0)
+    doubled -= 1.0
     basis = _time_basis(t)
     state = _derivatives(doubled, np.arange(n_curves), basis, alpha, beta)
     # Marquardt's damping scaled by the largest curvature seen so far (as MINPACK
