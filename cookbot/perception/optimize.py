@@ -45,7 +45,7 @@ if not hasattr(creator, "PromptFitness"):
 def _clone(individual: list) -> list:
     """A cheaper `copy.deepcopy` for a flat list of floats and its fitness."""
     twin = creator.PromptWeights(individual)
-    twin.fitness.values = individual.fitness.values
+    twin.fitness.wvalues = individual.fitness.wvalues  # the stored form; `values` would re-weight it
     return twin
 
 
