@@ -76,21 +76,22 @@ def fit_sigmoid_scipy(y: np.ndarray, max_evaluations: int | None = None) -> Sigm
     return SigmoidFit(np.float64(alpha), np.float64(beta), np.float64(sigma), np.bool_(ok))
 
 
-def initial_guess(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A start near the optimum, read off each curve's shape.
+def initial_guess(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A start near the optimum, read off each curve's shape at the evenly spaced frames ``t``.
 
     For a sigmoid sampled at ``t = 1..T``, ``sum f = T + 1/2 - beta`` and
     ``sum f (1 - f) = 1 / alpha`` (up to the tails outside the data), so the
     area under the curve locates ``beta`` and the area under ``y (1 - y)``
-    gives ``alpha``. Both are sums, hence robust to frame noise; noise only
+    gives ``alpha``; every k-th frame gives both areas as k times its sums.
+    Both are sums, hence robust to frame noise; noise only
     flattens the start, which Levenberg-Marquardt sharpens. The paper's start
     ``alpha = 0.1`` is a near step in frame units whose gradient in ``alpha``
     almost vanishes, which is why scipy can take hundreds of evaluations from it.
     """
-    n_frames = curves.shape[-1]
-    area = curves.sum(axis=-1)
-    beta = np.clip(n_frames + 0.5 - area, 1.0, float(n_frames))
-    spread = area - np.einsum("ij,ij->i", curves, curves)  # sum y (1 - y)
+    spacing = t[1] - t[0] if t.size > 1 else 1.0
+    area = spacing * curves.sum(axis=-1)
+    beta = np.clip(t[-1] + spacing / 2 - area, t[0], t[-1])
+    spread = area - spacing * np.einsum("ij,ij->i", curves, curves)  # sum y (1 - y)
     alpha = 1.0 / np.maximum(spread, 1.0)
     return alpha, beta
 
@@ -174,8 +175,7 @@ def fit_sigmoids(
 ) -> SigmoidFit:
     """Fit the sigmoid to each row of ``curves`` (P x T) at once.
 
-    Projected Levenberg-Marquardt started from `initial_guess` refined by
-    `_coarse_fit` on every k-th frame; each curve stops when a step improves its squared error by less than ``tolerance``
+    Projected Levenberg-Marquardt started from `_coarse_fit`; each curve stops when a step improves its squared error by less than ``tolerance``
     relative, or moves each parameter by less than ``step_tolerance``
     relative; only unfinished curves are evaluated again. A curve that ends
     on the corner ``alpha = 0`` (where ``f = 1/2`` whatever ``beta``: a poor
@@ -185,7 +185,7 @@ def fit_sigmoids(
     curves = np.atleast_2d(np.asarray(curves, dtype=np.float64))
     t = frame_index(curves.shape[1])
     options = dict(max_iterations=max_iterations, tolerance=tolerance, step_tolerance=step_tolerance)
-    alpha, beta = _coarse_fit(curves, t, *initial_guess(curves))
+    alpha, beta = _coarse_fit(curves, t)
     alpha, beta, sse = _levenberg_marquardt(curves, t, alpha, beta, **options)
     stuck = np.flatnonzero(alpha <= 0)
     for start_alpha, start_beta in _corner_starts(curves[stuck]) if stuck.size else ():
@@ -198,19 +198,21 @@ def fit_sigmoids(
     return SigmoidFit(alpha, beta, sigma, ok)
 
 
-#: Frames per sample of the coarse fit that refines the initial guess.
+#: Frames per sample of the coarse fit that finds the full fit's start.
 _COARSE_POINTS = 300
 
 
-def _coarse_fit(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray, beta: np.ndarray):
-    """Refine the start on every k-th frame, where each step costs 1/k of a full one.
+def _coarse_fit(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`initial_guess` refined on every k-th frame, where each step costs 1/k of a full one.
 
     The full fit then starts close enough for a few quadratically converging steps.
     """
-    stride = curves.shape[1] // _COARSE_POINTS
+    stride = max(1, curves.shape[1] // _COARSE_POINTS)
+    sample, times = curves[:, ::stride], t[::stride]
+    alpha, beta = initial_guess(sample, times)
     if stride < 2:
         return alpha, beta
-    alpha, beta, _ = _levenberg_marquardt(curves[:, ::stride], t[::stride], alpha, beta,
+    alpha, beta, _ = _levenberg_marquardt(sample, times, alpha, beta,
                                           max_iterations=20, tolerance=1e-6, step_tolerance=1e-4)
     return alpha, beta
 
