@@ -110,13 +110,13 @@ def _time_basis(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([t, ones]), np.stack([ones, t, t * t], axis=1)
 
 
-def _derivatives(doubled: np.ndarray, rows: np.ndarray, basis: tuple[np.ndarray, np.ndarray],
-                 alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
+def _derivatives(doubled: np.ndarray, basis: tuple[np.ndarray, np.ndarray], alpha: np.ndarray,
+                 beta: np.ndarray) -> np.ndarray:
     """Squared error, exact Hessian, Gauss-Newton diagonal and gradient of each curve's fit.
 
-    ``doubled`` is ``2 y - 1`` sampled at the frame indices of ``basis``
-    (`_time_basis`), of which the curves ``rows`` are evaluated at their
-    ``alpha``, ``beta``. Returns an (8, len(rows)) array: ``sse``, the
+    ``doubled`` is ``2 y - 1`` of each curve, sampled at the frame indices of
+    ``basis`` (`_time_basis`) and evaluated at its ``alpha``, ``beta``.
+    Returns an (8, curves) array: ``sse``, the
     Hessian ``(h11, h12, h22)`` of ``sse / 2``, the diagonal ``(n11, n22)`` of
     Gauss-Newton's ``J^T J``, and the descent direction ``J^T r`` as ``(g1, g2)``.
 
@@ -130,7 +130,7 @@ def _derivatives(doubled: np.ndarray, rows: np.ndarray, basis: tuple[np.ndarray,
     cache-sized blocks on reused arrays, the per-curve algebra once for all.
     """
     arguments, powers = basis
-    n_curves, n_frames = rows.size, arguments.shape[1]
+    n_curves, n_frames = doubled.shape
     size = max(1, _BLOCK_ELEMENTS // n_frames)
     sums = np.empty((3, n_curves, 3))
     sse = np.empty(n_curves)
@@ -141,7 +141,7 @@ def _derivatives(doubled: np.ndarray, rows: np.ndarray, basis: tuple[np.ndarray,
         tanh, residual2, slope4, rg8, rc8 = work[:, :hi - lo]
         np.matmul(coefficients[lo:hi], arguments, out=tanh)
         np.tanh(tanh, out=tanh)
-        np.subtract(doubled[rows[lo:hi]], tanh, out=residual2)  # 2 r
+        np.subtract(doubled[lo:hi], tanh, out=residual2)  # 2 r
         np.multiply(tanh, tanh, out=slope4)
         np.subtract(1.0, slope4, out=slope4)  # 4 df/dz
         np.multiply(slope4, residual2, out=rg8)  # 8 r df/dz
@@ -208,7 +208,7 @@ def _coarse_fit(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarr
     The full fit then starts close enough for a few quadratically converging steps.
     """
     stride = max(1, curves.shape[1] // _COARSE_POINTS)
-    sample, times = curves[:, ::stride], t[::stride]
+    sample, times = np.ascontiguousarray(curves[:, ::stride]), t[::stride]
     alpha, beta = initial_guess(sample, times)
     if stride < 2:
         return alpha, beta
@@ -246,7 +246,7 @@ def _levenberg_marquardt(
     doubled = np.multiply(curves, 2.0)
     doubled -= 1.0
     basis = _time_basis(t)
-    state = _derivatives(doubled, np.arange(n_curves), basis, alpha, beta)
+    state = _derivatives(doubled, basis, alpha, beta)
     # Marquardt's damping scaled by the largest curvature seen so far (as MINPACK
     # does), so a parameter whose column vanishes for a moment is still damped.
     scale = state[4:6].copy()
@@ -279,7 +279,7 @@ def _levenberg_marquardt(
                     break
             lam = damping[active]
             new_a, new_b = np.maximum(a + step_a, 0.0), np.maximum(b + step_b, 0.0)
-            trial = _derivatives(doubled, active, basis, new_a, new_b)
+            trial = _derivatives(doubled[active], basis, new_a, new_b)
             better = trial[0] < current[0]
             moved = (np.abs(new_a - a) > step_tolerance * (a + 1e-300)) | (
                 np.abs(new_b - b) > step_tolerance * (b + 1e-300))
@@ -318,4 +318,6 @@ def _damped_step(state: np.ndarray, damping: np.ndarray, scale: np.ndarray, a: n
     hold_b = (b <= 0) & (step_b < 0)
     step_a = np.where(hold_a, 0.0, np.where(hold_b, r1 / d11, step_a))
     step_b = np.where(hold_b, 0.0, np.where(hold_a, r2 / d22, step_b))
-    return np.nan_to_num(step_a), np.nan_to_num(step_b)
+    singular = ~(np.isfinite(step_a) & np.isfinite(step_b))
+    step_a[singular] = step_b[singular] = 0.0
+    return step_a, step_b
