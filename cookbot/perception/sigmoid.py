@@ -104,18 +104,30 @@ _BLOCK_ELEMENTS = 16384
 _TERM_FACTORS = np.array([16.0, 8.0, 8.0])[:, None]
 
 
-def _time_basis(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(t, 1)`` for the sigmoid's argument and ``(1, t, t^2)`` for the sums, built once per fit."""
-    ones = np.ones_like(t)
-    return np.stack([t, ones]), np.stack([ones, t, t * t], axis=1)
+@dataclass(frozen=True)
+class _TimeBasis:
+    """The frame indices ``t`` as `_derivatives` uses them, built once per fit in the
+    precision of its per-frame work: ``(t, 1)`` for the sigmoid's argument, and
+    ``(1, u, u^2)`` of the centred ``u = t - centre`` for the sums, which keeps
+    their centring on ``beta`` well conditioned."""
+
+    arguments: np.ndarray
+    powers: np.ndarray
+    centre: float
+
+    @classmethod
+    def of(cls, t: np.ndarray, dtype: np.dtype) -> _TimeBasis:
+        centre = float(t[0] + t[-1]) / 2
+        u = t - centre
+        ones = np.ones_like(t)
+        return cls(np.stack([t, ones]).astype(dtype), np.stack([ones, u, u * u], axis=1).astype(dtype), centre)
 
 
-def _derivatives(doubled: np.ndarray, basis: tuple[np.ndarray, np.ndarray], alpha: np.ndarray,
-                 beta: np.ndarray) -> np.ndarray:
+def _derivatives(doubled: np.ndarray, basis: _TimeBasis, alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
     """Squared error, exact Hessian, Gauss-Newton diagonal and gradient of each curve's fit.
 
     ``doubled`` is ``2 y - 1`` of each curve, sampled at the frame indices of
-    ``basis`` (`_time_basis`) and evaluated at its ``alpha``, ``beta``.
+    ``basis`` and evaluated at its ``alpha``, ``beta``.
     Returns an (8, curves) array: ``sse``, the
     Hessian ``(h11, h12, h22)`` of ``sse / 2``, the diagonal ``(n11, n22)`` of
     Gauss-Newton's ``J^T J``, and the descent direction ``J^T r`` as ``(g1, g2)``.
@@ -126,20 +138,20 @@ def _derivatives(doubled: np.ndarray, basis: tuple[np.ndarray, np.ndarray], alph
     passes: with ``H = tanh(alpha (t - beta) / 2)``, ``f = (1 + H) / 2``,
     ``2 r = 2 y - 1 - H``, ``4 df/dz = 1 - H^2`` and ``d2f/dz2 = -H df/dz``,
     and every sum over ``t`` of a term times ``(t - beta)^k`` follows from
-    one matrix product with ``(1, t, t^2)``. The per-frame work runs in
-    cache-sized blocks on reused arrays, the per-curve algebra once for all.
+    one matrix product with ``(1, u, u^2)``. The per-frame work runs in
+    cache-sized blocks on reused arrays in the precision of ``doubled``, the
+    per-curve algebra once for all in float64.
     """
-    arguments, powers = basis
     n_curves, n_frames = doubled.shape
     size = max(1, _BLOCK_ELEMENTS // n_frames)
     sums = np.empty((3, n_curves, 3))
     sse = np.empty(n_curves)
-    work = np.empty((5, min(size, n_curves), n_frames))
-    coefficients = np.stack([0.5 * alpha, -0.5 * alpha * beta], axis=1)
+    work = np.empty((5, min(size, n_curves), n_frames), dtype=doubled.dtype)
+    coefficients = np.stack([0.5 * alpha, -0.5 * alpha * beta], axis=1).astype(doubled.dtype)
     for lo in range(0, n_curves, size):
         hi = min(lo + size, n_curves)
         tanh, residual2, slope4, rg8, rc8 = work[:, :hi - lo]
-        np.matmul(coefficients[lo:hi], arguments, out=tanh)
+        np.matmul(coefficients[lo:hi], basis.arguments, out=tanh)
         np.tanh(tanh, out=tanh)
         np.subtract(doubled[lo:hi], tanh, out=residual2)  # 2 r
         np.multiply(tanh, tanh, out=slope4)
@@ -147,12 +159,13 @@ def _derivatives(doubled: np.ndarray, basis: tuple[np.ndarray, np.ndarray], alph
         np.multiply(slope4, residual2, out=rg8)  # 8 r df/dz
         np.multiply(rg8, tanh, out=rc8)  # -8 r d2f/dz2
         np.multiply(slope4, slope4, out=slope4)  # 16 (df/dz)^2
-        sums[:, lo:hi] = (work[2:, :hi - lo].reshape(-1, n_frames) @ powers).reshape(3, hi - lo, 3)
+        sums[:, lo:hi] = (work[2:, :hi - lo].reshape(-1, n_frames) @ basis.powers).reshape(3, hi - lo, 3)
         sse[lo:hi] = np.einsum("ij,ij->i", residual2, residual2)
-    # Centre each sum of x (1, t, t^2) into sums of x (t - beta)^k, k = 0, 1, 2,
+    # Re-centre each sum of x (1, u, u^2) into sums of x (t - beta)^k, k = 0, 1, 2,
     # and undo the factors 16, 8, 8 of the three terms.
     s0, s1, s2 = sums[..., 0], sums[..., 1], sums[..., 2]
-    k0, k1, k2 = s0, s1 - beta * s0, s2 - 2 * beta * s1 + beta * beta * s0
+    offset = beta - basis.centre
+    k0, k1, k2 = s0, s1 - offset * s0, s2 - 2 * offset * s1 + offset * offset * s0
     k0, k1, k2 = (k / _TERM_FACTORS for k in (k0, k1, k2))
     gg0, gg1, gg2 = k0[0], k1[0], k2[0]  # sum g^2 (t - beta)^k
     gr0, gr1 = k0[1], k1[1]  # sum g r (t - beta)^k
@@ -205,15 +218,18 @@ _COARSE_POINTS = 300
 def _coarse_fit(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """`initial_guess` refined on every k-th frame, where each step costs 1/k of a full one.
 
-    The full fit then starts close enough for a few quadratically converging steps.
+    The full fit then starts close enough for a few quadratically converging
+    steps. The sample is fitted in float32, whose error is far below what the
+    full fit corrects anyway: it halves the memory traffic and makes tanh
+    four times cheaper.
     """
     stride = max(1, curves.shape[1] // _COARSE_POINTS)
-    sample, times = np.ascontiguousarray(curves[:, ::stride]), t[::stride]
+    sample, times = np.ascontiguousarray(curves[:, ::stride], dtype=np.float32), t[::stride]
     alpha, beta = initial_guess(sample, times)
     if stride < 2:
         return alpha, beta
     alpha, beta, _ = _levenberg_marquardt(sample, times, alpha, beta,
-                                          max_iterations=20, tolerance=1e-6, step_tolerance=1e-4)
+                                          max_iterations=20, tolerance=1e-5, step_tolerance=1e-4)
     return alpha, beta
 
 
@@ -243,9 +259,9 @@ def _levenberg_marquardt(
     """Batched projected Levenberg-Marquardt from ``(alpha, beta)``; returns the fit and its squared error."""
     n_curves = curves.shape[0]
     alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
-    doubled = np.multiply(curves, 2.0)
+    doubled = np.multiply(curves, 2.0, dtype=curves.dtype)
     doubled -= 1.0
-    basis = _time_basis(t)
+    basis = _TimeBasis.of(t, curves.dtype)
     state = _derivatives(doubled, basis, alpha, beta)
     # Marquardt's damping scaled by the largest curvature seen so far (as MINPACK
     # does), so a parameter whose column vanishes for a moment is still damped.
