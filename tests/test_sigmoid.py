@@ -62,3 +62,21 @@ def test_reference_reports_an_exhausted_budget_as_a_failed_fit():
     y = sigmoid(frame_index(500), 0.02, 300.0)
     fit = fit_sigmoid_scipy(y, max_evaluations=1)
     assert not fit.ok and float(fit.score) == 0.0
+
+
+#: An individual of a GA population on the paper-sized synthetic matrix whose
+#: curve dips before it rises: its fit starts on an indefinite Hessian and must
+#: cross a long curved valley (Gauss-Newton steps stalled there, 0.7 % above scipy).
+VALLEY_WEIGHTS = [
+    0.931, 0.027, 0.293, 0.822, 0.961, 0.713, 0.069, 0.44, 0.126, 0.0, 1.0, 0.987, 0.783, 0.854, 0.935, 0.785,
+    0.13, 0.998, 0.498, 0.0, 0.068, 0.522, 0.594, 0.222, 0.571, 0.462, 0.37, 0.66, 0.519, 0.002, 0.25, 0.291,
+    0.067, 0.355, 0.726, 0.318, 0.005, 0.958, 1.0, 1.0, 0.634, 0.036, 0.824, 0.227, 0.601, 0.0, 0.395, 0.799,
+    0.697, 0.575,
+]
+
+
+def test_fit_crosses_a_curved_valley_to_scipys_optimum():
+    data = synthetic_similarities("late", n_frames=3000, n_prompts=50, fps=10.0, seed=0)
+    result = SimilarityCurves(data).evaluate(np.array([VALLEY_WEIGHTS]))
+    reference = fit_sigmoid_scipy(result.scaled[0])
+    assert reference.ok and _matches_reference(result.fit, 0, reference)

@@ -111,7 +111,7 @@ class SimilarityCurves:
             scaled = self.averaged(np.atleast_2d(weights))
             low, high = scaled.min(axis=1), scaled.max(axis=1)
             scaled -= low[:, None]
-            scaled /= np.where(high > low, high - low, 1.0)[:, None]
+            scaled *= 1.0 / np.where(high > low, high - low, 1.0)[:, None]
             fit = fit_sigmoids(scaled)
         return Evaluation(scaled, low, high, fit)
 
