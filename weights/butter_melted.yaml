@@ -5,155 +5,155 @@ roi: null
 prompts:
 - text: a melted butter
   polarity: 1
-  weight: 2.491060254102232e-09
+  weight: 8.066808833800761e-09
 - text: the melted butter
   polarity: 1
-  weight: 6.948234734195836e-10
+  weight: 3.154810039582403e-08
 - text: this melted butter
   polarity: 1
-  weight: 0.0
+  weight: 1.5536313691558132e-09
 - text: that melted butter
   polarity: 1
-  weight: 6.642462150014703e-09
+  weight: 1.0486878899841106e-09
 - text: melted butter
   polarity: 1
-  weight: 2.3671474887117003e-09
+  weight: 1.9405252536948382e-09
 - text: a melted butter in the pan
   polarity: 1
-  weight: 0.4295605683999121
+  weight: 0.43042325075626886
 - text: the melted butter in the pan
   polarity: 1
-  weight: 4.621779289320702e-09
+  weight: 6.2410883425936435e-09
 - text: this melted butter in the pan
   polarity: 1
-  weight: 0.14681348073142633
+  weight: 0.1462380374628754
 - text: that melted butter in the pan
   polarity: 1
-  weight: 0.42362588317577876
+  weight: 0.423338609329035
 - text: melted butter in the pan
   polarity: 1
-  weight: 5.239808908580206e-09
+  weight: 2.2122689532809564e-09
 - text: a butter that is melted in the pan
   polarity: 1
-  weight: 3.845888318291493e-09
+  weight: 0.0
 - text: the butter that is melted in the pan
   polarity: 1
-  weight: 2.6587760812476606e-10
+  weight: 5.868549335460541e-11
 - text: this butter that is melted in the pan
   polarity: 1
-  weight: 3.1224215570793878e-09
+  weight: 2.941633517542637e-10
 - text: that butter that is melted in the pan
   polarity: 1
-  weight: 1.8054016200514518e-09
+  weight: 1.326375318599201e-08
 - text: butter that is melted in the pan
   polarity: 1
-  weight: 2.740588955027889e-09
+  weight: 7.48452197597737e-09
 - text: a not melted butter
   polarity: -1
-  weight: 1.1376966369493912e-09
+  weight: 5.880054861453093e-10
 - text: the not melted butter
   polarity: -1
-  weight: 8.158335481612327e-10
+  weight: 6.658976800902675e-09
 - text: this not melted butter
   polarity: -1
-  weight: 1.0288572279406265e-09
+  weight: 7.437979343057116e-10
 - text: that not melted butter
   polarity: -1
-  weight: 0.0
+  weight: 7.180219869322816e-10
 - text: not melted butter
   polarity: -1
-  weight: 7.807266008761835e-10
+  weight: 2.3462858969074063e-09
 - text: a solid butter
   polarity: -1
-  weight: 5.56950111857337e-10
+  weight: 0.0
 - text: the solid butter
   polarity: -1
-  weight: 1.6716405405015526e-09
+  weight: 1.3438734210326338e-10
 - text: this solid butter
   polarity: -1
-  weight: 7.320767645311338e-11
+  weight: 7.954861720042923e-10
 - text: that solid butter
   polarity: -1
-  weight: 0.0
+  weight: 9.835974178164676e-10
 - text: solid butter
   polarity: -1
-  weight: 1.3459152322368516e-09
+  weight: 3.796554619944312e-12
 - text: a not melted butter in the pan
   polarity: -1
-  weight: 6.337085876931074e-13
+  weight: 2.461218983599041e-09
 - text: the not melted butter in the pan
   polarity: -1
-  weight: 0.0
+  weight: 5.914355092091605e-10
 - text: this not melted butter in the pan
   polarity: -1
-  weight: 1.4411006247379454e-09
+  weight: 0.0
 - text: that not melted butter in the pan
   polarity: -1
-  weight: 0.0
+  weight: 2.1281976797258283e-10
 - text: not melted butter in the pan
   polarity: -1
-  weight: 1.272326845041404e-09
+  weight: 1.0813917981502115e-10
 - text: a solid butter in the pan
   polarity: -1
-  weight: 1.3406468923258269e-09
+  weight: 5.4758288422582406e-11
 - text: the solid butter in the pan
   polarity: -1
-  weight: 2.0176395284608876e-09
+  weight: 3.105218658441904e-10
 - text: this solid butter in the pan
   polarity: -1
-  weight: 4.1041022957511395e-10
+  weight: 1.9283386532205013e-10
 - text: that solid butter in the pan
   polarity: -1
-  weight: 8.115177525606754e-09
+  weight: 3.9800932859054486e-09
 - text: solid butter in the pan
   polarity: -1
-  weight: 2.0308891371018616e-09
+  weight: 5.380553677142944e-10
 - text: a butter that is not melted in the pan
   polarity: -1
-  weight: 7.61078524996568e-10
+  weight: 1.3749420760896103e-09
 - text: the butter that is not melted in the pan
   polarity: -1
-  weight: 2.142307234338423e-10
+  weight: 8.214458633974926e-11
 - text: this butter that is not melted in the pan
   polarity: -1
-  weight: 1.2146325088358463e-10
+  weight: 1.1319304361952463e-10
 - text: that butter that is not melted in the pan
   polarity: -1
-  weight: 3.8576428038700375e-10
+  weight: 2.6891328222943674e-09
 - text: butter that is not melted in the pan
   polarity: -1
-  weight: 0.0
+  weight: 1.4030488484850357e-09
 - text: a butter that is solid in the pan
   polarity: -1
-  weight: 6.490430280768342e-09
+  weight: 6.16603753651358e-10
 - text: the butter that is solid in the pan
   polarity: -1
-  weight: 4.5277253085860384e-10
+  weight: 5.593983083778319e-10
 - text: this butter that is solid in the pan
   polarity: -1
-  weight: 6.176444129239783e-10
+  weight: 3.857527479765668e-10
 - text: that butter that is solid in the pan
   polarity: -1
-  weight: 7.72587081499314e-10
+  weight: 9.31379816744426e-11
 - text: butter that is solid in the pan
   polarity: -1
   weight: 0.0
 window_seconds: 3.0
 fps: 10.0
-a_min: 0.31051075858297184
-a_max: 0.7500537047799501
+a_min: 0.3105268379556117
+a_max: 0.7500635702587912
 threshold: 0.8
 fit:
-  alpha: 0.052179575097935894
-  beta: 353.8486397124552
-  alpha_per_second: 0.5217957509793589
-  beta_seconds: 35.28486397124552
-  sigma: 0.005710307500087034
-  E: 3233.3935902571106
+  alpha: 0.05217985463658666
+  beta: 353.8478792790974
+  alpha_per_second: 0.5217985463658666
+  beta_seconds: 35.28478792790974
+  sigma: 0.005710325098541766
+  E: 3233.3939986994455
 calibration:
   method: ga
   source: /tmp/butter_melting_0
-  date: '2026-12-14T05:49:22+00:00'
+  date: '2026-12-14T16:41:17+00:00'
   frames: 533
   seed: 0
   settings:
@@ -165,4 +165,4 @@ calibration:
     mutation_sigma: 0.1
     gene_mutation_probability: 0.2
     tournament_size: 5.0
-  seconds: 3.3789907660002427
+  seconds: 1.819687839999915

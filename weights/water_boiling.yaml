@@ -5,170 +5,170 @@ roi: null
 prompts:
 - text: a boiled water
   polarity: 1
-  weight: 1.2419884248193413e-10
+  weight: 3.620011126280151e-09
 - text: the boiled water
   polarity: 1
-  weight: 0.0
+  weight: 1.220822159929975e-09
 - text: this boiled water
   polarity: 1
-  weight: 6.086046779722878e-11
+  weight: 1.3906532585327273e-08
 - text: boiled water
   polarity: 1
-  weight: 1.5460141796789041e-09
+  weight: 5.120734533711473e-10
 - text: a boiling water
   polarity: 1
-  weight: 6.422425641565949e-09
+  weight: 5.551549108218797e-10
 - text: the boiling water
   polarity: 1
-  weight: 8.372844986938353e-10
+  weight: 1.1303967247879054e-09
 - text: this boiling water
   polarity: 1
-  weight: 5.672083592956253e-10
+  weight: 2.853566339117473e-10
 - text: that boiling water
   polarity: 1
-  weight: 2.265787864976408e-09
+  weight: 2.229855343428738e-11
 - text: a boiled water in the pot
   polarity: 1
-  weight: 3.1632289358429054e-10
+  weight: 6.278911859580302e-10
 - text: the boiled water in the pot
   polarity: 1
-  weight: 1.0708358306229382e-09
+  weight: 2.2495785642953303e-09
 - text: this boiled water in the pot
   polarity: 1
-  weight: 1.3834483922254867e-09
+  weight: 5.014183614003049e-10
 - text: that boiled water in the pot
   polarity: 1
-  weight: 2.0446703167342036e-09
+  weight: 2.4090308045424166e-09
 - text: boiled water in the pot
   polarity: 1
   weight: 0.0
 - text: the boiling water in the pot
   polarity: 1
-  weight: 8.502116687630934e-12
+  weight: 5.875957480570623e-09
 - text: this boiling water in the pot
   polarity: 1
-  weight: 5.852733071180502e-09
+  weight: 1.1690355762464677e-09
 - text: that boiling water in the pot
   polarity: 1
-  weight: 4.981486762746069e-10
+  weight: 1.1678440760712268e-09
 - text: boiling water in the pot
   polarity: 1
-  weight: 3.539956756251659e-09
+  weight: 1.1652570093569335e-10
 - text: the water that is boiled in the pot
   polarity: 1
-  weight: 0.0
+  weight: 2.234726267921295e-11
 - text: this water that is boiled in the pot
   polarity: 1
-  weight: 1.3388591528953515e-10
+  weight: 6.355833848052903e-10
 - text: that water that is boiled in the pot
   polarity: 1
-  weight: 4.69201107796462e-11
+  weight: 7.330245228293906e-10
 - text: water that is boiled in the pot
   polarity: 1
-  weight: 0.9999999623724933
+  weight: 0.999999948411118
 - text: a water that is boiling in the pot
   polarity: 1
-  weight: 6.77075040660312e-10
+  weight: 0.0
 - text: this water that is boiling in the pot
   polarity: 1
-  weight: 1.3183889031628732e-10
+  weight: 4.946749928052507e-10
 - text: that water that is boiling in the pot
   polarity: 1
-  weight: 2.819656906966506e-10
+  weight: 1.1389927345214273e-09
 - text: water that is boiling in the pot
   polarity: 1
-  weight: 1.6066410898900344e-09
+  weight: 6.123051184592798e-10
 - text: an unboiled water
   polarity: -1
-  weight: 3.888814360740352e-10
+  weight: 3.860890606888266e-10
 - text: the unboiled water
   polarity: -1
   weight: 0.0
 - text: this unboiled water
   polarity: -1
-  weight: 1.391225597144774e-10
+  weight: 5.512419977683862e-10
 - text: unboiled water
   polarity: -1
-  weight: 0.0
+  weight: 4.681810852140771e-10
 - text: a not boiling water
   polarity: -1
-  weight: 2.8876633105302625e-11
+  weight: 2.9229746608983015e-11
 - text: the not boiling water
   polarity: -1
-  weight: 0.0
+  weight: 6.120043465416105e-15
 - text: this not boiling water
   polarity: -1
-  weight: 2.0089817229101985e-10
+  weight: 2.0175062987621952e-10
 - text: that not boiling water
   polarity: -1
-  weight: 4.915628952542065e-09
+  weight: 0.0
 - text: an unboiled water in the pot
   polarity: -1
-  weight: 4.9001776728027387e-11
+  weight: 2.9218517118435918e-09
 - text: the unboiled water in the pot
   polarity: -1
-  weight: 5.1140466145667134e-11
+  weight: 1.5406125498031506e-10
 - text: this unboiled water in the pot
   polarity: -1
-  weight: 3.544988026620156e-10
+  weight: 9.614173264253527e-11
 - text: that unboiled water in the pot
   polarity: -1
-  weight: 1.2046525379662168e-12
+  weight: 3.2992241905136933e-10
 - text: unboiled water in the pot
   polarity: -1
-  weight: 5.538078127215909e-10
+  weight: 2.694549194104643e-10
 - text: the not boiling water in the pot
   polarity: -1
-  weight: 2.4615996549693865e-11
+  weight: 2.8788763996468943e-12
 - text: this not boiling water in the pot
   polarity: -1
-  weight: 0.0
+  weight: 1.0616803159306829e-09
 - text: that not boiling water in the pot
   polarity: -1
-  weight: 6.99801227467257e-11
+  weight: 9.597406805928444e-11
 - text: not boiling water in the pot
   polarity: -1
-  weight: 5.340112249164003e-10
+  weight: 2.768551992885734e-10
 - text: the water that is unboiled in the pot
   polarity: -1
-  weight: 3.011295101157566e-11
+  weight: 4.669714490489977e-10
 - text: this water that is unboiled in the pot
   polarity: -1
-  weight: 0.0
+  weight: 6.810017170617316e-10
 - text: that water that is unboiled in the pot
   polarity: -1
-  weight: 1.9680557742839474e-10
+  weight: 2.1134779392127883e-10
 - text: water that is unboiled in the pot
   polarity: -1
-  weight: 1.8717257058929408e-10
+  weight: 2.9527183513791984e-09
 - text: a water that is not boiling in the pot
   polarity: -1
-  weight: 1.309277293347424e-10
+  weight: 1.4244937678544082e-09
 - text: this water that is not boiling in the pot
   polarity: -1
-  weight: 1.7092021636316254e-10
+  weight: 1.7394868765275435e-13
 - text: that water that is not boiling in the pot
   polarity: -1
-  weight: 1.8317451026122747e-10
+  weight: 0.0
 - text: water that is not boiling in the pot
   polarity: -1
   weight: 0.0
 window_seconds: 3.0
 fps: 10.0
-a_min: 0.44769223233211936
-a_max: 0.7579468126451038
+a_min: 0.44769222626787736
+a_max: 0.7579468077018942
 threshold: 0.8
 fit:
-  alpha: 0.006372411227924168
-  beta: 4375.068546323139
-  alpha_per_second: 0.06372411227924167
-  beta_seconds: 437.406854632314
-  sigma: 0.024958366277381117
-  E: 1117.049714619897
+  alpha: 0.006372411203305748
+  beta: 4375.068548472275
+  alpha_per_second: 0.06372411203305747
+  beta_seconds: 437.4068548472276
+  sigma: 0.024958366451433713
+  E: 1117.0497030631511
 calibration:
   method: ga
   source: /tmp/water_boiling_0
-  date: '2026-12-14T05:48:35+00:00'
+  date: '2026-12-14T16:41:05+00:00'
   frames: 5772
   seed: 0
   settings:
@@ -180,4 +180,4 @@ calibration:
     mutation_sigma: 0.1
     gene_mutation_probability: 0.2
     tournament_size: 5.0
-  seconds: 14.804111809999995
+  seconds: 5.698490905000199
