@@ -4,7 +4,7 @@ Same matrix (T = 3000 at 10 fps, N = 50), same DEAP operators, population,
 generations and seed; prints both times, their ratio and both best E.
 Target (issue 2): at least 50x faster, best E no worse than 2 % below plain.
 
-    python benchmarks/ga_speed.py                  # paper settings, about 11 minutes
+    python benchmarks/ga_speed.py                  # paper settings, about 3 minutes
     python benchmarks/ga_speed.py --generations 30 # a quick look
 """
 

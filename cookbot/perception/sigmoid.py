@@ -256,7 +256,10 @@ def _levenberg_marquardt(
     step_tolerance: float,
     newton_tolerance: float = 1e-5,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Batched projected Levenberg-Marquardt from ``(alpha, beta)``; returns the fit and its squared error."""
+    """Batched projected Levenberg-Marquardt from ``(alpha, beta)``; returns the fit and its squared error.
+
+    The per-frame work runs in the precision of ``curves``.
+    """
     n_curves = curves.shape[0]
     alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
     doubled = np.multiply(curves, 2.0, dtype=curves.dtype)
