@@ -123,14 +123,14 @@ class _TimeBasis:
         return cls(np.stack([t, ones]).astype(dtype), np.stack([ones, u, u * u], axis=1).astype(dtype), centre)
 
 
-def _derivatives(doubled: np.ndarray, basis: _TimeBasis, alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
+def _derivatives(curves: np.ndarray, basis: _TimeBasis, alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
     """Squared error, exact Hessian, Gauss-Newton diagonal and gradient of each curve's fit.
 
-    ``doubled`` is ``2 y - 1`` of each curve, sampled at the frame indices of
-    ``basis`` and evaluated at its ``alpha``, ``beta``.
-    Returns an (8, curves) array: ``sse``, the
-    Hessian ``(h11, h12, h22)`` of ``sse / 2``, the diagonal ``(n11, n22)`` of
-    Gauss-Newton's ``J^T J``, and the descent direction ``J^T r`` as ``(g1, g2)``.
+    Each curve ``y`` of ``curves`` is sampled at the frame indices of
+    ``basis`` and evaluated at its ``alpha``, ``beta``. Returns an
+    (8, len(curves)) array: ``sse``, the Hessian ``(h11, h12, h22)`` of
+    ``sse / 2``, the diagonal ``(n11, n22)`` of Gauss-Newton's ``J^T J``, and
+    the descent direction ``J^T r`` as ``(g1, g2)``.
 
     The exact Hessian (``J^T J`` less the residuals' curvature) makes steps
     near the optimum converge quadratically on noisy curves, where
@@ -139,21 +139,23 @@ def _derivatives(doubled: np.ndarray, basis: _TimeBasis, alpha: np.ndarray, beta
     ``2 r = 2 y - 1 - H``, ``4 df/dz = 1 - H^2`` and ``d2f/dz2 = -H df/dz``,
     and every sum over ``t`` of a term times ``(t - beta)^k`` follows from
     one matrix product with ``(1, u, u^2)``. The per-frame work runs in
-    cache-sized blocks on reused arrays in the precision of ``doubled``, the
+    cache-sized blocks on reused arrays in the precision of ``curves``, the
     per-curve algebra once for all in float64.
     """
-    n_curves, n_frames = doubled.shape
+    n_curves, n_frames = curves.shape
     size = max(1, _BLOCK_ELEMENTS // n_frames)
     sums = np.empty((3, n_curves, 3))
     sse = np.empty(n_curves)
-    work = np.empty((5, min(size, n_curves), n_frames), dtype=doubled.dtype)
-    coefficients = np.stack([0.5 * alpha, -0.5 * alpha * beta], axis=1).astype(doubled.dtype)
+    work = np.empty((5, min(size, n_curves), n_frames), dtype=curves.dtype)
+    coefficients = np.stack([0.5 * alpha, -0.5 * alpha * beta], axis=1).astype(curves.dtype)
     for lo in range(0, n_curves, size):
         hi = min(lo + size, n_curves)
         tanh, residual2, slope4, rg8, rc8 = work[:, :hi - lo]
         np.matmul(coefficients[lo:hi], basis.arguments, out=tanh)
         np.tanh(tanh, out=tanh)
-        np.subtract(doubled[lo:hi], tanh, out=residual2)  # 2 r
+        np.multiply(curves[lo:hi], 2.0, out=residual2)
+        residual2 -= 1.0
+        residual2 -= tanh  # 2 r
         np.multiply(tanh, tanh, out=slope4)
         np.subtract(1.0, slope4, out=slope4)  # 4 df/dz
         np.multiply(slope4, residual2, out=rg8)  # 8 r df/dz
@@ -262,10 +264,8 @@ def _levenberg_marquardt(
     """
     n_curves = curves.shape[0]
     alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
-    doubled = np.multiply(curves, 2.0, dtype=curves.dtype)
-    doubled -= 1.0
     basis = _TimeBasis.of(t, curves.dtype)
-    state = _derivatives(doubled, basis, alpha, beta)
+    state = _derivatives(curves, basis, alpha, beta)
     # Marquardt's damping scaled by the largest curvature seen so far (as MINPACK
     # does), so a parameter whose column vanishes for a moment is still damped.
     scale = state[4:6].copy()
@@ -298,7 +298,7 @@ def _levenberg_marquardt(
                     break
             lam = damping[active]
             new_a, new_b = np.maximum(a + step_a, 0.0), np.maximum(b + step_b, 0.0)
-            trial = _derivatives(doubled[active], basis, new_a, new_b)
+            trial = _derivatives(curves[active], basis, new_a, new_b)
             better = trial[0] < current[0]
             moved = (np.abs(new_a - a) > step_tolerance * (a + 1e-300)) | (
                 np.abs(new_b - b) > step_tolerance * (b + 1e-300))
