@@ -1,0 +1,64 @@
+"""Argument types, help texts and option groups that several commands share."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def probability(text: str) -> float:
+    value = float(text)
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be between 0 and 1, got {text}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
+    return value
+
+
+def non_negative(text: str) -> float:
+    value = float(text)
+    if not value >= 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return value
+
+
+RECORDING_HELP = ("image folder (frames.csv timestamps or --fps), video file, or rosbag2 "
+                  "(folder, .mcap or .db3; --topic)")
+ENCODER_HELP = ("openclip:ARCH/TAG (downloads once), openclip:ARCH/CHECKPOINT.pt, "
+                "openclip:CONFIG.json/CHECKPOINT.pt, or imagebind:huge")
+
+
+def add_encoding_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("reading and encoding recordings")
+    group.add_argument("--fps", type=float, help="frame rate of an image folder without frames.csv")
+    group.add_argument("--topic", help="camera topic of a rosbag2 (needed when it has several)")
+    group.add_argument("--batch-size", type=positive_int, default=16, help="frames per model call (default: 16)")
+    group.add_argument("--cache", type=Path, metavar="FILE",
+                       help="embedding cache (default: $COOKBOT_CACHE/embeddings.sqlite or ~/.cache/cookbot)")
+    group.add_argument("--no-cache", action="store_true", help="neither read nor write the embedding cache")
+    group.add_argument("--on-corrupt", choices=("skip", "fail"), default="skip",
+                       help="a frame that does not decode: report and skip it, or stop (default: skip)")
+
+
+def add_input_options(parser: argparse.ArgumentParser, with_prompts: bool) -> None:
+    group = parser.add_argument_group("input: a similarity file, or a recording encoded on the fly")
+    group.add_argument("--similarities", type=Path, metavar="S.npz",
+                       help="similarity file (T x N) from 'cookbot encode' or 'cookbot synthesize'")
+    group.add_argument("--recording", type=Path, metavar="PATH", help=RECORDING_HELP)
+    if with_prompts:
+        group.add_argument("--prompts", type=Path, metavar="P.yaml", help="prompt set to encode the recording against")
+        group.add_argument("--roi", metavar="L,T,R,B", help="crop box in normalised coordinates, kept in the recognizer")
+    group.add_argument("--encoder", metavar="SPEC", help=ENCODER_HELP)
+    add_encoding_options(parser)
+
+
+def stderr_console():
+    """Progress bars go to stderr, so that stdout stays one parseable result."""
+    from rich.console import Console
+
+    return Console(stderr=True)

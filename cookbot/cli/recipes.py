@@ -1,0 +1,181 @@
+"""Commands on recipes: run, validate, graph, schema."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from cookbot.cli.options import ENCODER_HELP
+from cookbot.errors import CookbotError
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from cookbot.recipe.loader import load_recipe, walk_steps
+    from cookbot.yamlsource import SourceErrors
+
+    failed = False
+    for path in args.recipes:
+        try:
+            loaded = load_recipe(path)
+        except SourceErrors as err:
+            print(err, file=sys.stderr)
+            failed = True
+            continue
+        except CookbotError as err:
+            print(f"cookbot: error: {err}", file=sys.stderr)
+            failed = True
+            continue
+        steps = sum(1 for _ in walk_steps(loaded.recipe.steps, ()))
+        print(f"{path}: valid ({steps} steps, {len(loaded.recipe.recognizers)} recognizers)")
+    return 2 if failed else 0
+
+
+def _graph(args: argparse.Namespace) -> int:
+    from cookbot.recipe.compiler import compile_recipe, graph
+    from cookbot.recipe.loader import load_recipe
+
+    print(graph(compile_recipe(load_recipe(args.recipe)), args.format))
+    return 0
+
+
+def _schema(args: argparse.Namespace) -> int:
+    from cookbot.recipe.schema import recipe_json_schema
+
+    print(json.dumps(recipe_json_schema(), indent=2))
+    return 0
+
+
+def _replay_backend(args: argparse.Namespace, loaded):
+    from cookbot.hal.replay import ReplayBackend
+    from cookbot.perception.recordings import open_recording
+
+    default, recordings = None, {}
+    for entry in args.frames or []:
+        name, sep, path = entry.partition("=")
+        if sep and name in loaded.recipe.recognizers:
+            recordings[name] = open_recording(path)
+        elif sep and not Path(entry).exists():
+            raise CookbotError(f"--frames {entry}: '{name}' is not a recognizer of this recipe "
+                               f"({', '.join(loaded.recipe.recognizers) or 'it has none'})")
+        else:
+            default = open_recording(entry)
+    return ReplayBackend(recordings, default, speed=args.speed)
+
+
+def _backend(args: argparse.Namespace, loaded):
+    if args.backend == "replay":
+        return _replay_backend(args, loaded)
+    if args.backend == "ros2":
+        import importlib.util
+
+        from cookbot.hal.ros2.config import load_robot_config
+
+        if args.config is None:
+            raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
+        config = load_robot_config(args.config)
+        if importlib.util.find_spec("rclpy") is None:
+            raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: install ROS 2 Jazzy and "
+                               "'source /opt/ros/jazzy/setup.bash' before running cookbot")
+        from cookbot.hal.ros2.backend import Ros2Backend
+
+        return Ros2Backend(config)
+    from cookbot.hal.sim.backend import SimBackend
+
+    return SimBackend(seed=args.seed, gui=args.gui)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from cookbot.executive.journal import Journal
+    from cookbot.executive.run import run
+    from cookbot.executive.state import Context, Outcome
+    from cookbot.executive.view import LiveView, PlainView
+    from cookbot.perception.encoders import load_encoder
+    from cookbot.perception.encoding import EmbeddingCache, default_cache_path
+    from cookbot.perception.recognizer import load_recognizer
+    from cookbot.perception.watcher import Watcher
+    from cookbot.recipe.compiler import compile_recipe
+    from cookbot.recipe.loader import load_recipe
+
+    loaded = load_recipe(args.recipe)
+    backend = _backend(args, loaded)
+    watchers = {}
+    if loaded.recognizer_files:
+        spec = args.encoder or loaded.recipe.encoder
+        if spec is None:
+            raise CookbotError(f"{args.recipe}: name the encoder its recognizers need, with 'encoder:' in the "
+                               f"recipe or --encoder SPEC")
+        base = None if args.encoder else loaded.path.parent
+        encoder = load_encoder(spec, base=base)
+        cache = EmbeddingCache(args.cache or default_cache_path())
+        try:
+            watchers = {name: Watcher(load_recognizer(file), encoder, cache)
+                        for name, file in loaded.recognizer_files.items()}
+        finally:
+            cache.close()
+    root = compile_recipe(loaded, watchers)
+    journal = Journal(backend.clock, args.log)
+    if hasattr(backend, "report_truth"):  # the sim writes its ground truth into the journal
+        backend.journal = journal
+    ctx = Context(backend, journal, camera_timeout=args.camera_timeout)
+    live = not args.plain and sys.stdout.isatty()
+    view = LiveView(root, ctx) if live else PlainView()
+    journal.listeners.append(view)
+    try:
+        with backend:
+            if live:
+                with view:
+                    outcome, reason = run(root, ctx, str(args.recipe))
+            else:
+                outcome, reason = run(root, ctx, str(args.recipe))
+    finally:
+        journal.close()
+    fired = [e for e in journal.events if e["event"] == "recognized"]
+    for event in fired:
+        print(f"{event['recognizer']} fired at t = {event['t']:.1f} s")
+    line = f"{loaded.recipe.name}: {outcome.value} at t = {backend.clock.now():.1f} s"
+    print(line + (f" ({reason})" if reason else ""))
+    return {Outcome.SUCCEEDED: 0, Outcome.PREEMPTED: 130}.get(outcome, 1)
+
+
+def add_commands(commands: argparse._SubParsersAction) -> None:
+    """Register run, validate, graph and schema."""
+    run_ = commands.add_parser(
+        "run", help="run a recipe on a backend (replay: a dry run on recorded frames)",
+        description="Compile a recipe into a state machine and run it. Any end other than success "
+                    "(a fault, a timeout with on_timeout: abort, Ctrl-C, SIGTERM) switches every burner off and "
+                    "moves the arms to a safe pose first. Exit status: 0 succeeded, 1 aborted or failed, "
+                    "130 stopped by a signal, 2 bad input.")
+    run_.add_argument("recipe", type=Path, metavar="RECIPE.yaml")
+    run_.add_argument("--backend", choices=("replay", "sim", "ros2"), default="replay",
+                      help="replay: recorded frames, nothing performed (default: replay)")
+    run_.add_argument("--frames", action="append", metavar="[NAME=]PATH",
+                      help="replay: a recording for every wait_until, or NAME=PATH for one recognizer; repeatable")
+    run_.add_argument("--config", type=Path, metavar="ROBOT.yaml", help="ros2: the robot config (docs/ros2.md)")
+    run_.add_argument("--seed", type=int, default=0, help="sim: the kitchen's variation (default: 0)")
+    run_.add_argument("--gui", action="store_true", help="sim: show PyBullet's window")
+    run_.add_argument("--speed", type=float, metavar="FACTOR",
+                      help="replay: virtual seconds per real second, 1 for real time (default: as fast as possible)")
+    run_.add_argument("--encoder", metavar="SPEC", help="override the recipe's encoder (" + ENCODER_HELP + ")")
+    run_.add_argument("--log", type=Path, metavar="FILE.jsonl", help="append the run journal (JSON lines) here")
+    run_.add_argument("--camera-timeout", type=float, default=5.0, metavar="SECONDS",
+                      help="a camera with no frame for this long is a fault (default: 5)")
+    run_.add_argument("--cache", type=Path, metavar="FILE", help="embedding cache for prompt texts")
+    run_.add_argument("--plain", action="store_true", help="one line per event even on a terminal")
+    run_.set_defaults(run=_run)
+
+    val = commands.add_parser("validate", help="check recipes and report every error as file:line:column",
+                              description="Check recipes without running them: every error is reported, "
+                                          "each as file:line:column: message; exit 2 if any.")
+    val.add_argument("recipes", nargs="+", type=Path, metavar="RECIPE.yaml")
+    val.set_defaults(run=_validate)
+
+    gr = commands.add_parser("graph", help="draw a recipe's compiled state machine",
+                             description="Print the compiled state machine as Mermaid or Graphviz dot.")
+    gr.add_argument("recipe", type=Path, metavar="RECIPE.yaml")
+    gr.add_argument("--format", choices=("mermaid", "dot"), default="mermaid", help="(default: mermaid)")
+    gr.set_defaults(run=_graph)
+
+    sch = commands.add_parser("schema", help="print the recipe language as JSON Schema (for editors)")
+    sch.set_defaults(run=_schema)
