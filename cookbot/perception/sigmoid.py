@@ -190,7 +190,8 @@ def fit_sigmoids(
 ) -> SigmoidFit:
     """Fit the sigmoid to each row of ``curves`` (P x T) at once.
 
-    Projected Levenberg-Marquardt started from `_coarse_fit`; each curve stops when a step improves its squared error by less than ``tolerance``
+    Projected Levenberg-Marquardt started from `_coarse_fit`; each curve
+    stops when a step improves its squared error by less than ``tolerance``
     relative, or moves each parameter by less than ``step_tolerance``
     relative; only unfinished curves are evaluated again. A curve that ends
     on the corner ``alpha = 0`` (where ``f = 1/2`` whatever ``beta``: a poor
