@@ -3,8 +3,9 @@
 Each method maps a fitness -- ``E`` for every row of a P x N weight matrix,
 `SimilarityCurves.score` -- to one weight vector. The GA keeps DEAP's toolbox
 with the paper's operators registered by name; only the evaluation differs
-from DEAP's ``eaSimple``: each generation's new individuals are scored in a
-single batch rather than one ``map`` call apiece.
+from DEAP's ``eaSimple``: each generation's new individuals have their genes
+clipped into [0, 1] and are scored in a single batch, rather than one
+``map`` call apiece.
 """
 
 from __future__ import annotations
