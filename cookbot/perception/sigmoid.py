@@ -226,11 +226,11 @@ def _coarse_fit(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarr
     full fit corrects anyway: it halves the memory traffic and makes tanh
     four times cheaper.
     """
-    stride = max(1, curves.shape[1] // _COARSE_POINTS)
+    stride = curves.shape[1] // _COARSE_POINTS
+    if stride < 2:
+        return initial_guess(curves, t)
     sample, times = np.ascontiguousarray(curves[:, ::stride], dtype=np.float32), t[::stride]
     alpha, beta = initial_guess(sample, times)
-    if stride < 2:
-        return alpha, beta
     alpha, beta, _ = _levenberg_marquardt(sample, times, alpha, beta,
                                           max_iterations=20, tolerance=1e-5, step_tolerance=1e-4)
     return alpha, beta
