@@ -4,36 +4,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import yaml
-from pydantic import ValidationError
-
-from cookbot.errors import CookbotError
+from cookbot.yamlsource import Document, SourceErrors, read_document
 
 
-def read_versioned_yaml(path: str | Path, what: str, version_field: str, version: int) -> dict:
-    """A YAML mapping whose ``version_field`` is ``version``; each problem is one `CookbotError`."""
-    path = Path(path)
-    if not path.is_file():
-        raise CookbotError(f"{path}: no such {what} file")
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-        raise CookbotError(f"{path}{where}: not valid YAML ({getattr(err, 'problem', err)})") from None
+def read_versioned_yaml(path: str | Path, what: str, version_field: str, version: int) -> Document:
+    """A YAML mapping (read by `read_document`) whose ``version_field`` is ``version``."""
+    document = read_document(path, what)
+    raw = document.data
     if not isinstance(raw, dict) or version_field not in raw:
-        raise CookbotError(f"{path}: not a cookbot {what} file (no '{version_field}' version field)")
-    if raw[version_field] != version:
-        raise CookbotError(f"{path}: field '{version_field}': format version {raw[version_field]!r} is not "
-                           f"supported (this cookbot reads version {version})")
-    return raw
-
-
-def validation_message(err: ValidationError, prefix: str = "") -> str:
-    """The first problem pydantic found, as ``field 'a.b': message``."""
-    first = err.errors()[0]
-    field = ".".join(str(part) for part in (prefix, *first["loc"]) if part != "") or "(top level)"
-    return f"field '{field}': {first['msg'].removeprefix('Value error, ')}"
+        document.problem((), f"not a cookbot {what} file (no '{version_field}' version field)")
+    elif raw[version_field] != version:
+        document.problem((version_field,), f"field '{version_field}': format version {raw[version_field]!r} is "
+                                           f"not supported (this cookbot reads version {version})")
+    if document.problems:
+        raise SourceErrors(document.problems)
+    return document
 
 
 def write_atomically(path: str | Path, text: str) -> None:

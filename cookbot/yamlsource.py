@@ -1,9 +1,21 @@
-"""YAML read safely, with where every key and item stood: errors as ``file:line:column: message``.
+"""Every YAML file cookbot reads, read one safe way, with where every key and item stood.
 
-Recipes and robot configs are both checked this way: composed into nodes
-(never constructed into objects, so a tag such as ``!!python/object`` is an
-error, not code), with YAML 1.2 booleans (``power: off`` stays the word),
-and every problem collected rather than only the first.
+Recipes, recognizer files, prompt sets, robot configs and recordings'
+``meta.yaml`` all come through `read_document`. The YAML is composed into
+nodes, never constructed into objects, so hostile input is refused cheaply
+and with its position (``file:line:column: message``):
+
+- any tag (``!!python/object/apply:os.system``, on keys too): no YAML
+  construction beyond plain scalars ever runs;
+- anchors and aliases (``&a``, ``*a``): no "billion laughs" expansion, no
+  recursive structure;
+- nesting deeper than `MAX_DEPTH`, files larger than `MAX_BYTES`, duplicate
+  keys (reported at the second one), NUL and other control characters, and
+  bytes that are not UTF-8.
+
+Scalars are plain: strings, numbers, ``null`` and, as in YAML 1.2, only
+``true``/``false`` as booleans (``power: off`` stays the word); dates stay
+strings and ``<<`` is an ordinary key.
 """
 
 from __future__ import annotations
@@ -11,21 +23,56 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
 import yaml
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from cookbot.errors import CookbotError
 
 Location = tuple  # a path of keys and indices into the document
+Model = TypeVar("Model", bound=BaseModel)
+
+#: The largest YAML file cookbot reads (1 MiB): its own files are a few kilobytes.
+MAX_BYTES = 1 << 20
+#: The deepest nesting of mappings, lists and their scalars (a recipe's nested sequences included).
+MAX_DEPTH = 64
+
+_CORE_TAGS = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:null")
+
+
+class _Refused(yaml.MarkedYAMLError):
+    """Valid YAML that cookbot does not read: a tag, an anchor or alias, a duplicate key, deep nesting."""
+
+    def __init__(self, problem: str, mark: yaml.Mark):
+        super().__init__(problem=problem, problem_mark=mark)
 
 
 class _Loader(yaml.SafeLoader):
-    """Safe YAML with YAML 1.2 booleans: only true/false, so ``power: off`` stays the word "off"."""
+    """Composes nodes only, refusing tags, anchors, aliases and nesting deeper than `MAX_DEPTH`."""
+
+    def __init__(self, text: str):
+        super().__init__(text)
+        self._depth = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent) or event.anchor is not None:
+            raise _Refused("anchors and aliases (&name, *name) are not allowed; write the value out", event.start_mark)
+        if event.tag is not None:
+            tag = event.tag.replace("tag:yaml.org,2002:", "!!")
+            raise _Refused(f"tag '{tag}' is not allowed", event.start_mark)
+        if self._depth >= MAX_DEPTH:
+            raise _Refused(f"nested more than {MAX_DEPTH} levels deep", event.start_mark)
+        self._depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
 _Loader.yaml_implicit_resolvers = {
-    first: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:bool"]
+    first: [(tag, regexp) for tag, regexp in resolvers if tag in _CORE_TAGS]
     for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
 _Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
                               list("tTfF"))
@@ -50,7 +97,9 @@ class SourceErrors(CookbotError):
         super().__init__("\n".join(map(str, self.problems)))
 
 
-_PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
+def _line_column(text: str, index: int) -> tuple[int, int]:
+    """1-based line and column of ``text[index]``."""
+    return text.count("\n", 0, index) + 1, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
 class Document:
@@ -60,43 +109,86 @@ class Document:
         self.file = file
         self.positions: dict[Location, tuple[int, int]] = {}
         self.problems: list[Problem] = []
-        loader = _Loader(text)
+        self.data = None
+        loader = None
         try:
+            loader = _Loader(text)
             node = loader.get_single_node()
             self.data = None if node is None else self._convert(loader, node, ())
+        except yaml.reader.ReaderError as err:
+            line, column = _line_column(text, err.position)
+            self.problems.append(Problem(file, line, column, f"character U+{err.character:04X} is not allowed "
+                                                             f"(control characters such as NUL cannot appear in YAML)"))
         except yaml.MarkedYAMLError as err:
             mark = err.problem_mark or err.context_mark
-            self.data = None
-            self.problems.append(Problem(file, mark.line + 1 if mark else 1, mark.column + 1 if mark else 1,
-                                         f"not valid YAML: {err.problem or err.context}"))
+            message = err.problem if isinstance(err, _Refused) else f"not valid YAML: {err.problem or err.context}"
+            self.problems.append(Problem(file, mark.line + 1 if mark else 1, mark.column + 1 if mark else 1, message))
         finally:
-            loader.dispose()
+            if loader is not None:
+                loader.dispose()
 
     def _mark(self, location: Location, node: yaml.Node) -> None:
         self.positions[location] = (node.start_mark.line + 1, node.start_mark.column + 1)
 
     def _convert(self, loader: _Loader, node: yaml.Node, location: Location):
         self._mark(location, node)
-        if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)) and node.tag not in _PLAIN_TAGS:
-            raise yaml.constructor.ConstructorError(None, None, f"tag '{node.tag}' is not allowed in a recipe",
-                                                    node.start_mark)
         if isinstance(node, yaml.MappingNode):
             result = {}
             for key_node, value_node in node.value:
-                key = loader.construct_object(key_node, deep=True)
-                if not isinstance(key, (str, int, float, bool)):
-                    raise yaml.constructor.ConstructorError(None, None, "a key must be a plain value",
-                                                            key_node.start_mark)
+                if not isinstance(key_node, yaml.ScalarNode):
+                    raise _Refused("a key must be a plain value", key_node.start_mark)
+                key = self._scalar(loader, key_node)
+                if key in result:
+                    first_line = self.positions[location + (key,)][0]
+                    raise _Refused(f"duplicate key '{key}' (first at line {first_line})", key_node.start_mark)
                 result[key] = self._convert(loader, value_node, location + (key,))
                 self._mark(location + (key,), key_node)
             return result
         if isinstance(node, yaml.SequenceNode):
             return [self._convert(loader, item, location + (i,)) for i, item in enumerate(node.value)]
-        return loader.construct_object(node, deep=True)
+        return self._scalar(loader, node)
+
+    @staticmethod
+    def _scalar(loader: _Loader, node: yaml.Node) -> object:
+        try:
+            return loader.construct_object(node)
+        except ValueError:  # only an integer of more digits than Python will convert
+            raise _Refused("a number with thousands of digits", node.start_mark) from None
 
     def problem(self, location: Location, message: str) -> None:
         line, column = nearest(self.positions, location)
         self.problems.append(Problem(self.file, line, column, message))
+
+
+def read_document(path: str | Path, what: str) -> Document:
+    """Read the YAML file ``path`` (a ``what``: "recipe", "recognizer", ...) safely and within the limits.
+
+    Raises `CookbotError` for a file that cannot be read and `SourceErrors`
+    for one that is too large, not UTF-8, or not YAML cookbot accepts; the
+    document returned has no problems yet, for its reader to add its own.
+    """
+    path = Path(path)
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_BYTES + 1)
+    except FileNotFoundError:
+        raise CookbotError(f"{path}: no such {what} file") from None
+    except OSError as err:
+        raise CookbotError(f"{path}: cannot read the {what} file ({err.strerror})") from None
+    if len(data) > MAX_BYTES:
+        raise SourceErrors([Problem(path, 1, 1, f"larger than {MAX_BYTES // 1024} KiB, the most a cookbot "
+                                                f"YAML file may be")])
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        before = data[:err.start].decode("utf-8")
+        line, column = _line_column(before, len(before))
+        raise SourceErrors([Problem(path, line, column, f"byte 0x{data[err.start]:02x} is not UTF-8; "
+                                                        f"save the file as UTF-8")]) from None
+    document = Document(path, text)
+    if document.problems:
+        raise SourceErrors(document.problems)
+    return document
 
 
 def nearest(positions: dict[Location, tuple[int, int]], location: Location) -> tuple[int, int]:
@@ -105,7 +197,22 @@ def nearest(positions: dict[Location, tuple[int, int]], location: Location) -> t
     return positions.get(location, (1, 1))
 
 
+def _written(data: object, location: Location) -> object:
+    """The value at ``location`` in ``data`` as the file wrote it, or None where there is none."""
+    for part in location:
+        try:
+            data = data[part]  # type: ignore[index]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return data
+
+
 def pydantic_problems(document: Document, location: Location, err: ValidationError) -> None:
+    """Add each of pydantic's errors to ``document`` at the line of the field it names.
+
+    A value out of range is shown as written (``'1000h'``, not the seconds it
+    was parsed into), cut short if long.
+    """
     for error in err.errors():
         message = error["msg"].removeprefix("Value error, ")
         where = location + tuple(error["loc"])
@@ -113,10 +220,18 @@ def pydantic_problems(document: Document, location: Location, err: ValidationErr
         if error["type"] == "extra_forbidden":
             message = f"unknown field '{error['loc'][-1]}'"
         elif field_name:
-            got = error.get("input")
-            shown = f" (got {got!r})" if isinstance(got, (str, int, float, bool)) and error["type"] != "missing" \
-                and f"'{got}'" not in message else ""
-            message = f"{field_name}: {message}{shown}"
+            got = _written(document.data, where) if where in document.positions else error.get("input")
+            shown = repr(got) if len(repr(got)) <= 40 else repr(got)[:37] + "..."
+            if isinstance(got, (str, int, float, bool)) and error["type"] != "missing" and f"'{got}'" not in message:
+                message += f" (got {shown})"
+            message = f"{field_name}: {message}"
         document.problem(where, message)
 
 
+def validated(document: Document, model: type[Model]) -> Model:
+    """The whole document as ``model``; raise `SourceErrors` naming each bad field's line."""
+    try:
+        return model.model_validate(document.data)
+    except ValidationError as err:
+        pydantic_problems(document, (), err)
+        raise SourceErrors(document.problems) from None

@@ -62,3 +62,11 @@ def tiny_clip(tmp_path_factory):
     checkpoint = folder / "tiny.pt"
     torch.save(model.state_dict(), checkpoint)
     return f"openclip:{config}/{checkpoint}"
+
+
+def expectations(path) -> list[tuple[int, int, str]]:
+    """A corpus file's ``# expect: LINE:COLUMN: message`` comments: the problems loading it must report."""
+    import re
+
+    found = re.findall(r"^# expect: (\d+):(\d+): (.*)$", path.read_text(errors="replace"), re.MULTILINE)
+    return [(int(line), int(column), text) for line, column, text in found]

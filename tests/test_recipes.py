@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from conftest import expectations
 from cookbot.perception.calibration import calibrate
 from cookbot.perception.optimize import GASettings
 from cookbot.perception.synthetic import synthetic_similarities
@@ -34,11 +35,6 @@ def corpus(tmp_path_factory):
     return folder
 
 
-def expectations(path: Path) -> list[tuple[int, int, str]]:
-    found = re.findall(r"^# expect: (\d+):(\d+): (.*)$", path.read_text(), re.MULTILINE)
-    return [(int(line), int(column), text) for line, column, text in found]
-
-
 @pytest.mark.parametrize("name", [p.name for p in BAD])
 def test_each_malformed_recipe_reports_its_error_where_it_is(corpus, name):
     path = corpus / name
@@ -62,7 +58,8 @@ def test_validate_prints_every_error_as_file_line_column_and_exits_2(corpus):
 
 def test_a_valid_recipe_gets_a_one_line_summary(corpus, tmp_path):
     recipe = tmp_path / "fine.yaml"
-    recipe.write_text(f"name: fine\nrecognizers: {{water_boiling: {corpus / 'ok.yaml'}}}\nsteps:\n"
+    recipe.write_text(f"name: fine\nencoder: openclip:ViT-B-32/openai\n"
+                      f"recognizers: {{water_boiling: {corpus / 'ok.yaml'}}}\nsteps:\n"
                       "  - stove: {burner: front_left, power: off}\n"
                       "  - wait_until: {recognizer: water_boiling, timeout: 1h 5min}\n")
     result = subprocess.run([sys.executable, "-m", "cookbot.cli", "validate", str(recipe)],
@@ -79,7 +76,7 @@ def test_durations(text, seconds):
     assert parse_duration(text) == pytest.approx(seconds)
 
 
-@pytest.mark.parametrize("text", ["3 minutes", "", "min", "-5s", True, "5"])
+@pytest.mark.parametrize("text", ["3 minutes", "", "min", "5 s -", True, "5", None])
 def test_bad_durations(text):
     with pytest.raises(ValueError):
         parse_duration(text)

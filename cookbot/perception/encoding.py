@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from cookbot.errors import CookbotError
+from cookbot.limits import check_box
 from cookbot.perception.encoders import Encoder
 from cookbot.perception.prompts import Prompt
 from cookbot.perception.recordings import Frame, Recording, checked_frames, report_corrupt
@@ -67,9 +68,10 @@ class RegionOfInterest:
     bottom: float = 1.0
 
     def __post_init__(self) -> None:
-        if not (0 <= self.left < self.right <= 1 and 0 <= self.top < self.bottom <= 1):
-            raise CookbotError(f"region of interest {self.as_list()} must satisfy 0 <= left < right <= 1 "
-                               f"and 0 <= top < bottom <= 1")
+        try:
+            check_box(self.as_list())
+        except ValueError as err:
+            raise CookbotError(f"region of interest {err}") from None
 
     @classmethod
     def parse(cls, text: str) -> RegionOfInterest:

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import Field
 
-from cookbot.errors import CookbotError
-from cookbot.files import read_versioned_yaml, validation_message, write_atomically
+from cookbot.files import read_versioned_yaml, write_atomically
+from cookbot.limits import Strict
+from cookbot.yamlsource import validated
 
 #: The paper's five articles, the last being none.
 ARTICLES = ("a", "the", "this", "that", "")
@@ -28,17 +30,13 @@ FORMS = (
 MAX_PROMPTS = 50
 
 
-class Prompt(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
+class Prompt(Strict):
     text: str = Field(min_length=1)
-    polarity: int = Field(description="+1: the change has happened; -1: it has not")
+    polarity: Literal[1, -1] = Field(description="+1: the change has happened; -1: it has not")
 
 
-class PromptSpec(BaseModel):
+class PromptSpec(Strict):
     """What to say about one state change; every combination becomes a prompt."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
 
     object: str = Field(min_length=1, description="what changes, e.g. 'water'")
     container: str | None = Field(default=None, description="where it is, e.g. 'pot'")
@@ -97,19 +95,14 @@ def save_prompt_set(path: str | Path, prompts: list[Prompt], spec: PromptSpec | 
     write_atomically(path, yaml.safe_dump(body, sort_keys=False, allow_unicode=True))
 
 
+class PromptSet(Strict):
+    """A prompt-set file's contents."""
+
+    cookbot_prompts: Literal[1] = PROMPTS_FORMAT
+    spec: dict | None = Field(default=None, description="the PromptSpec it was generated from, for the record")
+    prompts: list[Prompt] = Field(min_length=1)
+
+
 def load_prompt_set(path: str | Path) -> list[Prompt]:
-    """Read a prompt-set file; a bad one is one `CookbotError` naming the file and field."""
-    raw = read_versioned_yaml(path, "prompt-set", "cookbot_prompts", PROMPTS_FORMAT)
-    entries = raw.get("prompts")
-    if not isinstance(entries, list) or not entries:
-        raise CookbotError(f"{path}: field 'prompts' must be a non-empty list")
-    prompts = []
-    for index, entry in enumerate(entries):
-        try:
-            prompt = Prompt.model_validate(entry)
-        except ValidationError as err:
-            raise CookbotError(f"{path}: {validation_message(err, f'prompts.{index}')}") from None
-        if prompt.polarity not in (1, -1):
-            raise CookbotError(f"{path}: field 'prompts.{index}.polarity' must be +1 or -1, got {prompt.polarity}")
-        prompts.append(prompt)
-    return prompts
+    """Read a prompt-set file; raise `SourceErrors` naming each bad field as ``file:line:column``."""
+    return validated(read_versioned_yaml(path, "prompt-set", "cookbot_prompts", PROMPTS_FORMAT), PromptSet).prompts

@@ -16,29 +16,27 @@ from typing import Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationInfo, field_validator
 
 from cookbot.errors import CookbotError
-from cookbot.files import read_versioned_yaml, validation_message, write_atomically
+from cookbot.files import read_versioned_yaml, write_atomically
+from cookbot.limits import Box, Fraction, FrameRate, Probability, Seconds, Strict
 from cookbot.perception.curves import EDGE_TOLERANCE, moving_average, window_starts
 from cookbot.perception.similarity import SimilarityData
+from cookbot.yamlsource import validated
 
 FORMAT_VERSION = 1
 #: The paper's detection threshold ``C_thre`` on the averaged scaled similarity.
 THRESHOLD = 0.8
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class WeightedPrompt(_Strict):
+class WeightedPrompt(Strict):
     text: str = Field(min_length=1)
     polarity: Literal[1, -1]
-    weight: float = Field(ge=0.0, le=1.0)
+    weight: Fraction
 
 
-class SigmoidSummary(_Strict):
+class SigmoidSummary(Strict):
     """The sigmoid fitted at calibration; ``alpha``/``beta`` in frames and in seconds."""
 
     alpha: float = Field(ge=0.0)
@@ -49,7 +47,7 @@ class SigmoidSummary(_Strict):
     E: float = Field(ge=0.0)
 
 
-class Calibration(_Strict):
+class Calibration(Strict):
     """Where and how the weights were found, so a result can be reproduced."""
 
     method: Literal["ga", "one", "all"]
@@ -61,30 +59,37 @@ class Calibration(_Strict):
     seconds: float = Field(ge=0.0)
 
 
-class RecognizerSpec(_Strict):
-    """The recognizer file's contents, validated field by field on load."""
+class RecognizerSpec(Strict):
+    """The recognizer file's contents, validated field by field on load (ranges: `cookbot.limits`)."""
 
     cookbot_recognizer: Literal[1] = FORMAT_VERSION
     name: str = Field(min_length=1)
     encoder: str | None = None
-    roi: tuple[float, float, float, float] | None = Field(
+    roi: Box | None = Field(
         default=None, description="crop box (left, top, right, bottom), normalised, applied before encoding")
     prompts: list[WeightedPrompt] = Field(min_length=1)
-    window_seconds: float = Field(ge=0.0)
-    fps: float | None = Field(default=None, gt=0.0)
+    window_seconds: Seconds
+    fps: FrameRate | None = None
     a_min: float
     a_max: float
-    threshold: float = THRESHOLD
+    threshold: Probability = THRESHOLD
     fit: SigmoidSummary
     calibration: Calibration
 
-    @model_validator(mode="after")
-    def _check(self) -> RecognizerSpec:
-        if not self.a_max > self.a_min:
-            raise ValueError(f"a_max ({self.a_max}) must be greater than a_min ({self.a_min})")
-        if sum(p.weight for p in self.prompts) <= 0:
-            raise ValueError("prompts: at least one weight must be positive")
-        return self
+    @field_validator("prompts")
+    @classmethod
+    def _some_weight(cls, prompts: list[WeightedPrompt]) -> list[WeightedPrompt]:
+        if sum(p.weight for p in prompts) <= 0:
+            raise ValueError("at least one weight must be positive")
+        return prompts
+
+    @field_validator("a_max")
+    @classmethod
+    def _above_a_min(cls, a_max: float, info: ValidationInfo) -> float:
+        a_min = info.data.get("a_min")
+        if a_min is not None and not a_max > a_min:
+            raise ValueError(f"must be greater than a_min ({a_min})")
+        return a_max
 
     @property
     def weights(self) -> np.ndarray:
@@ -100,12 +105,8 @@ class RecognizerSpec(_Strict):
 
 
 def load_recognizer(path: str | Path) -> RecognizerSpec:
-    """Read a recognizer file; any problem is one `CookbotError` naming the file and field."""
-    raw = read_versioned_yaml(path, "recognizer", "cookbot_recognizer", FORMAT_VERSION)
-    try:
-        return RecognizerSpec.model_validate(raw)
-    except ValidationError as err:
-        raise CookbotError(f"{path}: {validation_message(err)}") from None
+    """Read a recognizer file; raise `SourceErrors` naming each bad field as ``file:line:column``."""
+    return validated(read_versioned_yaml(path, "recognizer", "cookbot_recognizer", FORMAT_VERSION), RecognizerSpec)
 
 
 @dataclass(frozen=True)

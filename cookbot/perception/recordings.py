@@ -19,8 +19,11 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from pydantic import ConfigDict
 
 from cookbot.errors import CookbotError
+from cookbot.limits import FrameRate, Strict
+from cookbot.yamlsource import SourceErrors, read_document, validated
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
 VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm")
@@ -81,20 +84,26 @@ def meta_path(path: Path) -> Path:
     return path / "meta.yaml" if path.is_dir() else path.with_name(path.stem + ".meta.yaml")
 
 
-def _read_meta(recording_path: Path) -> dict:
+class Annotations(Strict):
+    """A recording's ``meta.yaml``: the frame rate and ``t_data``, plus whatever its writer recorded."""
+
+    model_config = ConfigDict(extra="allow")
+
+    fps: FrameRate | None = None
+    t_data: float | None = None
+
+
+def _read_meta(recording_path: Path) -> Annotations:
     meta_file = meta_path(recording_path)
     if not meta_file.is_file():
-        return {}
-    try:
-        meta = yaml.safe_load(meta_file.read_text()) or {}
-    except yaml.YAMLError as err:
-        raise CookbotError(f"{meta_file}: not valid YAML ({err})") from None
-    if not isinstance(meta, dict):
-        raise CookbotError(f"{meta_file}: must be a mapping (fps, t_data, ...)")
-    for name in ("fps", "t_data"):
-        if name in meta and not isinstance(meta[name], (int, float)):
-            raise CookbotError(f"{meta_file}: field '{name}' must be a number, got {meta[name]!r}")
-    return meta
+        return Annotations()
+    document = read_document(meta_file, "recording annotations")
+    if document.data is None:
+        return Annotations()
+    if not isinstance(document.data, dict):
+        document.problem((), "annotations are a mapping (fps, t_data, ...)")
+        raise SourceErrors(document.problems)
+    return validated(document, Annotations)
 
 
 def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> list[float]:
@@ -118,7 +127,7 @@ def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> li
 
 def _open_folder(folder: Path, fps: float | None) -> Recording:
     meta = _read_meta(folder)
-    fps = fps if fps is not None else meta.get("fps")
+    fps = fps if fps is not None else meta.fps
     files = sorted(p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
     timestamps = _folder_timestamps(folder, files, fps) if files else []
 
@@ -127,7 +136,7 @@ def _open_folder(folder: Path, fps: float | None) -> Recording:
             data = file.read_bytes()
             yield Frame(index, stamp, content_key(data), lambda data=data: decode_image(data))
 
-    return Recording(folder, "folder", frames, meta.get("t_data"), fps, len(files))
+    return Recording(folder, "folder", frames, meta.t_data, fps, len(files))
 
 
 def _open_video(path: Path, fps: float | None) -> Recording:
@@ -159,7 +168,7 @@ def _open_video(path: Path, fps: float | None) -> Recording:
         finally:
             capture.release()
 
-    return Recording(path, "video", frames, _read_meta(path).get("t_data"), rate, length)
+    return Recording(path, "video", frames, _read_meta(path).t_data, rate, length)
 
 
 _RAW_ENCODINGS = {"rgb8": (3, None), "bgr8": (3, "BGR"), "rgba8": (4, None), "bgra8": (4, "BGR"), "mono8": (1, None)}
@@ -216,7 +225,7 @@ def _open_bag(path: Path, topic: str | None) -> Recording:
                     stamp = bag_time * 1e-9
                 yield Frame(index, stamp, content_key(bytes(raw)), lambda m=message: image_from_message(m))
 
-    return Recording(path, "rosbag2", frames, _read_meta(path).get("t_data"), None, counts[topic])
+    return Recording(path, "rosbag2", frames, _read_meta(path).t_data, None, counts[topic])
 
 
 def open_recording(path: str | Path, fps: float | None = None, topic: str | None = None) -> Recording:

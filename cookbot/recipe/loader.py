@@ -1,9 +1,10 @@
 """Loading recipes: safe YAML, every error found at once, each as ``file:line:column: message``.
 
 The YAML is read by `cookbot.yamlsource` (safe, with positions), then
-checked step by step and as a whole: unknown step kinds, bad fields and durations, recognizers that
-are missing, unreadable or calibrated with another encoder, and a burner or
-arm used by two parallel branches at once.
+checked step by step and as a whole: unknown step kinds, bad fields and
+numbers out of range (`cookbot.limits`), recognizers that are missing,
+unreadable, without the recipe's ``encoder:`` or calibrated with another
+encoder, and a burner or arm used by two parallel branches at once.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from cookbot.errors import CookbotError
 from cookbot.recipe.schema import (
     STEP_KINDS, ParallelStep, Recipe, RobotStep, SequenceStep, Step, StoveStep, WaitUntilStep,
 )
-from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems
+from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems, read_document
 
 
 @dataclass
@@ -116,6 +117,9 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
     from cookbot.perception.recognizer import load_recognizer
 
     expected = None
+    if recipe.recognizers and not recipe.encoder:
+        document.problem(("recognizers",), "recognizers need the encoder they were calibrated with: name it with "
+                                           "'encoder:' (e.g. encoder: openclip:cookbot-sim)")
     if recipe.encoder:
         try:
             expected = encoder_id(recipe.encoder, base)
@@ -126,8 +130,9 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
         file = (base / relative).resolve()
         try:
             spec = load_recognizer(file)
-        except CookbotError as err:
-            document.problem(("recognizers", name), f"recognizer '{name}': {err}")
+        except CookbotError as err:  # one line, or a `SourceErrors` line per problem in the recognizer file
+            for line in str(err).splitlines():
+                document.problem(("recognizers", name), f"recognizer '{name}': {line}")
             continue
         if expected and spec.encoder and spec.encoder != expected:
             document.problem(("recognizers", name), f"recognizer '{name}' was calibrated with encoder "
@@ -139,14 +144,8 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
 def load_recipe(path: str | Path) -> LoadedRecipe:
     """Read and check a recipe; raise `SourceErrors` listing every problem found."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except (OSError, UnicodeDecodeError) as err:
-        raise CookbotError(f"{path}: cannot read the recipe ({getattr(err, 'strerror', None) or err})") from None
-    document = Document(path, text)
+    document = read_document(path, "recipe")
     data = document.data
-    if document.problems:
-        raise SourceErrors(document.problems)
     if not isinstance(data, dict):
         document.problem((), "a recipe is a mapping with 'name', 'recognizers' and 'steps'")
         raise SourceErrors(document.problems)

@@ -12,46 +12,56 @@ a list of steps. Each step is a one-key mapping whose key is its kind::
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from cookbot.hal import POWERS
+from cookbot.limits import MAX_SECONDS, Probability, Seconds, Strict, Strokes
 
 _UNITS = {"ms": 0.001, "s": 1.0, "sec": 1.0, "min": 60.0, "h": 3600.0}
 _DURATION_PART = re.compile(r"\s*(\d+(?:\.\d+)?)\s*(ms|sec|s|min|h)\s*")
+_DURATION_HINT = "a duration is a number with a unit, e.g. 90s, 3min, 1h 5min"
 
 
 def parse_duration(value: object) -> float:
-    """``90s``, ``3min``, ``1h 5min``, ``2.5 min``, ``250ms`` (or a number of seconds) -> seconds."""
+    """``90s``, ``3min``, ``1h 5min``, ``2.5 min``, ``250ms`` (or a number of seconds) -> seconds.
+
+    Only the spelling is checked here; the range (`cookbot.limits.Seconds`)
+    is the field's, so ``-5``, ``-5s`` and ``.nan`` get the same messages.
+    """
     if isinstance(value, bool):
-        raise ValueError("a duration is a number with a unit, e.g. 90s, 3min, 1h 5min")
+        raise ValueError(_DURATION_HINT)
     if isinstance(value, (int, float)):
-        seconds = float(value)
-    elif isinstance(value, str) and value.strip():
-        text, seconds, position = value.strip(), 0.0, 0
-        while position < len(text):
-            match = _DURATION_PART.match(text, position)
-            if match is None:
-                raise ValueError(f"bad duration '{value}': use a number and a unit (ms, s, min, h), e.g. 90s, 3min, 1h 5min")
-            seconds += float(match.group(1)) * _UNITS[match.group(2)]
-            position = match.end()
-    else:
-        raise ValueError("a duration is a number with a unit, e.g. 90s, 3min, 1h 5min")
-    if seconds < 0:
-        raise ValueError(f"a duration cannot be negative, got {value}")
-    return seconds
+        try:
+            return float(value)
+        except OverflowError:  # an integer beyond any float: refused as infinite
+            return math.copysign(math.inf, value)
+    if not isinstance(value, str) or not value.strip():
+        raise ValueError(_DURATION_HINT)
+    text = value.strip()
+    sign, text = (-1.0, text[1:]) if text.startswith("-") else (1.0, text)
+    seconds, position = 0.0, 0
+    while position < len(text):
+        match = _DURATION_PART.match(text, position)
+        if match is None:
+            raise ValueError(f"bad duration '{value}': use a number and a unit (ms, s, min, h), e.g. 90s, 3min, 1h 5min")
+        seconds += float(match.group(1)) * _UNITS[match.group(2)]
+        position = match.end()
+    return sign * seconds
 
 
-Duration = Annotated[float, BeforeValidator(parse_duration)]
+_DURATION_SCHEMA = WithJsonSchema({"anyOf": [
+    {"type": "number", "minimum": 0, "maximum": MAX_SECONDS},
+    {"type": "string", "pattern": r"^-?(\s*\d+(\.\d+)?\s*(ms|sec|s|min|h)\s*)+$"}]})
+#: A wait: 0 to 24 h (`MAX_SECONDS`), as seconds or with units.
+Duration = Annotated[Seconds, BeforeValidator(parse_duration), _DURATION_SCHEMA]
+#: A timeout: longer than 0, at most 24 h.
+Timeout = Annotated[Seconds, Field(gt=0.0), BeforeValidator(parse_duration), _DURATION_SCHEMA]
 
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class StoveCommand(_Strict):
+class StoveCommand(Strict):
     """Set one burner (or ``all``) to a power level."""
 
     burner: str = Field(min_length=1, description="a burner name, or 'all'")
@@ -68,7 +78,7 @@ ROBOT_FIELDS = {
 }
 
 
-class RobotCommand(_Strict):
+class RobotCommand(Strict):
     """One arm action: pick, place into, pour into, stir, or move to a named pose."""
 
     do: Literal[tuple(ROBOT_FIELDS)]  # type: ignore[valid-type]
@@ -76,7 +86,7 @@ class RobotCommand(_Strict):
     object: str | None = None
     into: str | None = None
     target: str | None = None
-    times: int = Field(default=1, ge=1, description="strokes, for stir")
+    times: Strokes = Field(default=1, description="strokes, for stir")
     pose: str | None = None
 
     @model_validator(mode="after")
@@ -92,36 +102,36 @@ class RobotCommand(_Strict):
         return self
 
 
-class WaitUntil(_Strict):
+class WaitUntil(Strict):
     """Wait until a recognizer says the state has been reached."""
 
     recognizer: str = Field(min_length=1, description="a name from the recipe's recognizers")
-    threshold: float | None = Field(default=None, gt=0.0, le=1.0, description="default: the recognizer's (0.8)")
-    timeout: Duration | None = None
+    threshold: Probability | None = Field(default=None, description="default: the recognizer's (0.8)")
+    timeout: Timeout | None = None
     on_timeout: Literal["abort", "continue"] = "abort"
 
 
-class StoveStep(_Strict):
+class StoveStep(Strict):
     stove: StoveCommand
 
 
-class RobotStep(_Strict):
+class RobotStep(Strict):
     robot: RobotCommand
 
 
-class WaitStep(_Strict):
+class WaitStep(Strict):
     wait: Duration
 
 
-class WaitUntilStep(_Strict):
+class WaitUntilStep(Strict):
     wait_until: WaitUntil
 
 
-class SequenceStep(_Strict):
+class SequenceStep(Strict):
     sequence: list[Step] = Field(min_length=1)
 
 
-class ParallelStep(_Strict):
+class ParallelStep(Strict):
     parallel: list[list[Step]] = Field(min_length=2, description="branches run together; each a list of steps")
 
 
@@ -130,7 +140,7 @@ STEP_KINDS = {"stove": StoveStep, "robot": RobotStep, "wait": WaitStep, "wait_un
               "sequence": SequenceStep, "parallel": ParallelStep}
 
 
-class Recipe(_Strict):
+class Recipe(Strict):
     """A whole recipe file."""
 
     name: str = Field(min_length=1)

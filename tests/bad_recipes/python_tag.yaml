@@ -1,3 +1,3 @@
-# expect: 3:8: not valid YAML: tag 'tag:yaml.org,2002:python/object/apply:os.system' is not allowed in a recipe
+# expect: 3:8: tag '!!python/object/apply:os.system' is not allowed
 name: code in yaml
 steps: !!python/object/apply:os.system ["echo hacked"]

@@ -10,20 +10,16 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, model_validator
 
-from cookbot.errors import CookbotError
-from cookbot.yamlsource import Document, SourceErrors, pydantic_problems
+from cookbot.limits import Strict
+from cookbot.yamlsource import SourceErrors, read_document, validated
 
 ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex", "forearm_roll", "wrist_flex",
               "wrist_roll")
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Camera(_Strict):
+class Camera(Strict):
     """The image topic the recognizers watch (sensor-data QoS)."""
 
     topic: str = "/wide_stereo/left/image_color"
@@ -31,7 +27,7 @@ class Camera(_Strict):
     timeout: float = Field(default=5.0, gt=0, description="s without a frame before the run stops safely")
 
 
-class Arm(_Strict):
+class Arm(Strict):
     """One arm's controllers: control_msgs FollowJointTrajectory and GripperCommand actions."""
 
     trajectory_action: str
@@ -48,7 +44,7 @@ def _pr2_arm(side: str) -> Arm:
                gripper_action=f"/{side}_gripper_controller/gripper_action")
 
 
-class Burner(_Strict):
+class Burner(Strict):
     """How one burner is driven: stoves have no standard message, so each lab says.
 
     ``topic``: a std_msgs/String with the power word (off, low, medium, high);
@@ -59,7 +55,7 @@ class Burner(_Strict):
     name: str = Field(min_length=1)
 
 
-class Heartbeat(_Strict):
+class Heartbeat(Strict):
     """Published while a run is alive; a stove driver switches off when it stops (the dead-man contract)."""
 
     topic: str = "/cookbot/heartbeat"
@@ -74,7 +70,7 @@ class Heartbeat(_Strict):
         return self
 
 
-class RobotConfig(_Strict):
+class RobotConfig(Strict):
     """The whole file."""
 
     cookbot_robot: Literal[1] = 1
@@ -108,18 +104,8 @@ class RobotConfig(_Strict):
 
 def load_robot_config(path: str | Path) -> RobotConfig:
     """Read and check a robot config; raise `SourceErrors` naming each bad field's line."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise CookbotError(f"{path}: cannot read the robot config ({err.strerror})") from None
-    document = Document(path, text)
-    if not document.problems and not isinstance(document.data, dict):
+    document = read_document(path, "robot config")
+    if not isinstance(document.data, dict):
         document.problem((), "a robot config is a mapping with 'cookbot_robot: 1', 'camera', 'arms', 'stove'")
-    if document.problems:
         raise SourceErrors(document.problems)
-    try:
-        return RobotConfig.model_validate(document.data)
-    except ValidationError as err:
-        pydantic_problems(document, (), err)
-        raise SourceErrors(document.problems) from None
+    return validated(document, RobotConfig)

@@ -1,0 +1,54 @@
+"""The ranges of the numbers cookbot reads from files, as field types checked where they enter.
+
+A recipe, recognizer file, prompt set, robot config or recording's
+``meta.yaml`` is validated by pydantic models built on `Strict`, which
+refuses NaN and infinity in every float field; the types below add each
+quantity's range, with the limits named here, so ``validate`` refuses a
+value that would hang, overflow or misfire at run time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Annotated
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+
+#: The longest wait, timeout or averaging window, in seconds (24 h): longer is a typo, not a recipe.
+MAX_SECONDS = 24 * 3600.0
+#: The highest camera frame rate a recognizer or recording may name.
+MAX_FPS = 1000.0
+#: The most strokes one ``stir`` may take; a robot action cannot be interrupted midway.
+MAX_STROKES = 1000
+
+
+class Strict(BaseModel):
+    """Unknown fields are errors, values are frozen, and no float may be NaN or infinite."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+#: A detection threshold on a scaled similarity: 0 < t <= 1.
+Probability = Annotated[float, Field(gt=0.0, le=1.0)]
+#: A share or a normalised coordinate: 0 <= x <= 1.
+Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
+#: A span of time in seconds: 0 <= s <= MAX_SECONDS.
+Seconds = Annotated[float, Field(ge=0.0, le=MAX_SECONDS)]
+#: Frames per second: 0 < fps <= MAX_FPS.
+FrameRate = Annotated[float, Field(gt=0.0, le=MAX_FPS)]
+#: Strokes of a stir: 1 to MAX_STROKES.
+Strokes = Annotated[int, Field(ge=1, le=MAX_STROKES)]
+
+
+def check_box(box: Sequence[float]) -> tuple[float, float, float, float]:
+    """A crop box (left, top, right, bottom) in normalised coordinates, or ValueError saying why not."""
+    if len(box) != 4:
+        raise ValueError(f"must be 4 numbers (left, top, right, bottom), got {len(box)}")
+    left, top, right, bottom = box
+    if not (0 <= left < right <= 1 and 0 <= top < bottom <= 1):
+        raise ValueError(f"{list(box)} must satisfy 0 <= left < right <= 1 and 0 <= top < bottom <= 1")
+    return left, top, right, bottom
+
+
+#: A crop box, ordered and inside the image.
+Box = Annotated[tuple[float, ...], AfterValidator(check_box)]

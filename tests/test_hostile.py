@@ -1,0 +1,198 @@
+"""Hostile files: every YAML cookbot reads is refused quickly, in one line per problem, at file:line:column.
+
+The committed corpus is ``tests/hostile/recipes`` (each file says what it
+must report in ``# expect:`` comments); the files too large to commit are
+made here. Before these limits, the billion-laughs file took 76 s and 5.8
+GB, a 5000-deep block a RecursionError, a 1 MB recipe about 7 s.
+"""
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import expectations
+from cookbot.hal.ros2.config import load_robot_config
+from cookbot.perception.prompts import load_prompt_set
+from cookbot.perception.recognizer import load_recognizer
+from cookbot.perception.recordings import open_recording
+from cookbot.recipe.loader import load_recipe
+from cookbot import yamlsource
+from cookbot.yamlsource import MAX_BYTES, SourceErrors
+
+CORPUS = Path(__file__).parent / "hostile"
+RECIPES = sorted((CORPUS / "recipes").glob("*.yaml"))
+COOKBOT = Path(sys.executable).with_name("cookbot")  # the installed console script, as a user runs it
+
+
+def _laughs(levels: int = 9, fan: int = 10) -> str:
+    lines = ["# expect: 3:5: anchors and aliases", "name: billion laughs", "a0: &a0 [{wait: 1s}]"]
+    lines += [f"a{i}: &a{i} [" + ", ".join([f"{{sequence: *a{i - 1}}}"] * fan) + "]" for i in range(1, levels)]
+    return "\n".join(lines + [f"steps: *a{levels - 1}"]) + "\n"
+
+
+#: Hostile recipes made at test time: name -> text, with its ``# expect:`` line.
+GENERATED = {
+    "laughs_1e9.yaml": _laughs(),
+    "block_5000_deep.yaml": "# expect: 4:127: nested more than 64 levels deep\nname: deep\nsteps:\n" + "- " * 5000 + "x\n",
+    "flow_5000_deep.yaml": "# expect: 3:381: nested more than 64 levels deep\nname: deep\nsteps: "
+                           + "[{sequence: " * 5000 + "[{wait: 1s}]" + "}]" * 5000 + "\n",
+    "number_5000_digits.yaml": "# expect: 4:11: a number with thousands of digits\nname: n\nsteps:\n  - wait: "
+                               + "9" * 5000 + "\n",
+    "over_1_MiB.yaml": "# expect: 1:1: larger than 1024 KiB\nname: big\nsteps:\n" + "  - wait: 1s\n" * (MAX_BYTES // 12),
+}
+CASES = [p.name for p in RECIPES] + sorted(GENERATED)
+
+
+@pytest.fixture
+def hostile(tmp_path):
+    """The path of a hostile recipe by name: from the corpus, or written now into tmp_path."""
+    def path(name: str) -> Path:
+        if name not in GENERATED:
+            return CORPUS / "recipes" / name
+        (tmp_path / name).write_text(GENERATED[name])
+        return tmp_path / name
+    return path
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_hostile_recipe_is_refused_at_once_where_it_is(hostile, name):
+    path = hostile(name)
+    started = time.perf_counter()
+    with pytest.raises(SourceErrors) as raised:
+        load_recipe(path)
+    elapsed = time.perf_counter() - started
+    expected = expectations(path)
+    problems = raised.value.problems
+    assert [(p.line, p.column) for p in problems] == [(line, column) for line, column, _ in expected], str(raised.value)
+    assert all(text in p.message for p, (_, _, text) in zip(problems, expected)), str(raised.value)
+    assert elapsed < 0.5, f"{name} took {elapsed:.2f} s to refuse"
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_validate_cli_refuses_hostile_recipe_in_one_line_per_problem(hostile, name, tmp_path):
+    path = hostile(name)
+    started = time.perf_counter()
+    result = subprocess.run([str(COOKBOT), "validate", str(path)], cwd=tmp_path, capture_output=True, text=True,
+                            timeout=60)
+    elapsed = time.perf_counter() - started
+    lines = result.stderr.splitlines()
+    assert result.returncode == 2 and "Traceback" not in result.stderr and result.stdout == ""
+    assert [line.split(": ", 1)[0] for line in lines] == [f"{path}:{line}:{column}" for line, column, _ in
+                                                          expectations(path)], result.stderr
+    # Python and pydantic start in about 0.3 s; the limit leaves room for a busy machine, not for expansion.
+    assert elapsed < 2.0, f"validate {name} took {elapsed:.2f} s"
+
+
+def test_a_tag_on_a_key_runs_nothing(tmp_path, monkeypatch):
+    """The corpus payload really runs under an unsafe loader; cookbot's loader refuses it, and is the safe one."""
+    text = (CORPUS / "recipes" / "tag_on_key.yaml").read_text()
+    marker = tmp_path / "cookbot-hostile-marker"
+    monkeypatch.chdir(tmp_path)
+    result = subprocess.run([str(COOKBOT), "validate", str(CORPUS / "recipes" / "tag_on_key.yaml")],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and "tag '!!python/object/apply:os.system' is not allowed" in result.stderr
+    assert not marker.exists()
+    with pytest.raises(SourceErrors, match="is not allowed"):
+        yamlsource.read_document(CORPUS / "recipes" / "tag_on_key.yaml", "recipe")
+    assert not marker.exists()
+    assert issubclass(yamlsource._Loader, yaml.SafeLoader)  # the tag refusal has a safe constructor behind it
+    yaml.load(text, Loader=yaml.UnsafeLoader)  # what the file would do to a reader that constructs objects
+    assert marker.exists()
+
+
+#: Every reader of a YAML file (recipe, recognizer, prompt set, robot config, a recording's meta.yaml):
+#: the file it reads and how.
+READERS = {"recipe": ("r.yaml", load_recipe), "recognizer": ("r.yaml", load_recognizer),
+           "prompt set": ("p.yaml", load_prompt_set), "robot config": ("robot.yaml", load_robot_config),
+           "meta.yaml": ("recording/meta.yaml", lambda path: open_recording(path.parent))}
+#: YAML that none of them reads, whatever the file is: (content, "line:column: message").
+UNREADABLE = {
+    "alias": (b"a: &x 1\nb: *x\n", "1:4: anchors and aliases (&name, *name) are not allowed"),
+    "duplicate key": (b"a: 1\nb: 2\na: 3\n", "3:1: duplicate key 'a' (first at line 1)"),
+    "not UTF-8": (b"a: 1\nb: caf\xe9\n", "2:7: byte 0xe9 is not UTF-8"),
+    "NUL": (b"a: 1\nb: x\x00y\n", "2:5: character U+0000 is not allowed"),
+    "tag": (b"a: !!binary aGk=\n", "1:4: tag '!!binary' is not allowed"),
+    "deep": (b"a: " + b"[" * 100 + b"]" * 100 + b"\n", "1:67: nested more than 64 levels deep"),
+    "large": (b"a: 1\n" + b"#" * MAX_BYTES + b"\n", "1:1: larger than 1024 KiB"),
+}
+
+
+@pytest.mark.parametrize("kind", UNREADABLE)
+@pytest.mark.parametrize("reader", READERS)
+def test_every_yaml_reader_refuses_the_same_way(tmp_path, reader, kind):
+    content, expected = UNREADABLE[kind]
+    name, read = READERS[reader]
+    path = tmp_path / name
+    path.parent.mkdir(exist_ok=True)
+    path.write_bytes(content)
+    with pytest.raises(SourceErrors) as raised:
+        read(path)
+    assert str(raised.value).startswith(f"{path}:{expected}") and "\n" not in str(raised.value)
+
+
+def _recognizer(tmp_path: Path, old: str, new: str) -> Path:
+    text = (CORPUS / "recognizer.yaml").read_text()
+    assert old in text
+    path = tmp_path / "recognizer.yaml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+@pytest.mark.parametrize("old, new, expected", [
+    ("threshold: 0.8", "threshold: -1", "12:1: threshold: Input should be greater than 0 (got -1)"),
+    ("threshold: 0.8", "threshold: 5", "12:1: threshold: Input should be less than or equal to 1 (got 5)"),
+    ("threshold: 0.8", "threshold: .nan", "12:1: threshold: Input should be a finite number (got nan)"),
+    ("window_seconds: 3.0", "window_seconds: .inf", "8:1: window_seconds: Input should be a finite number (got inf)"),
+    ("window_seconds: 3.0", "window_seconds: 1.0e6", "8:1: window_seconds: Input should be less than or equal to 86400"),
+    ("fps: 10.0", "fps: 1.0e300", "9:1: fps: Input should be less than or equal to 1000 (got '1.0e300')"),
+    ("fps: 10.0", "fps: 0", "9:1: fps: Input should be greater than 0 (got 0)"),
+    ("a_min: -0.01", "a_min: -.inf", "10:1: a_min: Input should be a finite number (got -inf)"),
+    ("a_max: 0.02", "a_max: -0.02", "11:1: a_max: must be greater than a_min (-0.01) (got -0.02)"),
+    ("roi: [0.2, 0.3, 0.8, 0.9]", "roi: [0.9, 0.9, 0.1, 0.1]",
+     "4:1: roi: [0.9, 0.9, 0.1, 0.1] must satisfy 0 <= left < right <= 1 and 0 <= top < bottom <= 1"),
+    ("roi: [0.2, 0.3, 0.8, 0.9]", "roi: [0.2, 0.3]", "4:1: roi: must be 4 numbers (left, top, right, bottom), got 2"),
+    ("weight: 0.75", "weight: 2", "6:49: prompts.0.weight: Input should be less than or equal to 1 (got 2)"),
+    ("E: 211.7", "E: .nan", "13:93: fit.E: Input should be a finite number (got nan)"),
+])
+def test_recognizer_numbers_are_checked_on_load(tmp_path, old, new, expected):
+    path = _recognizer(tmp_path, old, new)
+    with pytest.raises(SourceErrors) as raised:
+        load_recognizer(path)
+    assert str(raised.value).startswith(f"{path}:{expected}") and "\n" not in str(raised.value)
+
+
+def test_validate_refuses_a_recipe_whose_recognizer_has_a_bad_threshold(tmp_path):
+    """F-9: a threshold of -1 fired at t = 0 s; now the recipe does not validate."""
+    path = _recognizer(tmp_path, "threshold: 0.8", "threshold: -1")
+    recipe = tmp_path / "recipe.yaml"
+    recipe.write_text("name: r\nencoder: openclip:ViT-B-32/openai\nrecognizers: {water_boiling: recognizer.yaml}\n"
+                      "steps:\n  - wait_until: {recognizer: water_boiling}\n")
+    result = subprocess.run([str(COOKBOT), "validate", str(recipe)], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and result.stderr == (
+        f"{recipe}:3:15: recognizer 'water_boiling': {path}:12:1: threshold: Input should be greater than 0 "
+        f"(got -1)\n")
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("fps: -10\nt_data: 3.0\n", "1:1: fps: Input should be greater than 0 (got -10)"),
+    ("fps: 10\nt_data: .nan\n", "2:1: t_data: Input should be a finite number (got nan)"),
+])
+def test_recording_annotations_are_checked(tmp_path, text, expected):
+    (tmp_path / "meta.yaml").write_text(text)
+    with pytest.raises(SourceErrors) as raised:
+        open_recording(tmp_path)
+    assert str(raised.value) == f"{tmp_path / 'meta.yaml'}:{expected}"
+
+
+def test_prompt_set_fields_and_bytes(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text("cookbot_prompts: 1\nprompts:\n- {text: boiling water, polarity: 0}\n")
+    with pytest.raises(SourceErrors, match=r"p.yaml:3:25: prompts.0.polarity: Input should be 1 or -1 \(got 0\)"):
+        load_prompt_set(path)
+    path.write_bytes(b"cookbot_prompts: 1\nprompts:\n- {text: caf\xe9, polarity: 1}\n")
+    result = subprocess.run([str(COOKBOT), "prompts", "show", str(path)], capture_output=True, text=True, timeout=60)
+    assert (result.returncode, result.stderr) == (2, f"{path}:3:13: byte 0xe9 is not UTF-8; save the file as UTF-8\n")
