@@ -8,12 +8,14 @@ one format both sides agree on (``docs/formats.md``).
 from __future__ import annotations
 
 import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from cookbot.errors import CookbotError
+from cookbot.limits import MAX_FPS, check_box
 
 
 @dataclass(frozen=True)
@@ -71,56 +73,80 @@ class SimilarityData:
             raise CookbotError(f"{source}: field 'polarity' must be +1 or -1 for every prompt, got {sorted(set(p.tolist()))}")
         if t.shape != (s.shape[0],):
             raise CookbotError(f"{source}: field 'timestamps' must have one entry per frame ({s.shape[0]}), got shape {t.shape}")
+        if self.fps is not None and not (np.isfinite(self.fps) and 0 < self.fps <= MAX_FPS):
+            raise CookbotError(f"{source}: field 'fps' must be a positive number of at most {MAX_FPS:g}, got {self.fps}")
         if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
             raise CookbotError(f"{source}: field 'timestamps' must be finite and strictly increasing")
-        if self.fps is not None and not (np.isfinite(self.fps) and self.fps > 0):
-            raise CookbotError(f"{source}: field 'fps' must be a positive number, got {self.fps}")
         if self.prompts is not None and len(self.prompts) != s.shape[1]:
             raise CookbotError(f"{source}: field 'prompts' must name each of the {s.shape[1]} prompts, got {len(self.prompts)}")
+        if self.t_data is not None and not np.isfinite(self.t_data):
+            raise CookbotError(f"{source}: field 't_data' must be a finite number of seconds, got {self.t_data}")
+        if self.roi is not None:
+            try:
+                check_box(self.roi)
+            except ValueError as err:
+                raise CookbotError(f"{source}: field 'roi': {err}") from None
         return self
 
 
-def _scalar(fields: dict[str, np.ndarray], name: str, path: Path) -> float | None:
+_KINDS = {0: "one real number", 1: "a list of real numbers", 2: "a T x N matrix of real numbers"}
+
+
+def _numbers(fields: dict[str, np.ndarray], name: str, path: Path, ndim: int) -> np.ndarray | None:
+    """Field ``name`` as float64 of ``ndim`` dimensions (0: one number), or None where it is absent."""
     if name not in fields:
         return None
     value = fields[name]
-    if value.size != 1 or not np.issubdtype(value.dtype, np.number):
-        raise CookbotError(f"{path}: field '{name}' must be a single number")
-    return float(value.reshape(()))
+    if ndim == 0 and value.size == 1:
+        value = value.reshape(())
+    if value.dtype.kind not in "iuf" or value.ndim != ndim:
+        raise CookbotError(f"{path}: field '{name}' must be {_KINDS[ndim]}, got shape {value.shape} of {value.dtype}")
+    return value.astype(np.float64)
+
+
+def _texts(fields: dict[str, np.ndarray], name: str, path: Path, ndim: int) -> np.ndarray | None:
+    """Field ``name`` as strings of ``ndim`` dimensions (0: one string, 1: one per prompt), or None."""
+    if name not in fields:
+        return None
+    value = fields[name]
+    if value.dtype.kind != "U" or value.ndim != ndim:
+        raise CookbotError(f"{path}: field '{name}' must be {'one string' if ndim == 0 else 'a list of strings'}, "
+                           f"got shape {value.shape} of {value.dtype}")
+    return value
 
 
 def load_similarities(path: str | Path) -> SimilarityData:
-    """Read and validate a similarity file; every problem is one `CookbotError` line."""
+    """Read and validate a similarity file; every problem is one `CookbotError` line naming the field."""
     path = Path(path)
     if not path.is_file():
         raise CookbotError(f"{path}: no such similarity file")
     try:
-        with np.load(path, allow_pickle=False) as npz:
+        loaded = np.load(path, allow_pickle=False)
+        if not isinstance(loaded, np.lib.npyio.NpzFile):
+            raise CookbotError(f"{path}: a single .npy array, not a .npz similarity file")
+        with loaded as npz:
             fields = {name: npz[name] for name in npz.files}
-    except (OSError, ValueError, zipfile.BadZipFile) as err:
-        raise CookbotError(f"{path}: not a readable .npz similarity file ({err})") from None
-    if "similarities" not in fields or "polarity" not in fields:
-        missing = [name for name in ("similarities", "polarity") if name not in fields]
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as err:
+        reason = "it holds pickled objects, which cookbot never loads" if "pickle" in str(err) else \
+            str(err) or type(err).__name__
+        raise CookbotError(f"{path}: not a readable .npz similarity file ({reason})") from None
+    missing = [name for name in ("similarities", "polarity") if name not in fields]
+    if missing:
         raise CookbotError(f"{path}: missing field '{missing[0]}'")
-    try:
-        similarities = np.asarray(fields["similarities"], dtype=np.float64)
-        polarity = np.asarray(fields["polarity"], dtype=np.float64)
-    except (TypeError, ValueError):
-        raise CookbotError(f"{path}: fields 'similarities' and 'polarity' must be numeric") from None
-    fps = _scalar(fields, "fps", path)
-    if "timestamps" in fields:
-        timestamps = np.asarray(fields["timestamps"], dtype=np.float64)
-    elif fps is not None:
-        if not fps > 0:
-            raise CookbotError(f"{path}: field 'fps' must be a positive number, got {fps}")
-        timestamps = np.arange(similarities.shape[0], dtype=np.float64) / fps
-    else:
+    similarities = _numbers(fields, "similarities", path, 2)
+    fps = _numbers(fields, "fps", path, 0)
+    timestamps = _numbers(fields, "timestamps", path, 1)
+    if timestamps is None and fps is None:
         raise CookbotError(f"{path}: needs field 'fps' or field 'timestamps'")
-    prompts = tuple(str(text) for text in fields["prompts"]) if "prompts" in fields else None
-    t_data = _scalar(fields, "t_data", path)
-    encoder = str(fields["encoder"]) if "encoder" in fields else None
-    roi = tuple(float(v) for v in fields["roi"]) if "roi" in fields else None
-    data = SimilarityData(similarities, polarity, timestamps, fps, prompts, t_data, encoder, roi)
+    if timestamps is None:
+        with np.errstate(divide="ignore", invalid="ignore"):  # validate() names a bad fps first
+            timestamps = np.arange(similarities.shape[0]) / fps
+    prompts, encoder = _texts(fields, "prompts", path, 1), _texts(fields, "encoder", path, 0)
+    t_data, roi = _numbers(fields, "t_data", path, 0), _numbers(fields, "roi", path, 1)
+    data = SimilarityData(
+        similarities, _numbers(fields, "polarity", path, 1), timestamps, None if fps is None else float(fps),
+        None if prompts is None else tuple(prompts.tolist()), None if t_data is None else float(t_data),
+        None if encoder is None else str(encoder), None if roi is None else tuple(roi.tolist()))
     return data.validate(str(path))
 
 
