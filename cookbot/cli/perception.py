@@ -141,7 +141,8 @@ def _prompts_generate(args: argparse.Namespace) -> int:
         spec = PromptSpec(**fields)
     except ValidationError as err:
         first = err.errors()[0]
-        raise CookbotError(f"prompt spec: field '{'.'.join(map(str, first['loc']))}': {first['msg']}") from None
+        raise CookbotError(f"prompt spec: field '{'.'.join(map(str, first['loc']))}': "
+                           f"{first['msg'].removeprefix('Value error, ')}") from None
     prompts = generate_prompts(spec)
     save_prompt_set(args.out, prompts, spec)
     print(f"wrote {args.out}: {len(prompts)} prompts ({sum(p.polarity > 0 for p in prompts)} changed, "

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from string import Formatter
 from typing import Literal
 
 import numpy as np
 import yaml
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from cookbot.files import read_versioned_yaml, write_atomically
 from cookbot.limits import Strict
@@ -28,6 +29,8 @@ FORMS = (
     "{article} {object} that is {state} in the {container}",
 )
 MAX_PROMPTS = 50
+#: The placeholders a form may use.
+PLACEHOLDERS = ("article", "state", "object", "container")
 
 
 class Prompt(Strict):
@@ -45,6 +48,24 @@ class PromptSpec(Strict):
     articles: list[str] = Field(default=list(ARTICLES))
     forms: list[str] = Field(default=list(FORMS), min_length=1)
     max_prompts: int = Field(default=MAX_PROMPTS, ge=2)
+
+    @field_validator("forms")
+    @classmethod
+    def _forms_format(cls, forms: list[str]) -> list[str]:
+        """Only the bare `PLACEHOLDERS`: caught here, not as a traceback halfway through generating."""
+        names = ", ".join(f"{{{name}}}" for name in PLACEHOLDERS)
+        for form in forms:
+            try:
+                fields = [(name, spec, conversion) for _, name, spec, conversion in Formatter().parse(form)
+                          if name is not None]
+            except ValueError as err:
+                raise ValueError(f"form '{form}' is not a template ({err}); use {names}, "
+                                 f"and {{{{ or }}}} for a brace") from None
+            for name, spec, conversion in fields:
+                if name not in PLACEHOLDERS or spec or conversion:
+                    written = f"{{{name}{'!' + conversion if conversion else ''}{':' + spec if spec else ''}}}"
+                    raise ValueError(f"form '{form}' has an unknown placeholder {written} (use {names})")
+        return forms
 
 
 def _phrase(form: str, article: str, state: str, spec: PromptSpec) -> str:
