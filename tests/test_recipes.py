@@ -105,6 +105,10 @@ def test_schema_is_json_schema_of_every_step_kind():
     for kind in ("stove", "robot", "wait", "wait_until", "sequence", "parallel"):
         assert f'"{kind}"' in text
     assert schema["required"] == ["name", "steps"]
+    wait = schema["$defs"]["WaitStep"]["properties"]["wait"]["anyOf"]  # seconds, or a duration with units
+    assert {"type": "number", "minimum": 0, "maximum": 86400} in wait
+    text = next(form["pattern"] for form in wait if form["type"] == "string")
+    assert re.match(text, "1h 5min") and not re.match(text, "-5s")
     result = subprocess.run([sys.executable, "-m", "cookbot.cli", "schema"], capture_output=True, text=True,
                             timeout=120)
     assert json.loads(result.stdout) == schema

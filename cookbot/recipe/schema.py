@@ -53,13 +53,15 @@ def parse_duration(value: object) -> float:
     return sign * seconds
 
 
-_DURATION_SCHEMA = WithJsonSchema({"anyOf": [
-    {"type": "number", "minimum": 0, "maximum": MAX_SECONDS},
-    {"type": "string", "pattern": r"^-?(\s*\d+(\.\d+)?\s*(ms|sec|s|min|h)\s*)+$"}]})
+#: How editors see a duration written with units (JSON Schema; the range is checked on load).
+_DURATION_TEXT = {"type": "string", "pattern": r"^(\s*\d+(\.\d+)?\s*(ms|sec|s|min|h)\s*)+$"}
 #: A wait: 0 to 24 h (`MAX_SECONDS`), as seconds or with units.
-Duration = Annotated[Seconds, BeforeValidator(parse_duration), _DURATION_SCHEMA]
+Duration = Annotated[Seconds, BeforeValidator(parse_duration), WithJsonSchema(
+    {"anyOf": [{"type": "number", "minimum": 0, "maximum": MAX_SECONDS}, _DURATION_TEXT]})]
 #: A timeout: longer than 0, at most 24 h.
-Timeout = Annotated[Seconds, Field(gt=0.0), BeforeValidator(parse_duration), _DURATION_SCHEMA]
+Timeout = Annotated[Seconds, Field(gt=0.0), BeforeValidator(parse_duration), WithJsonSchema(
+    {"anyOf": [{"type": "number", "exclusiveMinimum": 0, "maximum": MAX_SECONDS}, _DURATION_TEXT]})]
+
 
 class StoveCommand(Strict):
     """Set one burner (or ``all``) to a power level."""
