@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from cookbot.yamlsource import Document, SourceErrors, read_document
@@ -21,9 +23,24 @@ def read_versioned_yaml(path: str | Path, what: str, version_field: str, version
     return document
 
 
-def write_atomically(path: str | Path, text: str) -> None:
-    """Write through a temporary file, so a failure never leaves a half-written file behind."""
+@contextmanager
+def atomic_output(path: str | Path) -> Iterator[Path]:
+    """A temporary path beside ``path`` to write to; it replaces ``path`` only if the block succeeds.
+
+    A failure (a full disk, Ctrl-C) leaves the old file, or none, never a
+    half-written one, and removes the temporary file.
+    """
     path = Path(path)
     partial = path.with_name(path.name + ".partial")
-    partial.write_text(text)
-    partial.replace(path)
+    try:
+        yield partial
+        partial.replace(path)
+    except BaseException:
+        partial.unlink(missing_ok=True)
+        raise
+
+
+def write_atomically(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` through `atomic_output`."""
+    with atomic_output(path) as partial:
+        partial.write_text(text)
