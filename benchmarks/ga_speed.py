@@ -35,7 +35,7 @@ def plain_fitness(curves: SimilarityCurves):
             if high <= low:
                 scores.append(0.0)
                 continue
-            scores.append(float(fit_sigmoid_scipy((averaged - low) / (high - low)).score))
+            scores.append(float(fit_sigmoid_scipy((averaged - low) / (high - low)).score(curves.threshold)[()]))
         return np.array(scores)
 
     return fitness

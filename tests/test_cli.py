@@ -66,7 +66,7 @@ def test_bad_recognizer_file_exit_2_with_one_line(cookbot, tmp_path):
     cookbot("synthesize", "--frames", "300", "--prompts", "4", "--out", "s.npz")
     (tmp_path / "r.yaml").write_text("cookbot_recognizer: 1\nname: [unclosed\n")
     line = _one_clean_error_line(cookbot("evaluate", "r.yaml", "--similarities", "s.npz"))
-    assert line.startswith("cookbot: error: r.yaml:") and "not valid YAML" in line
+    assert line.startswith("r.yaml:3:1: not valid YAML")
 
 
 def test_bad_option_values_are_refused(cookbot):

@@ -90,3 +90,26 @@ def test_evaluate_refuses_another_prompt_set(spec, boiling):
     other = SimilarityData.at_fps(boiling.similarities[:, :5], boiling.polarity[:5], 10.0)
     with pytest.raises(CookbotError, match="has 5 prompts but recognizer 'water_boiling' has 24"):
         evaluate(spec, other)
+
+
+def test_caution_only_when_the_calibrated_change_is_near_or_past_the_recordings_ends(spec, boiling):
+    from cookbot.perception.calibration import fit_caution
+
+    assert fit_caution(spec) is None
+    frames, alpha = spec.calibration.frames, spec.fit.alpha
+    # The same slope, moved so that it reaches the threshold 2 % of the recording before its end.
+    late = spec.fit.model_copy(update={"beta": 0.98 * frames - np.log(4) / alpha})
+    near = fit_caution(spec.model_copy(update={"fit": late}))
+    assert near is not None and "within 5% of the recording's ends" in near
+    rng = np.random.default_rng(0)
+    still = SimilarityData.at_fps(rng.normal(0.2, 0.01, (600, 4)), np.array([1.0, -1.0, 1.0, -1.0]), 10.0)
+    noise = calibrate(still, "all", name="still")
+    assert noise.fit.E == 0.0 and "no change inside the recording" in fit_caution(noise)
+
+
+def test_evaluate_says_whether_the_fitted_change_lies_inside_the_recording(spec, boiling):
+    assert evaluate(spec, boiling).inside
+    rng = np.random.default_rng(1)
+    still = SimilarityData.at_fps(rng.normal(0.2, 0.01, (600, boiling.n_prompts)), boiling.polarity, 10.0)
+    judgement = evaluate(spec, still)
+    assert not judgement.inside and judgement.score == 0.0

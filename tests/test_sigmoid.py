@@ -1,8 +1,12 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from cookbot.perception.curves import SimilarityCurves
+from cookbot.perception.curves import SimilarityCurves, moving_average
+from cookbot.perception.optimize import optimize_one
 from cookbot.perception.sigmoid import SigmoidFit, fit_sigmoid_scipy, fit_sigmoids, frame_index, sigmoid
+from cookbot.perception.similarity import SimilarityData
 from cookbot.perception.synthetic import SHAPES, synthetic_similarities
 
 
@@ -14,16 +18,94 @@ def test_sigmoid_matches_the_formula_and_never_overflows():
 
 def test_score_is_alpha_beta_over_sigma_and_zero_when_degenerate():
     fit = SigmoidFit(np.array([0.2, 0.2, 0.2]), np.array([50.0, 50.0, 50.0]),
-                     np.array([0.1, 0.0, 0.1]), np.array([True, True, False]))
-    assert fit.score.tolist() == [pytest.approx(100.0), 0.0, 0.0]
+                     np.array([0.1, 0.0, 0.1]), np.array([True, True, False]), 100)
+    assert fit.score(0.8).tolist() == [pytest.approx(100.0), 0.0, 0.0]
 
 
-def _matches_reference(fit: SigmoidFit, k: int, reference: SigmoidFit) -> bool:
-    """Same optimum (1e-4 relative, beta near 0 compared absolutely) or a fit at least as good."""
-    same = (abs(fit.alpha[k] - reference.alpha) <= 1e-4 * reference.alpha
-            and abs(fit.beta[k] - reference.beta) <= 1e-4 * max(reference.beta, 1.0)
-            and abs(fit.sigma[k] - reference.sigma) <= 1e-4 * reference.sigma)
-    return same or fit.sigma[k] ** 2 <= reference.sigma ** 2 * (1 + 1e-9)
+def test_a_fit_that_changes_outside_the_recording_scores_zero():
+    # Centres before, inside and past frames 1..100; the last is inside, but so
+    # gentle that it reaches 0.8 only after the last frame.
+    fit = SigmoidFit(np.array([2.0, 0.2, 2.25, 0.01]), np.array([0.5, 50.0, 29676.0, 60.0]),
+                     np.full(4, 0.1), np.full(4, True), 100)
+    assert fit.inside(0.8).tolist() == [False, True, False, False]
+    assert fit.score(0.8).tolist() == [0.0, pytest.approx(100.0), 0.0, 0.0]
+    # Reaching the threshold on the last frame still counts as inside.
+    edge = SigmoidFit(np.float64(0.1), np.float64(100 - np.log(4) / 0.1), np.float64(0.1), np.bool_(True), 100)
+    assert float(edge.margin(0.8)) == pytest.approx(0.0, abs=1e-12) and bool(edge.inside(0.8))
+
+
+def _within_reference(fit: SigmoidFit, k: int, y: np.ndarray) -> bool:
+    """The fit is on the paper's bounds, and its squared error at most 0.1 % above scipy's
+    (issue 16), when scipy's fit succeeds at all."""
+    reference = fit_sigmoid_scipy(y)
+    on_bounds = fit.alpha[k] >= 0 and fit.beta[k] >= 0
+    return on_bounds and (not reference.ok or fit.sigma[k] ** 2 <= reference.sigma ** 2 * (1 + 1e-3))
+
+
+#: The shapes a scaled similarity curve takes, as functions of the normalised time x in [0, 1].
+CURVE_SHAPES = {
+    "flat": lambda x, p: np.full_like(x, p),
+    "rising": lambda x, p: sigmoid(x, 5 + 75 * p, 0.1 + 0.8 * p),
+    "decreasing": lambda x, p: sigmoid(x, -(5 + 35 * p), p),
+    "early": lambda x, p: 1 - np.exp(-x / (0.02 + 0.2 * p)),
+    "late": lambda x, p: sigmoid(x, 10 + 70 * p, 0.7 + 0.3 * p),
+    "ramp": lambda x, p: x,
+    "step": lambda x, p: (x > p).astype(float),
+    "dip then rise": lambda x, p: sigmoid(x, 10 + 30 * p, 0.6) - 0.3 * np.exp(-((x - 0.3) / 0.1) ** 2),
+    "already changed": lambda x, p: (x > 0.02 * p).astype(float),
+    "noise": lambda x, p: np.zeros_like(x),
+}
+
+
+@st.composite
+def scaled_curves(draw) -> np.ndarray:
+    """A curve as calibration fits it: a shape plus noise, a trailing average, min-max scaled."""
+    shape = draw(st.sampled_from(sorted(CURVE_SHAPES)))
+    n_frames = draw(st.integers(20, 3000))
+    parameter = draw(st.floats(0.0, 1.0))
+    noise = draw(st.floats(0.0, 0.5)) if shape != "noise" else 1.0
+    window = draw(st.integers(1, 40))
+    rng = np.random.default_rng(draw(st.integers(0, 2 ** 32 - 1)))
+    x = np.linspace(0.0, 1.0, n_frames)
+    y = CURVE_SHAPES[shape](x, parameter) + rng.normal(0.0, noise, n_frames)
+    y = moving_average(y, np.maximum(np.arange(n_frames) - window + 1, 0))
+    span = y.max() - y.min()
+    return (y - y.min()) / span if span > 0 else np.zeros(n_frames)
+
+
+@settings(max_examples=300, deadline=None)
+@given(curve=scaled_curves())
+def test_fit_is_never_worse_than_the_reference(curve):
+    fit = fit_sigmoids(curve)
+    assert _within_reference(fit, 0, curve), (fit.alpha, fit.beta, fit.sigma, fit_sigmoid_scipy(curve))
+
+
+def test_batched_fit_of_a_mixed_batch_is_never_worse_than_the_reference():
+    # Many curves in one call, as the GA fits them: a curve's neighbours in the
+    # batch must not change where its fit ends.
+    rng = np.random.default_rng(16)
+    x = np.linspace(0.0, 1.0, 1200)
+    curves = [CURVE_SHAPES[name](x, p) + rng.normal(0, noise, x.size)
+              for name, p, noise in zip(rng.choice(sorted(CURVE_SHAPES), 120), rng.uniform(0, 1, 120),
+                                         rng.uniform(0.0, 0.4, 120))]
+    curves = np.array([(c - c.min()) / (c.max() - c.min()) for c in curves])
+    fit = fit_sigmoids(curves)
+    assert all(_within_reference(fit, k, y) for k, y in enumerate(curves))
+
+
+def test_one_picks_the_prompt_that_carries_the_change_not_a_noise_prompt():
+    # Issue 16: T = 1200, N = 40, one prompt with a sigmoid change, the rest noise.
+    for seed in (1, 2, 3):
+        rng = np.random.default_rng(seed)
+        n_frames, n_prompts = 1200, 40
+        similarities = 0.22 + rng.normal(0, 0.01, (n_frames, n_prompts))
+        carrier = int(rng.integers(n_prompts))
+        polarity = np.where(np.arange(n_prompts) % 2 == 0, 1.0, -1.0)
+        similarities[:, carrier] += polarity[carrier] * 0.04 * sigmoid(np.linspace(0, 1, n_frames), 25, 0.6)
+        curves = SimilarityCurves(SimilarityData.at_fps(similarities, polarity, 10.0))
+        assert np.argmax(optimize_one(curves.score, n_prompts)) == carrier
+        scores = curves.score(np.eye(n_prompts))
+        assert scores[carrier] > 10 and np.delete(scores, carrier).max() == 0.0
 
 
 def test_clean_sigmoid_is_recovered_exactly():
@@ -43,11 +125,7 @@ def test_batched_fit_reaches_scipy_or_better_on_weighted_curves(shape):
     weights = rng.uniform(0, 1, (40, data.n_prompts))
     weights[:15] **= 6  # a few dominant prompts, as in a late GA population
     result = curves.evaluate(weights)
-    fit = result.fit
-    for k, y in enumerate(result.scaled):
-        reference = fit_sigmoid_scipy(y)
-        if reference.ok:
-            assert _matches_reference(fit, k, reference), (k, fit.alpha[k], fit.beta[k], reference)
+    assert all(_within_reference(result.fit, k, y) for k, y in enumerate(result.scaled))
 
 
 def test_flat_curve_scores_zero():
@@ -61,7 +139,7 @@ def test_flat_curve_scores_zero():
 def test_reference_reports_an_exhausted_budget_as_a_failed_fit():
     y = sigmoid(frame_index(500), 0.02, 300.0)
     fit = fit_sigmoid_scipy(y, max_evaluations=1)
-    assert not fit.ok and float(fit.score) == 0.0
+    assert not fit.ok and float(fit.score(0.8)) == 0.0
 
 
 #: An individual of a GA population on the paper-sized synthetic matrix whose
@@ -79,4 +157,4 @@ def test_fit_crosses_a_curved_valley_to_scipys_optimum():
     data = synthetic_similarities("late", n_frames=3000, n_prompts=50, fps=10.0, seed=0)
     result = SimilarityCurves(data).evaluate(np.array([VALLEY_WEIGHTS]))
     reference = fit_sigmoid_scipy(result.scaled[0])
-    assert reference.ok and _matches_reference(result.fit, 0, reference)
+    assert reference.ok and result.fit.sigma[0] <= reference.sigma * (1 + 1e-9)

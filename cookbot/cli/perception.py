@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
@@ -58,7 +59,7 @@ def _encode_recording(args: argparse.Namespace, prompts, roi):
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from cookbot.perception.calibration import calibrate
+    from cookbot.perception.calibration import calibrate, fit_caution
     from cookbot.perception.optimize import GASettings
 
     data, source = _encoded(args)
@@ -71,6 +72,9 @@ def _calibrate(args: argparse.Namespace) -> int:
         data, args.method, name=args.name or Path(args.out).stem, source=source, window_seconds=args.window, threshold=args.threshold,
         settings=settings, seed=args.seed)
     spec.save(args.out)
+    caution = fit_caution(spec)
+    if caution:
+        print(f"warning: {caution}", file=sys.stderr)
     fit = spec.fit
     if args.json:
         print(json.dumps({
@@ -105,14 +109,15 @@ def _evaluate(args: argparse.Namespace) -> int:
         plot_judgement(judgement, args.plot, title=f"{spec.name} ({spec.calibration.method})")
     if args.json:
         print(json.dumps({"t_detected": judgement.t_detected, "t_data": judgement.t_data,
-                          "t_diff": judgement.t_diff, "E": judgement.score}))
+                          "t_diff": judgement.t_diff, "E": judgement.score, "fit_inside": judgement.inside}))
     else:
         detected = "never" if judgement.t_detected is None else f"{judgement.t_detected:.1f} s"
         line = f"{spec.name}: t_detected = {detected}"
         if judgement.t_data is not None:
             diff = "n/a (not detected)" if judgement.t_diff is None else f"{judgement.t_diff:.1f} s"
             line += f", t_data = {judgement.t_data:.1f} s, t_diff = {diff}"
-        print(line + f", E = {judgement.score:.2f}")
+        print(line + f", E = {judgement.score:.2f}"
+              + ("" if judgement.inside else " (the fitted change lies outside this recording)"))
     return 0
 
 

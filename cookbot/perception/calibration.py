@@ -14,12 +14,14 @@ from datetime import datetime, timezone
 import numpy as np
 
 from cookbot.errors import CookbotError
-from cookbot.perception.curves import WINDOW_SECONDS, SimilarityCurves, check_window
+from cookbot.perception.curves import THRESHOLD, WINDOW_SECONDS, SimilarityCurves, check_window
 from cookbot.perception.optimize import GASettings, optimize_all, optimize_ga, optimize_one
-from cookbot.perception.recognizer import (
-    THRESHOLD, Calibration, Recognizer, RecognizerSpec, SigmoidSummary, WeightedPrompt,
-)
+from cookbot.perception.recognizer import Calibration, Recognizer, RecognizerSpec, SigmoidSummary, WeightedPrompt
 from cookbot.perception.sigmoid import SigmoidFit, fit_sigmoids
+
+#: A calibrated fit whose change lies closer than this fraction of the
+#: recording to its first or last frame is near the edge where it would score 0.
+EDGE_MARGIN = 0.05
 from cookbot.perception.similarity import SimilarityData
 
 
@@ -52,7 +54,7 @@ def calibrate(
     return the recognizer file's contents."""
     check_window(data, window_seconds, source or "recording")
     started = time.perf_counter()
-    curves = SimilarityCurves(data, window_seconds)
+    curves = SimilarityCurves(data, window_seconds, threshold)
     if method == "ga":
         weights = optimize_ga(curves.score, data.n_prompts, settings, seed)
     elif method == "one":
@@ -86,6 +88,23 @@ def calibrate(
     )
 
 
+def fit_caution(spec: RecognizerSpec) -> str | None:
+    """A one-line warning when the calibrated fit describes no change inside its
+    recording, or one within `EDGE_MARGIN` of its ends (a recording cut too
+    short, or weights that follow noise); None when the fit is well inside."""
+    fit = SigmoidFit(np.float64(spec.fit.alpha), np.float64(spec.fit.beta), np.float64(spec.fit.sigma),
+                     np.bool_(True), spec.calibration.frames)
+    margin = float(fit.margin(spec.threshold))
+    if margin >= EDGE_MARGIN:
+        return None
+    where = (f"centre at frame {spec.fit.beta:.0f}, reaching {spec.threshold:g} at frame "
+             f"{float(fit.crossing(spec.threshold)):.0f}, of {spec.calibration.frames}")
+    if margin < 0:
+        return f"the best fit describes no change inside the recording ({where}): E = 0, the weights follow nothing"
+    return (f"the best fit's change lies within {EDGE_MARGIN:.0%} of the recording's ends ({where}): "
+            f"record from well before the change to well after it")
+
+
 @dataclass(frozen=True)
 class Judgement:
     """A recognizer's behaviour on one recording.
@@ -94,7 +113,8 @@ class Judgement:
     average, per frame; ``t_detected`` the first time the average reaches the
     threshold (None: never); ``t_diff`` its distance from ``t_data`` (None when
     either is unknown); ``fit`` the sigmoid fitted to the averages, whose ``E``
-    is for reference only off the calibration recording.
+    is for reference only off the calibration recording; ``threshold`` the
+    recognizer's.
     """
 
     timestamps: np.ndarray
@@ -103,6 +123,7 @@ class Judgement:
     t_detected: float | None
     t_data: float | None
     fit: SigmoidFit
+    threshold: float
 
     @property
     def t_diff(self) -> float | None:
@@ -112,7 +133,12 @@ class Judgement:
 
     @property
     def score(self) -> float:
-        return float(self.fit.score[0])
+        return float(self.fit.score(self.threshold)[0])
+
+    @property
+    def inside(self) -> bool:
+        """Whether the sigmoid fitted to the averages changes inside this recording."""
+        return bool(self.fit.inside(self.threshold)[0])
 
 
 def evaluate(spec: RecognizerSpec, data: SimilarityData, t_data: float | None = None, source: str = "") -> Judgement:
@@ -130,4 +156,4 @@ def evaluate(spec: RecognizerSpec, data: SimilarityData, t_data: float | None = 
     reached = np.flatnonzero(averages >= spec.threshold)
     t_detected = float(data.timestamps[reached[0]]) if reached.size else None
     return Judgement(data.timestamps, values, averages, t_detected,
-                     data.t_data if t_data is None else t_data, fit_sigmoids(averages[None]))
+                     data.t_data if t_data is None else t_data, fit_sigmoids(averages[None]), spec.threshold)

@@ -21,6 +21,8 @@ from cookbot.perception.similarity import SimilarityData
 
 #: The paper's averaging window in seconds.
 WINDOW_SECONDS = 3.0
+#: The paper's detection threshold ``C_thre`` on the averaged scaled similarity.
+THRESHOLD = 0.8
 #: Timestamps closer than this to a window's edge count as on it (float noise).
 EDGE_TOLERANCE = 1e-9
 
@@ -64,17 +66,19 @@ class Evaluation:
     ``low``/``high`` are the min and max of ``m_t(w)`` per weight vector
     (``a_min``, ``a_max``), ``scaled`` is ``(m_t(w) - low) / (high - low)``
     (P x T), ``fit`` its sigmoid fit; ``score`` is ``E``, 0 where the curve
-    is flat or the fit failed.
+    is flat, the fit failed or it describes no change that reaches
+    ``threshold`` inside the recording.
     """
 
     scaled: np.ndarray
     low: np.ndarray
     high: np.ndarray
     fit: SigmoidFit
+    threshold: float
 
     @property
     def score(self) -> np.ndarray:
-        return np.where(self.high > self.low, self.fit.score, 0.0)
+        return np.where(self.high > self.low, self.fit.score(self.threshold), 0.0)
 
 
 class SimilarityCurves:
@@ -83,11 +87,13 @@ class SimilarityCurves:
     Args:
         data: the optimisation recording.
         window_seconds: the trailing moving-average window (0 for one frame, as for onion).
+        threshold: the detection threshold a fit must cross inside the recording to score.
     """
 
-    def __init__(self, data: SimilarityData, window_seconds: float = WINDOW_SECONDS):
+    def __init__(self, data: SimilarityData, window_seconds: float = WINDOW_SECONDS, threshold: float = THRESHOLD):
         self.data = data
         self.window_seconds = window_seconds
+        self.threshold = threshold
         self.starts = window_starts(data.timestamps, window_seconds, data.fps)
         self.signed = data.similarities * data.polarity
         self.signed_averaged = moving_average(self.signed, self.starts)
@@ -113,7 +119,7 @@ class SimilarityCurves:
             scaled -= low[:, None]
             scaled *= 1.0 / np.where(high > low, high - low, 1.0)[:, None]
             fit = fit_sigmoids(scaled)
-        return Evaluation(scaled, low, high, fit)
+        return Evaluation(scaled, low, high, fit, self.threshold)
 
     def score(self, weights: np.ndarray) -> np.ndarray:
         """``E(w)`` for each row of ``weights``: the genetic algorithm's fitness."""

@@ -21,13 +21,11 @@ from pydantic import Field, ValidationInfo, field_validator
 from cookbot.errors import CookbotError
 from cookbot.files import read_versioned_yaml, write_atomically
 from cookbot.limits import Box, Fraction, FrameRate, Probability, Seconds, Strict
-from cookbot.perception.curves import EDGE_TOLERANCE, moving_average, window_starts
+from cookbot.perception.curves import EDGE_TOLERANCE, THRESHOLD, moving_average, window_starts
 from cookbot.perception.similarity import SimilarityData
 from cookbot.yamlsource import validated
 
 FORMAT_VERSION = 1
-#: The paper's detection threshold ``C_thre`` on the averaged scaled similarity.
-THRESHOLD = 0.8
 
 
 class WeightedPrompt(Strict):

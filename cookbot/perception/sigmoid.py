@@ -9,6 +9,13 @@ Levenberg-Marquardt: the genetic algorithm needs tens of thousands of fits, and
 one numpy pass over all curves is far cheaper than one scipy call per curve.
 It reaches the reference's optimum, or a lower squared error where the
 reference stops early from its poor start.
+
+`SigmoidFit.score` is the paper's ``E = alpha * beta / sigma`` for fits that
+describe a change inside the recording, and 0 for fits that do not: ``E``
+grows without bound along the flat valleys of the least-squares objective
+(a steep sigmoid whose centre lies far beyond the last frame is 0 at every
+frame, and scores ever more the further it slides), so without that rule a
+fit that says nothing would outscore every real change.
 """
 
 from __future__ import annotations
@@ -34,25 +41,51 @@ def frame_index(n_frames: int) -> np.ndarray:
     return np.arange(1, n_frames + 1, dtype=np.float64)
 
 
+def logit(p: float) -> float:
+    """The inverse of the sigmoid: where ``expit`` reaches ``p`` (+-inf at 1 and 0)."""
+    with np.errstate(divide="ignore"):
+        return float(np.log(p) - np.log1p(-p))
+
+
 @dataclass(frozen=True)
 class SigmoidFit:
     """Fitted parameters of one or many curves (scalars or arrays of equal shape).
 
     ``alpha`` is per frame, ``beta`` a frame index, ``sigma`` the root mean
-    squared error; ``ok`` is false where the fit failed or is not finite.
+    squared error, all of a fit to ``n_frames`` frames; ``ok`` is false where
+    the fit failed or is not finite.
     """
 
     alpha: np.ndarray
     beta: np.ndarray
     sigma: np.ndarray
     ok: np.ndarray
+    n_frames: int
 
-    @property
-    def score(self) -> np.ndarray:
-        """The paper's ``E = alpha * beta / sigma``; 0 for a failed or non-finite fit."""
+    def crossing(self, threshold: float) -> np.ndarray:
+        """The frame index at which the fitted sigmoid reaches ``threshold``."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return self.beta + logit(threshold) / self.alpha
+
+    def margin(self, threshold: float) -> np.ndarray:
+        """How far inside the recording the fitted change lies, as a fraction of its
+        length: the least distance of ``beta`` and of the crossing of ``threshold``
+        from the first and the last frame; negative where either lies outside."""
+        crossing = self.crossing(threshold)
+        nearest = np.minimum.reduce([self.beta - 1, self.n_frames - self.beta, crossing - 1, self.n_frames - crossing])
+        return nearest / max(self.n_frames - 1, 1)
+
+    def inside(self, threshold: float) -> np.ndarray:
+        """Whether the fit describes a change within the recording: its centre ``beta``
+        and its crossing of ``threshold`` both lie on frames ``1..T``."""
+        return self.margin(threshold) >= 0
+
+    def score(self, threshold: float) -> np.ndarray:
+        """``E = alpha * beta / sigma`` where the fit changes inside the recording (see
+        `inside`), 0 elsewhere and for a failed or non-finite fit."""
         with np.errstate(divide="ignore", invalid="ignore"):
             e = self.alpha * self.beta / self.sigma
-        return np.where(self.ok & np.isfinite(e), e, 0.0)
+        return np.where(self.ok & self.inside(threshold) & np.isfinite(e), e, 0.0)
 
 
 def fit_sigmoid_scipy(y: np.ndarray, max_evaluations: int | None = None) -> SigmoidFit:
@@ -70,10 +103,10 @@ def fit_sigmoid_scipy(y: np.ndarray, max_evaluations: int | None = None) -> Sigm
                 bounds=([0.0, 0.0], [np.inf, np.inf]), max_nfev=max_evaluations,
             )
     except (RuntimeError, ValueError):
-        return SigmoidFit(np.float64(0), np.float64(0), np.float64(np.inf), np.bool_(False))
+        return SigmoidFit(np.float64(0), np.float64(0), np.float64(np.inf), np.bool_(False), y.size)
     sigma = np.sqrt(np.mean((y - sigmoid(t, alpha, beta)) ** 2))
     ok = np.isfinite(alpha) and np.isfinite(beta) and np.isfinite(sigma)
-    return SigmoidFit(np.float64(alpha), np.float64(beta), np.float64(sigma), np.bool_(ok))
+    return SigmoidFit(np.float64(alpha), np.float64(beta), np.float64(sigma), np.bool_(ok), y.size)
 
 
 def initial_guess(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -193,60 +226,133 @@ def fit_sigmoids(
     Projected Levenberg-Marquardt started from `_coarse_fit`; each curve
     stops when a step improves its squared error by less than ``tolerance``
     relative, or moves each parameter by less than ``step_tolerance``
-    relative; only unfinished curves are evaluated again. A curve that ends
-    on the corner ``alpha = 0`` (where ``f = 1/2`` whatever ``beta``: a poor
-    local minimum the reference's start may avoid) is refitted from
-    `_corner_starts` and keeps its best fit.
+    relative; only unfinished curves are evaluated again. A fit that
+    `_doubtful` flags may sit in one of the objective's poor local minima
+    (its flat valleys and step-like plateaus, where the gradient vanishes); it
+    is refitted from `_restarts` and keeps the best fit found.
     """
     curves = np.atleast_2d(np.asarray(curves, dtype=np.float64))
-    t = frame_index(curves.shape[1])
+    n_frames = curves.shape[1]
+    t = frame_index(n_frames)
     options = dict(max_iterations=max_iterations, tolerance=tolerance, step_tolerance=step_tolerance)
     alpha, beta = _coarse_fit(curves, t)
     alpha, beta, sse = _levenberg_marquardt(curves, t, alpha, beta, **options)
-    stuck = np.flatnonzero(alpha <= 0)
-    for start_alpha, start_beta in _corner_starts(curves[stuck]) if stuck.size else ():
-        a, b, e = _levenberg_marquardt(curves[stuck], t, start_alpha, start_beta, **options)
-        better = e < sse[stuck]
-        alpha[stuck[better]], beta[stuck[better]], sse[stuck[better]] = a[better], b[better], e[better]
-    n_frames = curves.shape[1]
+    doubtful = np.flatnonzero(_doubtful(curves, alpha, beta, sse))
+    if doubtful.size:
+        # Every restart of every doubtful curve in one batch, then each curve's best fit.
+        starts = _restarts(curves[doubtful], t)
+        stacked = np.tile(curves[doubtful], (len(starts), 1))
+        a, b = (np.concatenate(side) for side in zip(*starts))
+        a, b, e = _levenberg_marquardt(stacked, t, a, b, **options)
+        a, b, e = (np.vstack([previous[doubtful], x.reshape(len(starts), -1)]) for previous, x in
+                   ((alpha, a), (beta, b), (sse, e)))
+        best = np.argmin(e, axis=0), np.arange(doubtful.size)
+        alpha[doubtful], beta[doubtful], sse[doubtful] = a[best], b[best], e[best]
     sigma = np.sqrt(sse / n_frames)
     ok = np.isfinite(alpha) & np.isfinite(beta) & np.isfinite(sigma)
-    return SigmoidFit(alpha, beta, sigma, ok)
+    return SigmoidFit(alpha, beta, sigma, ok, n_frames)
 
 
-#: Frames per sample of the coarse fit that finds the full fit's start.
+def _doubtful(curves: np.ndarray, alpha: np.ndarray, beta: np.ndarray, sse: np.ndarray) -> np.ndarray:
+    """Fits that may have stopped in a poor local minimum: on the ``alpha = 0`` corner
+    (``f = 1/2`` whatever ``beta``), centred outside the recording, steeper than
+    two frames (a step, whose error is flat between frames), changing by less than
+    half over the recording, or explaining less than half the curve's variance.
+    The first four are where the objective's gradient vanishes; the last is
+    where noise makes it many-valleyed."""
+    n_frames = curves.shape[1]
+    rise = sigmoid(n_frames, alpha, beta) - sigmoid(1, alpha, beta)
+    variance = np.einsum("ij,ij->i", curves, curves) - curves.sum(axis=1) ** 2 / n_frames
+    return ((alpha <= 0) | (beta < 1) | (beta > n_frames) | (alpha > _STEEPEST) | (rise < 0.5)
+            | (sse > 0.5 * variance))
+
+
+#: The steepest slope (per frame) a fit may end on before `_doubtful` doubts it.
+_STEEPEST = 0.5
+#: Frames per sample on which `_grid` is evaluated.
+_GRID_POINTS = 200
+
+
+def _grid(n_frames: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``(alpha, beta)`` points `_restarts` searches, in two families: sigmoids
+    that rise within the recording (up to two per frame, centred from the first
+    frame to a quarter past the last), and gentle ones placed by their level at
+    mid-recording (a rise of at most four over it: the slopes and offsets that
+    fit trends and flat levels, whose centre may lie far outside)."""
+    steep, centres = np.meshgrid(np.geomspace(4.0 / n_frames, 2.0, 10), np.linspace(0.0, 1.25 * n_frames, 26))
+    gentle, levels = np.meshgrid(np.geomspace(0.01 / n_frames, 4.0 / n_frames, 8), np.linspace(0.05, 0.95, 19))
+    placed = np.maximum((n_frames + 1) / 2 - (np.log(levels) - np.log1p(-levels)) / gentle, 0.0)
+    return np.concatenate([steep.ravel(), gentle.ravel()]), np.concatenate([centres.ravel(), placed.ravel()])
+
+
+def _restarts(curves: np.ndarray, t: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Starts for a refit, each away from where the first fit may have stalled.
+
+    The best point of `_grid` (each curve's squared error at every grid point
+    is one matrix product on a sample of its frames), and `_trend_start`.
+    """
+    n_frames = curves.shape[1]
+    grid_alpha, grid_beta = _grid(n_frames)
+    stride = max(1, n_frames // _GRID_POINTS)
+    model = sigmoid(t[::stride], grid_alpha[:, None], grid_beta[:, None])  # grid x frames
+    error = np.einsum("ij,ij->i", model, model)[None, :] - 2 * curves[:, ::stride] @ model.T
+    best = np.argmin(error, axis=1)
+    return [(grid_alpha[best], grid_beta[best]), _trend_start(curves, t)]
+
+
+def _trend_start(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The sigmoid whose level and slope at mid-recording are the curve's least-squares
+    line: the optimum's neighbourhood for the flat and gently trending curves that
+    noise gives, where the objective's valleys are too flat for the steps to cross.
+
+    A falling or flat line gives the flat valley ``alpha -> 0``, ``alpha * beta =
+    -logit(level)``; a centre that would lie before the first frame is held on the
+    bound ``beta = 0``, with the slope that keeps the mean level.
+    """
+    middle = (t[0] + t[-1]) / 2
+    u = t - middle
+    level = np.clip(curves.mean(axis=1), 1e-6, 1 - 1e-6)
+    slope = np.maximum((curves @ u) / (u @ u), 0.0)
+    alpha = np.maximum(slope / (level * (1 - level)), 1e-10)
+    log_odds = np.log(level) - np.log1p(-level)
+    beta = middle - log_odds / alpha
+    on_bound = beta < 0
+    alpha = np.where(on_bound, log_odds / middle, alpha)
+    return alpha, np.where(on_bound, 0.0, beta)
+
+
+#: Frames per sample of the coarse fits that find the full fit's starts.
 _COARSE_POINTS = 300
 
 
 def _coarse_fit(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """`initial_guess` refined on every k-th frame, where each step costs 1/k of a full one.
+    """`initial_guess` refined on every k-th frame by `_coarse_refine`; curves too
+    short to sample start from the guess itself."""
+    alpha, beta = initial_guess(curves, t)
+    stride = curves.shape[1] // _COARSE_POINTS
+    if stride < 2:
+        return alpha, beta
+    alpha, beta, _ = _coarse_refine(curves, t, alpha, beta, stride)
+    return alpha, beta
+
+
+def _coarse_refine(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray, beta: np.ndarray,
+                   stride: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Fits from ``(alpha, beta)`` on every ``stride``-th frame, where each step costs
+    1/stride of a full one, and their squared errors there.
 
     The full fit then starts close enough for a few quadratically converging
     steps. The sample is fitted in float32, whose error is far below what the
     full fit corrects anyway: it halves the memory traffic and makes tanh
     four times cheaper.
     """
-    stride = curves.shape[1] // _COARSE_POINTS
-    if stride < 2:
-        return initial_guess(curves, t)
-    sample, times = np.ascontiguousarray(curves[:, ::stride], dtype=np.float32), t[::stride]
-    alpha, beta = initial_guess(sample, times)
-    alpha, beta, _ = _levenberg_marquardt(sample, times, alpha, beta,
-                                          max_iterations=20, tolerance=1e-5, step_tolerance=1e-4)
-    return alpha, beta
+    sample = np.ascontiguousarray(curves[:, ::stride], dtype=np.float32)
+    return _levenberg_marquardt(sample, t[::stride], alpha, beta,
+                                max_iterations=20, tolerance=1e-5, step_tolerance=1e-4)
 
 
-def _corner_starts(curves: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Starts away from ``alpha = 0``: a gentle rise from ``t = 0``, and far along
-    the valley ``alpha -> 0, alpha * beta = -logit(mean y)`` where the sigmoid
-    flattens to the curve's mean level (the reference drifts there on flat curves)."""
-    n_curves, n_frames = curves.shape
-    level = np.clip(curves.mean(axis=1), 1e-6, 0.5 - 1e-6)
-    flat_alpha = np.full(n_curves, 1e-10)
-    return [
-        (np.full(n_curves, 1.0 / n_frames), np.zeros(n_curves)),
-        (flat_alpha, (np.log1p(-level) - np.log(level)) / flat_alpha),
-    ]
+#: The most a step may multiply alpha by (beyond a slope of one rise per recording).
+_GROWTH = 10.0
 
 
 def _levenberg_marquardt(
@@ -263,7 +369,7 @@ def _levenberg_marquardt(
 
     The per-frame work runs in the precision of ``curves``.
     """
-    n_curves = curves.shape[0]
+    n_curves, n_frames = curves.shape
     alpha, beta = alpha.astype(np.float64), beta.astype(np.float64)
     basis = _TimeBasis.of(t, curves.dtype)
     state = _derivatives(curves, basis, alpha, beta)
@@ -298,7 +404,16 @@ def _levenberg_marquardt(
                 if active.size == 0:
                     break
             lam = damping[active]
-            new_a, new_b = np.maximum(a + step_a, 0.0), np.maximum(b + step_b, 0.0)
+            # A step that would take alpha below 0 goes half way to the bound instead,
+            # beta along with it: landing on alpha = 0 (f = 1/2 whatever beta, so no
+            # gradient in beta) would trap the fit in that corner.
+            # A step that would make the sigmoid more than ten times steeper is
+            # shortened too: such leaps land on the plateaus of a near-step or a
+            # saturated sigmoid, whose error is flat, and never come back.
+            shorten = np.where(a + step_a < 0, 0.5 * a / np.abs(step_a), 1.0)
+            leap = a + step_a > _GROWTH * a + 1.0 / n_frames
+            shorten = np.where(leap, (_GROWTH - 1) * a / step_a, shorten)
+            new_a, new_b = a + shorten * step_a, np.maximum(b + shorten * step_b, 0.0)
             trial = _derivatives(curves[active], basis, new_a, new_b)
             better = trial[0] < current[0]
             moved = (np.abs(new_a - a) > step_tolerance * (a + 1e-300)) | (
