@@ -158,3 +158,18 @@ def test_fit_crosses_a_curved_valley_to_scipys_optimum():
     result = SimilarityCurves(data).evaluate(np.array([VALLEY_WEIGHTS]))
     reference = fit_sigmoid_scipy(result.scaled[0])
     assert reference.ok and result.fit.sigma[0] <= reference.sigma * (1 + 1e-9)
+
+
+def test_fit_of_a_real_recordings_curves_is_never_worse_than_the_reference():
+    # `cookbot encode` of `cookbot sim record --scenario butter_melting --seed 0` with
+    # openclip:cookbot-sim and weights/prompts/butter.yaml: every single prompt (ONE's
+    # candidates), equal weights (ALL) and random weights (a GA population).
+    from pathlib import Path
+
+    from cookbot.perception.similarity import load_similarities
+
+    data = load_similarities(Path(__file__).parent / "data" / "butter_melting_0.npz")
+    rng = np.random.default_rng(18)
+    weights = np.vstack([np.eye(data.n_prompts), np.ones(data.n_prompts), rng.uniform(0, 1, (40, data.n_prompts)) ** 4])
+    result = SimilarityCurves(data).evaluate(weights)
+    assert all(_within_reference(result.fit, k, y) for k, y in enumerate(result.scaled) if result.high[k] > result.low[k])
