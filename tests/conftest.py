@@ -70,3 +70,21 @@ def expectations(path) -> list[tuple[int, int, str]]:
 
     found = re.findall(r"^# expect: (\d+):(\d+): (.*)$", path.read_text(errors="replace"), re.MULTILINE)
     return [(int(line), int(column), text) for line, column, text in found]
+
+
+#: Scaled values, all quarters (exact in binary), whose trailing 3-frame average is
+#: 0.5, 0.5, 0.5, 7/12, exactly 0.75 at frame 4, then 11/12 and 1.
+AT_THRESHOLD = [0.5, 0.5, 0.5, 0.75, 1.0, 1.0, 1.0]
+
+
+def exact_spec(threshold: float = 0.75, fps: float | None = 1.0):
+    """A recognizer of one prompt of weight 1 and the identity scaling (a_min 0, a_max 1), a 3 s window:
+    its scaled value is the similarity itself, so `AT_THRESHOLD` reaches ``threshold`` 0.75 exactly."""
+    from cookbot.perception.recognizer import Calibration, RecognizerSpec, SigmoidSummary, WeightedPrompt
+
+    return RecognizerSpec(
+        name="exact", prompts=[WeightedPrompt(text="boiling water", polarity=1, weight=1.0)],
+        window_seconds=3.0, fps=fps, a_min=0.0, a_max=1.0, threshold=threshold,
+        fit=SigmoidSummary(alpha=1.0, beta=4.0, alpha_per_second=1.0, beta_seconds=3.0, sigma=0.1, E=40.0),
+        calibration=Calibration(method="all", source="by hand", date="2024-01-01T00:00:00+00:00", frames=7,
+                                seconds=0.0))

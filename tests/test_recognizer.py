@@ -2,12 +2,11 @@ import numpy as np
 import pytest
 import yaml
 
+from conftest import AT_THRESHOLD, exact_spec
 from cookbot.errors import CookbotError
 from cookbot.perception.calibration import calibrate, evaluate
 from cookbot.perception.optimize import GASettings
-from cookbot.perception.recognizer import (
-    Calibration, Recognizer, RecognizerSpec, SigmoidSummary, WeightedPrompt, load_recognizer,
-)
+from cookbot.perception.recognizer import Recognizer, load_recognizer
 from cookbot.perception.similarity import SimilarityData
 from cookbot.perception.synthetic import synthetic_similarities
 
@@ -115,21 +114,6 @@ def test_evaluate_says_whether_the_fitted_change_lies_inside_the_recording(spec,
     still = SimilarityData.at_fps(rng.normal(0.2, 0.01, (600, boiling.n_prompts)), boiling.polarity, 10.0)
     judgement = evaluate(spec, still)
     assert not judgement.inside and judgement.score == 0.0
-
-
-#: Scaled values, all quarters (exact in binary), whose trailing 3-frame average is
-#: 0.5, 0.5, 0.5, 7/12, exactly 0.75 at frame 4, then 11/12 and 1.
-AT_THRESHOLD = [0.5, 0.5, 0.5, 0.75, 1.0, 1.0, 1.0]
-
-
-def exact_spec(threshold: float = 0.75, fps: float | None = 1.0) -> RecognizerSpec:
-    """One prompt of weight 1 and the identity scaling (a_min 0, a_max 1), a 3 s window."""
-    return RecognizerSpec(
-        name="exact", prompts=[WeightedPrompt(text="boiling water", polarity=1, weight=1.0)],
-        window_seconds=3.0, fps=fps, a_min=0.0, a_max=1.0, threshold=threshold,
-        fit=SigmoidSummary(alpha=1.0, beta=4.0, alpha_per_second=1.0, beta_seconds=3.0, sigma=0.1, E=40.0),
-        calibration=Calibration(method="all", source="by hand", date="2024-01-01T00:00:00+00:00", frames=7,
-                                seconds=0.0))
 
 
 @pytest.mark.parametrize("fps", [1.0, None], ids=["fixed rate", "by timestamps"])

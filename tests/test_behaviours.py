@@ -1,0 +1,221 @@
+"""The leaf states: stove and robot actions, fixed waits, and waiting on a recognizer fed by a camera.
+
+Each state is driven tick by tick here, as the executive's loop drives it
+(sleep until the earliest wake-up asked for), but with a bound on the ticks,
+so a state that never finishes fails its test instead of hanging it.
+"""
+
+import numpy as np
+import pytest
+
+from conftest import AT_THRESHOLD, exact_spec
+from cookbot.executive.behaviours import RobotAction, StoveAction, Wait, WaitUntil
+from cookbot.executive.clock import VirtualClock
+from cookbot.executive.journal import Journal
+from cookbot.executive.state import Context, Outcome
+from cookbot.hal.replay import BURNERS, ReplayBackend, ReplayStove
+from cookbot.perception.recordings import open_recording, write_folder
+from cookbot.perception.watcher import Watcher
+
+
+class Robot:
+    """A robot that remembers what it was asked to do (the replay robot forgets)."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __getattr__(self, name):
+        return lambda *args: self.calls.append((name, *args))
+
+
+class Backend:
+    name = "test"
+
+    def __init__(self):
+        self.clock, self.stove, self.robot, self.camera = VirtualClock(), ReplayStove(), Robot(), None
+
+
+def drive(state, ctx, max_ticks=1000):
+    """Tick ``state`` to its outcome, sleeping to the earliest wake-up between ticks; the clock times of the ticks."""
+    times = []
+    for _ in range(max_ticks):
+        ctx.wake_times.clear()
+        times.append(ctx.now())
+        outcome = state.run_tick(ctx)
+        if outcome is not None:
+            return outcome, times
+        assert ctx.wake_times, f"{state.label} asked for no wake-up"
+        ctx.backend.clock.sleep_until(min(ctx.wake_times))
+    raise AssertionError(f"{state.label} did not finish in {max_ticks} ticks")
+
+
+@pytest.fixture
+def ctx():
+    backend = Backend()
+    return Context(backend, Journal(backend.clock))
+
+
+def events(ctx, name):
+    return [e for e in ctx.journal.events if e["event"] == name]
+
+
+def test_stove_action_sets_one_burner_and_says_so(ctx):
+    assert drive(StoveAction("stove front_left high", "front_left", "high"), ctx)[0] is Outcome.SUCCEEDED
+    assert ctx.backend.stove.power == {**dict.fromkeys(BURNERS, "off"), "front_left": "high"}
+    assert [(e["device"], e["burner"], e["power"]) for e in events(ctx, "action")] == [("stove", "front_left", "high")]
+
+
+def test_stove_action_on_all_burners(ctx):
+    drive(StoveAction("all medium", "all", "medium"), ctx)
+    assert set(ctx.backend.stove.power.values()) == {"medium"}
+    drive(StoveAction("all off", "all", "off"), ctx)
+    assert set(ctx.backend.stove.power.values()) == {"off"}
+
+
+def test_stove_action_on_a_missing_burner_is_a_hardware_fault(ctx):
+    outcome, _ = drive(StoveAction("bad", "nowhere", "high"), ctx)
+    assert outcome is Outcome.FAILED
+    assert events(ctx, "step_finished")[-1]["reason"] == (
+        "this stove has no burner 'nowhere' (it has front_left, front_right, back_left, back_right)")
+    assert set(ctx.backend.stove.power.values()) == {"off"}
+
+
+@pytest.mark.parametrize("do, fields, call", [
+    ("pick", {"object": "sieve"}, ("pick", "sieve", "right")),
+    ("place", {"object": "sieve", "into": "pot"}, ("place", "sieve", "pot", "right")),
+    ("pour", {"object": "cup", "into": "pan"}, ("pour", "cup", "pan", "right")),
+    ("stir", {"target": "pot", "times": 3}, ("stir", "pot", 3, "right")),
+    ("stir", {"target": "pot"}, ("stir", "pot", 1, "right")),
+    ("move", {"pose": "home"}, ("move_to", "home", "right")),
+])
+def test_robot_action_calls_the_robot_with_its_fields(ctx, do, fields, call):
+    unset = dict.fromkeys(("object", "into", "target", "times", "pose"))  # as the compiler passes them
+    assert drive(RobotAction(f"robot {do}", do, "right", 7, **{**unset, **fields}), ctx)[0] is Outcome.SUCCEEDED
+    assert ctx.backend.robot.calls == [call]
+    assert events(ctx, "action") == [{**events(ctx, "action")[0], "device": "robot", "do": do, "arm": "right",
+                                      **fields}]
+
+
+def test_robot_action_uses_the_arm_it_names(ctx):
+    drive(RobotAction("pick left", "pick", "left", object="lid"), ctx)
+    assert ctx.backend.robot.calls == [("pick", "lid", "left")]
+
+
+def test_wait_ends_on_the_clock_time_it_was_given(ctx):
+    ctx.backend.clock.sleep_until(2.0)
+    wait = Wait("wait 3s", 3.0)
+    outcome, times = drive(wait, ctx)
+    assert outcome is Outcome.SUCCEEDED and times == [2.0, 5.0]
+
+
+def test_a_wait_of_zero_ends_at_once(ctx):
+    outcome, times = drive(Wait("wait 0s", 0.0), ctx)
+    assert outcome is Outcome.SUCCEEDED and times == [0.0]
+    assert Wait("wait 0s", 0.0).progress(ctx) == {"fraction": 1.0, "eta": 0.0}
+
+
+def test_wait_progress_is_the_share_of_its_time_gone(ctx):
+    wait = Wait("wait 4s", 4.0)
+    wait.run_tick(ctx)
+    ctx.backend.clock.sleep_until(1.0)
+    assert wait.progress(ctx) == {"fraction": 0.25, "eta": 3.0}
+    ctx.backend.clock.sleep_until(9.0)
+    assert wait.progress(ctx) == {"fraction": 1.0, "eta": 0.0}
+
+
+class Brightness:
+    """A two-dimensional encoder: every prompt's similarity to an image is its mean brightness / 200,
+    so frames of brightness 100, 150 and 200 give the similarities 0.5, 0.75 and 1 exactly."""
+
+    id = "test:brightness"
+
+    def embed_images(self, images):
+        c = np.array([image.mean() / 200.0 for image in images])
+        return np.stack([c, np.sqrt(1.0 - c * c)], axis=1).astype(np.float32)
+
+    def embed_texts(self, texts):
+        return np.tile(np.array([1.0, 0.0], np.float32), (len(texts), 1))
+
+
+def recording(folder, values, stamps=None):
+    """A recording folder of 4x4 frames, one per second unless ``stamps`` says otherwise, showing ``values``."""
+    frames = [(np.full((4, 4, 3), round(200 * v), np.uint8), float(t))
+              for v, t in zip(values, range(len(values)) if stamps is None else stamps)]
+    return open_recording(write_folder(frames, folder, fps=1.0 if stamps is None else None))
+
+
+def camera_ctx(folder, values, stamps=None, spec_threshold=0.75):
+    backend = ReplayBackend({"water_boiling": recording(folder, values, stamps)})
+    watcher = Watcher(exact_spec(spec_threshold), Brightness())
+    return Context(backend, Journal(backend.clock)), watcher
+
+
+@pytest.mark.parametrize("spec_threshold, recipe_threshold", [(0.75, None), (0.8, 0.75)],
+                         ids=["the recognizer's threshold", "the recipe's threshold"])
+def test_wait_until_succeeds_when_the_average_is_exactly_the_threshold(tmp_path, spec_threshold, recipe_threshold):
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD, spec_threshold=spec_threshold)
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher, recipe_threshold)
+    outcome, times = drive(state, ctx)
+    assert outcome is Outcome.SUCCEEDED and times == [0.0, 1.0, 2.0, 3.0, 4.0]
+    readings = events(ctx, "reading")
+    assert [r["average"] for r in readings] == [0.5, 0.5, 0.5, round(7 / 12, 6), 0.75]
+    assert [r["value"] for r in readings] == AT_THRESHOLD[:5]
+    assert [r["frame_time"] for r in readings] == [0.0, 1.0, 2.0, 3.0, 4.0]
+    assert [(e["t"], e["recognizer"], e["average"]) for e in events(ctx, "recognized")] == [
+        (4.0, "water_boiling", 0.75)]
+
+
+def test_wait_until_a_higher_threshold_waits_longer(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD, spec_threshold=0.75)
+    outcome, times = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher, 0.9), ctx)
+    assert outcome is Outcome.SUCCEEDED and times[-1] == 5.0
+
+
+def test_wait_until_starts_afresh_each_time(tmp_path):
+    """A watcher reused by a second wait_until forgets the first one's frames."""
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD)
+    first = drive(WaitUntil("first", "water_boiling", watcher), ctx)[1]
+    second = drive(WaitUntil("second", "water_boiling", watcher), ctx)[1]
+    assert [t - first[0] for t in first] == [t - second[0] for t in second] == [0.0, 1.0, 2.0, 3.0, 4.0]
+
+
+def test_wait_until_reads_every_frame_that_is_due_in_one_tick(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD)
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher)
+    state.run_tick(ctx)  # frame 0
+    ctx.backend.clock.sleep_until(3.5)
+    ctx.wake_times.clear()
+    assert state.run_tick(ctx) is None
+    assert [r["frame_time"] for r in events(ctx, "reading")] == [0.0, 1.0, 2.0, 3.0]
+    assert ctx.wake_times == [4.0]  # the next frame's time, before the camera deadline
+
+
+def test_wait_until_progress_is_the_average_over_the_target(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD)
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher, 0.8)
+    assert state.progress(ctx) == {"fraction": 0.0}
+    state.run_tick(ctx)
+    assert state.progress(ctx) == {"fraction": 0.5 / 0.8, "value": 0.5, "eta": watcher.eta(0.5)}
+    assert watcher.eta(0.5) is not None and watcher.eta(0.5) > 0
+    outcomes = []
+    for t in (1.0, 2.0, 3.0, 4.0, 5.0):
+        ctx.backend.clock.sleep_until(t)
+        outcomes.append(state.run_tick(ctx))
+    assert outcomes == [None] * 4 + [Outcome.SUCCEEDED]
+    assert state.progress(ctx) == {"fraction": 1.0, "value": pytest.approx(11 / 12), "eta": 0.0}
+
+
+def test_wait_until_with_no_frame_for_the_camera_timeout_is_a_fault(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "gap", [0.5, 0.5, 0.5, 1.0], stamps=[0.0, 1.0, 2.0, 30.0])
+    ctx.camera_timeout = 5.0
+    outcome, times = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher), ctx)
+    assert outcome is Outcome.FAILED and times == [0.0, 1.0, 2.0, 7.0]
+    assert events(ctx, "step_finished")[-1]["reason"] == "no camera frame for 5 s while waiting for 'water_boiling'"
+
+
+def test_wait_until_names_the_recording_it_watches(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD)
+    outcome, _ = drive(WaitUntil("wait_until egg", "egg_fried", watcher), ctx)
+    assert outcome is Outcome.FAILED
+    assert "no recording to replay for 'egg_fried'" in events(ctx, "step_finished")[-1]["reason"]
+
