@@ -173,3 +173,55 @@ def test_fit_of_a_real_recordings_curves_is_never_worse_than_the_reference():
     weights = np.vstack([np.eye(data.n_prompts), np.ones(data.n_prompts), rng.uniform(0, 1, (40, data.n_prompts)) ** 4])
     result = SimilarityCurves(data).evaluate(weights)
     assert all(_within_reference(result.fit, k, y) for k, y in enumerate(result.scaled) if result.high[k] > result.low[k])
+
+
+@pytest.mark.parametrize("noise", [0.0, 0.05, 0.2])
+@pytest.mark.parametrize("centre", [0.3, 0.5, 0.8])
+def test_a_falling_curve_is_fitted_on_the_bounds(centre, noise):
+    """A decreasing curve pulls alpha below 0 (a falling sigmoid fits it better); the
+    bound alpha >= 0 must hold all the same, at scipy's error or below."""
+    rng = np.random.default_rng(int(100 * centre + 1000 * noise))
+    x = np.linspace(0.0, 1.0, 500)
+    y = CURVE_SHAPES["decreasing"](x, centre) + rng.normal(0.0, noise, x.size)
+    y = (y - y.min()) / (y.max() - y.min())
+    fit = fit_sigmoids(y)
+    assert fit.alpha[0] >= 0 and fit.beta[0] >= 0, (fit.alpha, fit.beta)
+    assert _within_reference(fit, 0, y)
+
+
+def _clean_batch(n_frames: int, n_curves: int = 20) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(1)
+    alpha = rng.uniform(4.0, 40.0, n_curves) / n_frames
+    beta = rng.uniform(0.3, 0.7, n_curves) * n_frames
+    return sigmoid(frame_index(n_frames)[None], alpha[:, None], beta[:, None]), alpha, beta
+
+
+@pytest.mark.parametrize("n_frames", [300, 1200])
+def test_a_clean_sigmoid_needs_few_full_evaluations(monkeypatch, n_frames):
+    """The start read off each curve (`initial_guess`) is close: on clean sigmoids the fit
+    evaluates each curve on all its frames at most 5 times, and on the coarse sample (every
+    k-th frame, in float32, for curves of 600 frames or more) at most 5 times. From the paper's
+    start (alpha 0.1, beta T/2) it takes 11 and 13."""
+    import cookbot.perception.sigmoid as module
+
+    evaluated = {np.float64: 0, np.float32: 0}
+    real = module._derivatives
+
+    def counted(curves, basis, alpha, beta):
+        evaluated[curves.dtype.type] += len(curves)
+        return real(curves, basis, alpha, beta)
+
+    monkeypatch.setattr(module, "_derivatives", counted)
+    curves, alpha, beta = _clean_batch(n_frames)
+    fit = fit_sigmoids(curves)
+    assert fit.alpha == pytest.approx(alpha, rel=1e-9) and fit.beta == pytest.approx(beta, rel=1e-9)
+    assert evaluated[np.float64] <= 5 * len(curves), evaluated
+    assert evaluated[np.float32] <= 5 * len(curves), evaluated
+
+
+def test_three_iterations_fit_a_clean_sigmoid():
+    """On a curve too short for the coarse fit the start is `initial_guess` itself, so three
+    Levenberg-Marquardt iterations are enough (from the paper's start they leave alpha 60 % off)."""
+    curves, alpha, beta = _clean_batch(300)
+    fit = fit_sigmoids(curves, max_iterations=3)
+    assert fit.alpha == pytest.approx(alpha, rel=1e-2) and fit.beta == pytest.approx(beta, rel=1e-3)
