@@ -31,6 +31,10 @@ class Frame:
     timestamp: float
 
 
+#: The most wall time one `Clock.sleep_until` may take, so that a signal is seen within it.
+SLEEP_SLICE = 0.1
+
+
 class Clock(Protocol):
     """Time for the executive: wall time on a robot, simulated or recording time otherwise.
 
@@ -40,7 +44,12 @@ class Clock(Protocol):
     def now(self) -> float: ...
 
     def sleep_until(self, t: float) -> None:
-        """Block (real time) or jump (virtual time) until ``now() >= t``."""
+        """Block (real time), step (simulated time) or jump (virtual time) towards ``t``.
+
+        Returns once ``now() >= t`` or after about `SLEEP_SLICE` seconds of
+        wall time, whichever is first: the caller's loop checks for
+        cancellation and calls again, so no wait, however long, holds it.
+        """
         ...
 
 

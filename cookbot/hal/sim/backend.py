@@ -1,20 +1,22 @@
 """The ``sim`` backend: the PR2 in the PyBullet kitchen, on simulated time.
 
 The clock is the kitchen's: sleeping steps the food models, so a recipe
-runs as fast as the CPU allows. The camera renders the head camera only
-when a frame is due (10 per simulated second) while a ``wait_until`` reads
-it; robot actions move the arms smoothly in joint space (time passes and
-the food keeps cooking meanwhile). Ground truth goes to the journal as
-``sim_truth`` events every 5 simulated seconds.
+runs as fast as the CPU allows, in slices the run loop can interrupt. The
+camera renders the head camera only when a frame is due (10 per simulated
+second) while a ``wait_until`` reads it; robot actions move the arms
+smoothly in joint space (time passes and the food keeps cooking
+meanwhile). Ground truth goes to the journal as ``sim_truth`` events every
+5 simulated seconds, and once more when the run is over.
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
-from cookbot.hal import POWERS, Frame, HardwareFault
+from cookbot.hal import POWERS, SLEEP_SLICE, Frame, HardwareFault
 from cookbot.hal.sim.world import ARM_JOINTS, BURNERS, TUCKED, Kitchen, Variation, mirrored
 
 #: Where the head looks for each recognizer; by its name's first word otherwise.
@@ -29,7 +31,11 @@ TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
 
 
 class SimClock:
-    """Simulated time: `sleep_until` steps the kitchen 0.1 s at a time."""
+    """Simulated time: `sleep_until` steps the kitchen 0.1 s at a time, for at most `SLEEP_SLICE` of wall time.
+
+    A long wait is many calls, each returning to the run loop, which sees a
+    signal between them; the steps are the same however they are split.
+    """
 
     def __init__(self, kitchen: Kitchen):
         self.kitchen = kitchen
@@ -38,7 +44,8 @@ class SimClock:
         return self.kitchen.now
 
     def sleep_until(self, t: float) -> None:
-        while self.kitchen.now < t:
+        until = time.monotonic() + SLEEP_SLICE
+        while self.kitchen.now < t and time.monotonic() < until:
             self.kitchen.advance(min(0.1, t - self.kitchen.now))
             if t - self.kitchen.now < 1e-9:  # land exactly on t, whatever the rounding of the steps
                 self.kitchen.now = t
