@@ -105,7 +105,7 @@ def test_wall_clock_sleeps_in_short_slices():
 def test_a_hardware_fault_fails_the_step_and_run_stops_safely(ctx):
     ctx.backend.stove.set_power("front_left", "high")
     root = Sequence("root", [StoveAction("on", "back_left", "low"), StoveAction("bad", "nowhere", "high")])
-    outcome, reason = run(root, ctx, "recipe.yaml")
+    outcome, reason, _ = run(root, ctx, "recipe.yaml")
     assert outcome is Outcome.FAILED and "no burner 'nowhere'" in reason
     assert set(ctx.backend.stove.power.values()) == {"off"}
     lines = [json.loads(line) for line in ctx.journal.path.read_text().splitlines()]
@@ -128,7 +128,7 @@ def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
             raise ZeroDivisionError("division by zero")
 
     ctx.backend.stove.set_power("front_left", "high")
-    outcome, reason = run(Sequence("root", [Buggy("buggy")]), ctx, "r.yaml")
+    outcome, reason, _ = run(Sequence("root", [Buggy("buggy")]), ctx, "r.yaml")
     assert outcome is Outcome.FAILED and reason == "ZeroDivisionError: division by zero"
     assert ctx.backend.stove.power["front_left"] == "off"
 
@@ -136,5 +136,6 @@ def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
 def test_journal_lines_are_on_disk_as_soon_as_they_are_emitted(ctx):
     ctx.journal.emit("action", device="stove", burner="front_left", power="high")
     with open(ctx.journal.path) as handle:
-        assert json.loads(handle.readline()) == {"t": 0.0, "event": "action", "device": "stove",
-                                                 "burner": "front_left", "power": "high"}
+        line = json.loads(handle.readline())
+    assert line == {"t": 0.0, "wall": line["wall"], "run": ctx.journal.run_id, "event": "action",
+                    "device": "stove", "burner": "front_left", "power": "high"}

@@ -146,7 +146,7 @@ def test_signals_preempt_every_running_state_and_stop_safely(kitchen, signum):
         time.sleep(0.1)
     process.send_signal(signum)
     out, err = process.communicate(timeout=60)
-    assert process.returncode == 130, out + err
+    assert process.returncode == 128 + signum, out + err  # 130 for SIGINT, 143 for SIGTERM
     events = journal(log)
     cancelled = {e["step"] for e in events if e["event"] == "step_cancelled"}
     assert {"2.1.1. wait 1h", "2.2.2. wait 2h"} <= cancelled

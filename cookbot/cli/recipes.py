@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
-from cookbot.cli.options import ENCODER_HELP
+from cookbot.cli.options import ENCODER_HELP, non_negative_int, positive
 from cookbot.errors import CookbotError
 
 
@@ -86,38 +87,60 @@ def _backend(args: argparse.Namespace, loaded):
     return SimBackend(seed=args.seed, gui=args.gui)
 
 
-def _run(args: argparse.Namespace) -> int:
-    from cookbot.executive.journal import Journal
-    from cookbot.executive.run import run
-    from cookbot.executive.state import Context, Outcome
-    from cookbot.executive.view import LiveView, PlainView
+def _watchers(args: argparse.Namespace, loaded) -> dict:
+    """A watcher for each recognizer the recipe names, with the encoder they were calibrated with."""
     from cookbot.perception.encoders import load_encoder
     from cookbot.perception.encoding import EmbeddingCache, default_cache_path
     from cookbot.perception.recognizer import load_recognizer
     from cookbot.perception.watcher import Watcher
+
+    if not loaded.recognizer_files:
+        return {}
+    spec = args.encoder or loaded.recipe.encoder
+    if spec is None:
+        raise CookbotError(f"{args.recipe}: name the encoder its recognizers need, with 'encoder:' in the "
+                           f"recipe or --encoder SPEC")
+    encoder = load_encoder(spec, base=None if args.encoder else loaded.path.parent)
+    cache = EmbeddingCache(args.cache or default_cache_path())
+    try:
+        return {name: Watcher(load_recognizer(file), encoder, cache) for name, file in loaded.recognizer_files.items()}
+    finally:
+        cache.close()
+
+
+def _print_results(lines: list[str]) -> None:
+    """The summary on stdout. A reader that has gone (``| head``, a closed terminal) is no failure of the
+    run: the outcome alone sets the exit status, so stdout is quietly pointed at /dev/null."""
+    try:
+        for line in lines:
+            print(line)
+        sys.stdout.flush()
+    except OSError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+
+
+def _run(args: argparse.Namespace) -> int:
+    from cookbot.executive.journal import Journal, JournalFile
+    from cookbot.executive.run import run, signal_exit_status
+    from cookbot.executive.state import Context, Outcome
+    from cookbot.executive.view import LiveView, PlainView
     from cookbot.recipe.compiler import compile_recipe
     from cookbot.recipe.loader import load_recipe
 
     loaded = load_recipe(args.recipe)
-    backend = _backend(args, loaded)
-    watchers = {}
-    if loaded.recognizer_files:
-        spec = args.encoder or loaded.recipe.encoder
-        if spec is None:
-            raise CookbotError(f"{args.recipe}: name the encoder its recognizers need, with 'encoder:' in the "
-                               f"recipe or --encoder SPEC")
-        base = None if args.encoder else loaded.path.parent
-        encoder = load_encoder(spec, base=base)
-        cache = EmbeddingCache(args.cache or default_cache_path())
-        try:
-            watchers = {name: Watcher(load_recognizer(file), encoder, cache)
-                        for name, file in loaded.recognizer_files.items()}
-        finally:
-            cache.close()
-    root = compile_recipe(loaded, watchers)
-    journal = Journal(backend.clock, args.log)
-    if hasattr(backend, "report_truth"):  # the sim writes its ground truth into the journal
+    log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
+    try:
+        backend = _backend(args, loaded)
+        root = compile_recipe(loaded, _watchers(args, loaded))
+    except BaseException:
+        if log:
+            log.close()
+        raise
+    journal = Journal(backend.clock, log)
+    record_state = None
+    if hasattr(backend, "report_truth"):  # the sim writes its ground truth into the journal, and at the end
         backend.journal = journal
+        record_state = backend.report_truth
     ctx = Context(backend, journal, camera_timeout=args.camera_timeout)
     live = not args.plain and sys.stdout.isatty()
     view = LiveView(root, ctx) if live else PlainView()
@@ -126,17 +149,18 @@ def _run(args: argparse.Namespace) -> int:
         with backend:
             if live:
                 with view:
-                    outcome, reason = run(root, ctx, str(args.recipe))
+                    ending = run(root, ctx, str(args.recipe), record_state)
             else:
-                outcome, reason = run(root, ctx, str(args.recipe))
+                ending = run(root, ctx, str(args.recipe), record_state)
     finally:
         journal.close()
-    fired = [e for e in journal.events if e["event"] == "recognized"]
-    for event in fired:
-        print(f"{event['recognizer']} fired at t = {event['t']:.1f} s")
-    line = f"{loaded.recipe.name}: {outcome.value} at t = {backend.clock.now():.1f} s"
-    print(line + (f" ({reason})" if reason else ""))
-    return {Outcome.SUCCEEDED: 0, Outcome.PREEMPTED: 130}.get(outcome, 1)
+    lines = [f"{e['recognizer']} fired at t = {e['t']:.1f} s" for e in journal.events if e["event"] == "recognized"]
+    lines.append(f"{loaded.recipe.name}: {ending.outcome.value} at t = {backend.clock.now():.1f} s"
+                 + (f" ({ending.reason})" if ending.reason else ""))
+    _print_results(lines)
+    if ending.outcome is Outcome.SUCCEEDED:
+        return 1 if journal.failure else 0  # the cooking went well, its record did not
+    return signal_exit_status(ending.signum) if ending.signum is not None else 1
 
 
 def add_commands(commands: argparse._SubParsersAction) -> None:
@@ -144,22 +168,26 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     run_ = commands.add_parser(
         "run", help="run a recipe on a backend (replay: a dry run on recorded frames)",
         description="Compile a recipe into a state machine and run it. Any end other than success "
-                    "(a fault, a timeout with on_timeout: abort, Ctrl-C, SIGTERM) switches every burner off and "
-                    "moves the arms to a safe pose first. Exit status: 0 succeeded, 1 aborted or failed, "
-                    "130 stopped by a signal, 2 bad input.")
+                    "(a fault, a timeout with on_timeout: abort, a journal that cannot be written, or "
+                    "SIGINT, SIGTERM, SIGHUP, SIGQUIT) switches every burner off and then moves the arms to a "
+                    "safe pose. Exit status: 0 succeeded, 1 aborted or failed (or its journal could not be "
+                    "written), 2 bad input, 128 + the signal's number when stopped by one (130 for Ctrl-C, "
+                    "143 for SIGTERM, 129 for SIGHUP, 131 for SIGQUIT).")
     run_.add_argument("recipe", type=Path, metavar="RECIPE.yaml")
     run_.add_argument("--backend", choices=("replay", "sim", "ros2"), default="replay",
                       help="replay: recorded frames, nothing performed (default: replay)")
     run_.add_argument("--frames", action="append", metavar="[NAME=]PATH",
                       help="replay: a recording for every wait_until, or NAME=PATH for one recognizer; repeatable")
     run_.add_argument("--config", type=Path, metavar="ROBOT.yaml", help="ros2: the robot config (docs/ros2.md)")
-    run_.add_argument("--seed", type=int, default=0, help="sim: the kitchen's variation (default: 0)")
+    run_.add_argument("--seed", type=non_negative_int, default=0, help="sim: the kitchen's variation (default: 0)")
     run_.add_argument("--gui", action="store_true", help="sim: show PyBullet's window")
-    run_.add_argument("--speed", type=float, metavar="FACTOR",
+    run_.add_argument("--speed", type=positive, metavar="FACTOR",
                       help="replay: virtual seconds per real second, 1 for real time (default: as fast as possible)")
     run_.add_argument("--encoder", metavar="SPEC", help="override the recipe's encoder (" + ENCODER_HELP + ")")
-    run_.add_argument("--log", type=Path, metavar="FILE.jsonl", help="append the run journal (JSON lines) here")
-    run_.add_argument("--camera-timeout", type=float, default=5.0, metavar="SECONDS",
+    run_.add_argument("--log", type=Path, metavar="FILE.jsonl",
+                      help="append the run journal (JSON lines) here; checked, and locked against a second run, "
+                           "before anything loads")
+    run_.add_argument("--camera-timeout", type=positive, default=5.0, metavar="SECONDS",
                       help="a camera with no frame for this long is a fault (default: 5)")
     run_.add_argument("--cache", type=Path, metavar="FILE", help="embedding cache for prompt texts")
     run_.add_argument("--plain", action="store_true", help="one line per event even on a terminal")

@@ -1,36 +1,137 @@
-"""The run journal: every step, action, reading and the outcome, as JSON lines flushed as they happen.
+"""The run journal: every step, action, reading and the outcome, as JSON lines written as they happen.
 
-A crash loses nothing already written. Each line has ``t`` (clock seconds)
-and ``event``; the last one, ``run_finished``, has ``outcome``. The same
-events go to any listener (the terminal view).
+A crash loses nothing already written. Each line has ``t`` (clock
+seconds), ``wall`` (UTC, ISO 8601), ``run`` (an id shared by every line of
+one run) and ``event``; the last one, ``run_finished``, has ``outcome``.
+Every line is valid JSON: an infinite or NaN number is written as null.
+The same events go to any listener (the terminal view).
+
+The file (`JournalFile`) is locked for the whole run, so a second run on
+the same file is refused instead of interleaving with the first. A write
+that fails -- a full disk, the file or its folder deleted -- never raises:
+the journal says so once on stderr, writes the rest of its lines there, and
+sets `Journal.failure`, which the run loop treats as a reason to stop safely.
 """
 
 from __future__ import annotations
 
+import errno
+import fcntl
 import json
+import math
+import os
+import sys
+import uuid
 from collections.abc import Callable
+from datetime import datetime, timezone
 from pathlib import Path
-from typing import IO
+
+from cookbot.errors import CookbotError
+from cookbot.hal import Clock
 
 Listener = Callable[[dict], None]
 
 
-class Journal:
-    """Appends events to a JSON-lines file (if any) and passes them to listeners."""
+class JournalFile:
+    """A journal file opened for appending and locked against other runs.
 
-    def __init__(self, clock, path: str | Path | None = None, listeners: list[Listener] | None = None):
+    Opening it is the check that it can be written: a missing folder, a
+    directory, a read-only place or a file another run holds is a one-line
+    `CookbotError`, raised before anything slow has started.
+    """
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        try:
+            self._fd: int | None = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_CLOEXEC, 0o644)
+        except IsADirectoryError:
+            raise CookbotError(f"journal {self.path}: is a directory; name a file in it") from None
+        except FileNotFoundError:
+            raise CookbotError(f"journal {self.path}: there is no folder {self.path.parent}") from None
+        except OSError as err:
+            raise CookbotError(f"journal {self.path}: cannot be written ({err.strerror})") from None
+        try:
+            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            self.close()
+            raise CookbotError(f"journal {self.path}: another cookbot run is writing it; "
+                               f"wait for that run to end or choose another file") from None
+
+    def write(self, line: str) -> None:
+        """Append one whole line, or raise `OSError` leaving the file as it was (no half line at its end)."""
+        data, written = line.encode("utf-8"), 0
+        try:
+            while written < len(data):
+                written += os.write(self._fd, data[written:])
+        except OSError:
+            if written:  # a disk that filled up mid-line: take the fragment back
+                try:
+                    os.ftruncate(self._fd, os.fstat(self._fd).st_size - written)
+                except OSError:
+                    pass
+            raise
+        self.check()
+
+    def check(self) -> None:
+        """Raise `OSError` if the file (or its folder) has been deleted: what is written now is lost with it."""
+        if os.fstat(self._fd).st_nlink == 0:
+            raise OSError(errno.ENOENT, "the file was deleted during the run")
+
+    def close(self) -> None:
+        """Close the file, which releases the lock; never raises."""
+        if self._fd is not None:
+            try:
+                os.close(self._fd)
+            except OSError:
+                pass
+            self._fd = None
+
+
+def _json_safe(value: object) -> object:
+    """``value`` with every infinite or NaN float replaced by None, which JSON can hold."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {key: _json_safe(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(item) for item in value]
+    return value
+
+
+def _to_stderr(text: str) -> None:
+    """Write to stderr if it is still there (a closed terminal is no reason to stop a safe stop)."""
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except OSError:
+        pass
+
+
+class Journal:
+    """Writes events to a `JournalFile` (if any) and passes them to listeners.
+
+    ``file`` may be a path, opened here, or a `JournalFile` opened earlier
+    (the CLI opens it before loading anything, so a bad path fails fast).
+    """
+
+    def __init__(self, clock: Clock, file: JournalFile | str | Path | None = None,
+                 listeners: list[Listener] | None = None):
         self.clock = clock
         self.listeners = list(listeners or [])
-        self.path = Path(path) if path else None
-        self._file: IO[str] | None = open(path, "a", encoding="utf-8") if path else None
+        self._file = file if isinstance(file, JournalFile) or file is None else JournalFile(file)
+        self.path = self._file.path if self._file else None
+        self.run_id = uuid.uuid4().hex[:12]
         self.events: list[dict] = []
+        #: Why the file could not be written, once that has happened; None while all is well.
+        self.failure: str | None = None
 
-    def emit(self, event: str, **fields: object) -> dict:
-        record = {"t": round(self.clock.now(), 6), "event": event, **fields}
+    def emit(self, event: str, *, t: float | None = None, **fields: object) -> dict:
+        """Record ``event`` at clock time ``t`` (default: now). Never raises for a failing file or listener."""
+        record = {"t": round(self.clock.now() if t is None else t, 6),
+                  "wall": datetime.now(timezone.utc).isoformat(timespec="milliseconds").replace("+00:00", "Z"),
+                  "run": self.run_id, "event": event, **fields}
         self.events.append(record)
-        if self._file:
-            self._file.write(json.dumps(record) + "\n")
-            self._file.flush()
+        if self._file or self.failure:
+            self._write(json.dumps(_json_safe(record), allow_nan=False) + "\n")
         for listener in list(self.listeners):
             try:
                 listener(record)
@@ -38,7 +139,35 @@ class Journal:
                 self.listeners.remove(listener)
         return record
 
+    def writable(self) -> bool:
+        """Whether the journal still reaches its file: checked between writes too, so that a folder
+        deleted during a long quiet wait stops the run at once, not at the next event."""
+        if self._file is not None:
+            try:
+                self._file.check()
+            except OSError as err:
+                self._fail(err)
+        return self.failure is None
+
+    def _write(self, line: str) -> None:
+        if self._file is None:
+            _to_stderr(line.rstrip("\n"))
+            return
+        try:
+            self._file.write(line)
+        except OSError as err:
+            self._fail(err)
+            _to_stderr(line.rstrip("\n"))
+
+    def _fail(self, err: OSError) -> None:
+        """Say once why the file failed, and send every later line to stderr."""
+        self.failure = f"{self.path}: {err.strerror or err}"
+        self.close()
+        _to_stderr(f"cookbot: error: cannot write the journal ({self.failure}); stopping the run safely, "
+                   f"the rest of its journal follows on stderr")
+
     def close(self) -> None:
+        """Close the file (releasing its lock); never raises."""
         if self._file:
             self._file.close()
             self._file = None

@@ -1,20 +1,66 @@
-"""Running a state machine on a backend: the tick loop, cancellation by signal, and the safe stop."""
+"""Running a state machine on a backend: the tick loop, cancellation by signal, and the safe stop.
+
+The loop never blocks for long: each `Clock.sleep_until` returns within a
+fraction of a second of wall time (having reached its target or not), so a
+signal or a journal that can no longer be written is seen at the next pass
+however long the wait, and every running state is cancelled. The safe stop
+then commands the devices before it writes a word, so neither a full disk
+nor a blocked terminal can keep a burner on.
+"""
 
 from __future__ import annotations
 
+import math
 import signal
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import NamedTuple
 
+from cookbot import __version__
+from cookbot.executive.journal import Journal
 from cookbot.executive.state import Context, Outcome, State
 from cookbot.hal import Backend
 
 #: How long the loop sleeps when no state asked for a wake-up time.
 POLL_SECONDS = 0.05
 
+#: The signals that stop a run (Ctrl-C, `kill`, a closed terminal or ssh session, Ctrl-\\): each one
+#: cancels every running state and runs the safe stop, and the process exits with `signal_exit_status`.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT)
+
+SignalHandler = Callable[[int, object], None]
+
+
+def signal_exit_status(signum: int) -> int:
+    """The shell's convention for a process ended by a signal: 128 + its number (130 for SIGINT)."""
+    return 128 + signum
+
+
+@contextmanager
+def handling_stop_signals(handler: SignalHandler) -> Iterator[None]:
+    """Route every one of `STOP_SIGNALS` to ``handler`` inside the block; the previous handlers after it."""
+    previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
+    try:
+        yield
+    finally:
+        for s, old in previous.items():
+            signal.signal(s, old)
+
+
+class Ending(NamedTuple):
+    """How a run ended: its outcome, why (for any end but success), and the signal that stopped it, if one did."""
+
+    outcome: Outcome
+    reason: str | None
+    signum: int | None = None
+
 
 def execute(root: State, ctx: Context, cancelled: Callable[[], bool]) -> Outcome:
-    """Tick ``root`` until it finishes or ``cancelled()`` turns true (then every running state is cancelled)."""
+    """Tick ``root`` until it finishes or ``cancelled()`` turns true (then every running state is cancelled).
+
+    A wake-up time that is not finite (a ``wait`` of NaN or infinity) would
+    spin or jump the clock to infinity: it fails the run instead.
+    """
     while True:
         if cancelled():
             root.run_cancel(ctx)
@@ -23,58 +69,61 @@ def execute(root: State, ctx: Context, cancelled: Callable[[], bool]) -> Outcome
         outcome = root.run_tick(ctx)
         if outcome is not None:
             return outcome
+        endless = [t for t in ctx.wake_times if not math.isfinite(t)]
+        if endless:
+            raise ValueError(f"a step asked to wait until t = {endless[0]}: every wait must be finite")
         ctx.backend.clock.sleep_until(min(ctx.wake_times, default=ctx.now() + POLL_SECONDS))
 
 
-def safe_stop(backend: Backend, journal) -> None:
-    """Every burner off, then the arms to a safe pose; each is tried even if the other fails."""
-    journal.emit("safe_stop_started")
+def safe_stop(backend: Backend, journal: Journal) -> None:
+    """Every burner off, then the arms to a safe pose, each tried even if the other fails; only then the journal.
+
+    Nothing is written before the devices are commanded: the journal's
+    lines carry the clock times at which each was done.
+    """
+    started = backend.clock.now()
+    results = []
     for device, action in (("stove", backend.stove.all_off), ("robot", backend.robot.safe_pose)):
         try:
             action()
-            journal.emit("safe_stop", device=device, done=True)
+            results.append((device, backend.clock.now(), None))
         except Exception as err:  # the stop must go on whatever one device does
-            journal.emit("safe_stop", device=device, done=False, reason=str(err))
+            results.append((device, backend.clock.now(), str(err) or type(err).__name__))
+    journal.emit("safe_stop_started", t=started)
+    for device, t, error in results:
+        journal.emit("safe_stop", t=t, device=device, done=error is None, **({"reason": error} if error else {}))
 
 
-class _Signals:
-    """SIGINT and SIGTERM set a flag the loop sees at its next tick, instead of killing the process."""
-
-    def __init__(self) -> None:
-        self.received: int | None = None
-
-    def __call__(self, signum, frame) -> None:
-        self.received = signum
-
-
-@contextmanager
-def _catching_signals():
-    catcher = _Signals()
-    previous = {s: signal.signal(s, catcher) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield catcher
-    finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
-
-
-def run(root: State, ctx: Context, recipe: str) -> tuple[Outcome, str | None]:
+def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None] | None = None) -> Ending:
     """Run a compiled recipe to its end. Whatever ends it other than success --
-    a fault, an abort, a signal, a bug -- the safe stop runs before this returns."""
+    a fault, an abort, a signal, a journal that cannot be written, a bug --
+    the safe stop runs before this returns.
+
+    ``record_state``, if given, journals the backend's final state (the
+    sim's ground truth) after any safe stop, before ``run_finished``. The
+    stop signals are caught until ``run_finished`` is written, so a second
+    Ctrl-C cannot cut the safe stop short.
+    """
     journal = ctx.journal
-    journal.emit("run_started", recipe=recipe, backend=ctx.backend.name)
+    received: list[int] = []
     outcome, reason = Outcome.FAILED, None
-    with _catching_signals() as signals:
+    with handling_stop_signals(lambda signum, frame: received.append(signum)):
+        journal.emit("run_started", recipe=recipe, backend=ctx.backend.name, cookbot=__version__)
         try:
-            outcome = execute(root, ctx, lambda: signals.received is not None)
-            if outcome is Outcome.PREEMPTED:
-                reason = f"stopped by {signal.Signals(signals.received).name}"
+            outcome = execute(root, ctx, lambda: bool(received) or not journal.writable())
+            if outcome is Outcome.PREEMPTED and received:
+                reason = f"stopped by {signal.Signals(received[0]).name}"
+            elif outcome is Outcome.PREEMPTED:
+                outcome, reason = Outcome.FAILED, f"cannot write the journal ({journal.failure})"
         except Exception as err:  # a bug or an unexpected backend error still ends in a safe stop
             outcome, reason = Outcome.FAILED, f"{type(err).__name__}: {err}"
         finally:
             if outcome is not Outcome.SUCCEEDED:
                 safe_stop(ctx.backend, journal)
-    if reason is None and outcome is not Outcome.SUCCEEDED:
-        reason = next((e.get("reason") for e in reversed(journal.events) if e.get("reason")), None)
-    journal.emit("run_finished", outcome=outcome.value, **({"reason": reason} if reason else {}))
-    return outcome, reason
+        if record_state is not None:
+            record_state()
+        if reason is None and outcome is not Outcome.SUCCEEDED:
+            reason = next((e.get("reason") for e in reversed(journal.events) if e.get("reason")), None)
+        journal.emit("run_finished", outcome=outcome.value, **({"reason": reason} if reason else {}))
+    signum = received[0] if outcome is Outcome.PREEMPTED else None
+    return Ending(outcome, reason, signum)

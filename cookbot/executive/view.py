@@ -30,7 +30,7 @@ def _line(event: dict) -> str | None:
     if name == "recognized":
         return f"{'fired':<10}{event['recognizer']} (average {event['average']:.2f})"
     if name in ("timeout", "step_cancelled", "safe_stop", "run_finished", "run_started"):
-        details = ", ".join(f"{k}={v}" for k, v in event.items() if k not in ("t", "event"))
+        details = ", ".join(f"{k}={v}" for k, v in event.items() if k not in ("t", "wall", "run", "event"))
         return f"{name}  {details}"
     return None
 
