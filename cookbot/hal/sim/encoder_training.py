@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cookbot.files import atomic_output, write_atomically
 from cookbot.hal.sim.food import BOILING_POINT
 from cookbot.hal.sim.world import Kitchen, Variation
 
@@ -137,7 +138,7 @@ def train(out_dir: str | Path, seed: int = 0, seeds: int = 24, states: int = 60,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     config_path = out / "cookbot-sim.json"
-    config_path.write_text(json.dumps(CONFIG, indent=2) + "\n")
+    write_atomically(config_path, json.dumps(CONFIG, indent=2) + "\n")
     open_clip.add_model_config(config_path)
     model, _, preprocess = open_clip.create_model_and_transforms("cookbot-sim")
     tokenizer = open_clip.get_tokenizer("cookbot-sim")
@@ -173,7 +174,8 @@ def train(out_dir: str | Path, seed: int = 0, seeds: int = 24, states: int = 60,
         if step % 50 == 0 or step == steps - 1:
             log(f"step {step + 1}/{steps}: loss {loss.item():.3f} ({time.perf_counter() - started:.0f} s)")
     checkpoint = out / "cookbot-sim.pt"
-    torch.save({k: v.half() if v.is_floating_point() else v for k, v in model.state_dict().items()}, checkpoint)
+    with atomic_output(checkpoint) as partial:  # an interrupted save leaves the old model, not half a new one
+        torch.save({k: v.half() if v.is_floating_point() else v for k, v in model.state_dict().items()}, partial)
     log(f"wrote {config_path} and {checkpoint} ({checkpoint.stat().st_size / 1e6:.1f} MB) "
         f"in {time.perf_counter() - started:.0f} s")
     return config_path, checkpoint
