@@ -1,0 +1,429 @@
+"""The safe stop against everything else failing, and outputs checked before work starts.
+
+Real `cookbot` subprocesses on the replay and PyBullet backends: a full
+disk, a journal folder deleted mid-run, each stop signal, a second run on
+the same journal, a closed stdout; bad options; ``sim record`` stopped by
+SIGTERM; ``train-encoder`` over the shipped model. Every wait on a
+subprocess has a deadline, so a hang fails the test instead of hanging it.
+"""
+
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from datetime import datetime, timezone
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import cooking_frames
+from cookbot.executive.behaviours import StoveAction, Wait
+from cookbot.executive.clock import VirtualClock
+from cookbot.executive.journal import Journal, JournalFile
+from cookbot.executive.run import run
+from cookbot.executive.state import Context, Outcome, State
+from cookbot.executive.composites import Sequence
+from cookbot.hal.replay import ReplayRobot, ReplayStove
+
+ROOT = Path(__file__).resolve().parents[1]
+DAY = 86400.0  # the longest wait a recipe may ask for
+
+
+def cli(*args, cwd=None, timeout=120) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "cookbot.cli", *map(str, args)], cwd=cwd,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@contextmanager
+def started_cli(*args) -> Iterator[subprocess.Popen]:
+    """A `cookbot` subprocess, killed at the end of the block if it is still running (a failed test)."""
+    process = subprocess.Popen([sys.executable, "-m", "cookbot.cli", *map(str, args)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        yield process
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+
+
+def wait_for(predicate, seconds: float, what: str) -> None:
+    deadline = time.monotonic() + seconds
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"gave up after {seconds} s waiting for {what}")
+        time.sleep(0.05)
+
+
+def strict_json(line: str) -> dict:
+    """Parse one journal line as JSON proper: Infinity and NaN are not JSON."""
+    def refuse(constant):
+        raise ValueError(f"not JSON: {constant}")
+
+    return json.loads(line, parse_constant=refuse)
+
+
+def journal(path: Path) -> list[dict]:
+    return [strict_json(line) for line in path.read_text().splitlines()]
+
+
+def journal_on_stderr(stderr: str) -> list[dict]:
+    return [strict_json(line) for line in stderr.splitlines() if line.startswith("{")]
+
+
+def no_traceback(result) -> None:
+    assert "Traceback" not in result.stderr, result.stderr
+
+
+def has_started(log: Path, step: str):
+    return lambda: log.exists() and f'"step": "{step}"' in log.read_text()
+
+
+@pytest.fixture(scope="module")
+def kitchen(tmp_path_factory):
+    """A folder with a recording (the replay backend needs one) and recipes with no recognizers."""
+    root = tmp_path_factory.mktemp("safety")
+    from cookbot.perception.recordings import write_folder
+
+    write_folder(cooking_frames(20), root / "frames", fps=10.0)
+
+    def recipe(name: str, steps: list) -> Path:
+        path = root / f"{name}.yaml"
+        path.write_text(yaml.safe_dump({"name": name, "steps": steps}, sort_keys=False))
+        return path
+
+    hour = recipe("hour", [{"stove": {"burner": "front_left", "power": "high"}}, {"wait": "1h"},
+                           {"stove": {"burner": "all", "power": "off"}}])
+    days = recipe("days", [{"stove": {"burner": "front_left", "power": "high"}},
+                           *({"wait": "24h"} for _ in range(5)), {"stove": {"burner": "all", "power": "off"}}])
+    return root, hour, days
+
+
+def replay(kitchen, recipe, *args):
+    root = kitchen[0]
+    return ("run", recipe, "--frames", root / "frames", *args)
+
+
+# ----- the journal: a record you can trust -----
+
+def test_every_line_has_wall_time_and_the_run_id_and_two_runs_are_told_apart(kitchen, tmp_path):
+    root, hour, _ = kitchen
+    log = tmp_path / "two runs.jsonl"
+    before = datetime.now(timezone.utc)
+    for _ in range(2):
+        result = cli(*replay(kitchen, hour, "--log", log))
+        assert result.returncode == 0, result.stderr
+    events = journal(log)
+    runs = [e["run"] for e in events]
+    first, second = runs[0], runs[-1]
+    assert first != second and runs == [first] * runs.count(first) + [second] * runs.count(second)
+    for event in events:
+        wall = datetime.fromisoformat(event["wall"])
+        assert event["wall"].endswith("Z") and before <= wall <= datetime.now(timezone.utc)
+    assert [e["event"] for e in events if e["event"] in ("run_started", "run_finished")] == \
+        ["run_started", "run_finished"] * 2
+
+
+def test_numbers_that_json_cannot_hold_are_written_as_null(tmp_path):
+    clock = VirtualClock()
+    journal_ = Journal(clock, tmp_path / "j.jsonl")
+    journal_.emit("reading", value=float("nan"), eta=float("inf"), nested={"a": [1.5, -float("inf")]})
+    clock.sleep_until(float("inf"))
+    journal_.emit("run_finished", outcome="succeeded")
+    journal_.close()
+    reading, finished = journal(tmp_path / "j.jsonl")
+    assert (reading["value"], reading["eta"], reading["nested"]) == (None, None, {"a": [1.5, None]})
+    assert finished["t"] is None
+
+
+def test_a_second_run_on_the_same_journal_is_refused_before_it_starts(kitchen, tmp_path):
+    root, hour, _ = kitchen
+    log = tmp_path / "busy.jsonl"
+    with started_cli(*replay(kitchen, hour, "--log", log, "--speed", "1")) as first:
+        wait_for(has_started(log, "2. wait 1h"), 60, "the first run's wait")
+        second = cli(*replay(kitchen, hour, "--log", log))
+        first.send_signal(signal.SIGINT)
+        first.communicate(timeout=30)
+    assert second.returncode == 2 and second.stdout == ""
+    assert second.stderr.strip().splitlines() == [
+        f"cookbot: error: journal {log}: another cookbot run is writing it; "
+        f"wait for that run to end or choose another file"]
+    assert first.returncode == 130
+    events = journal(log)
+    assert len({e["run"] for e in events}) == 1 and events[-1]["outcome"] == "preempted"
+
+
+def test_a_closed_stdout_does_not_turn_success_into_failure(kitchen, tmp_path):
+    root, hour, _ = kitchen
+    log = tmp_path / "piped.jsonl"
+    process = subprocess.Popen([sys.executable, "-m", "cookbot.cli", *map(str, replay(kitchen, hour, "--log", log))],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    process.stdout.close()  # like `| head -0`: nobody reads the summary
+    err = process.communicate(timeout=60)[1].decode()
+    assert process.returncode == 0, err
+    assert err == "" and journal(log)[-1]["outcome"] == "succeeded"
+
+
+# ----- the safe stop does not depend on the journal -----
+
+class Backend:
+    name = "test"
+
+    def __init__(self):
+        self.clock, self.stove, self.robot, self.camera = VirtualClock(), ReplayStove(), ReplayRobot(), None
+
+
+class DeleteJournal(State):
+    """Deletes the journal's folder, as a careless clean-up script might during a run."""
+
+    def tick(self, ctx):
+        shutil.rmtree(ctx.journal.path.parent)
+        return Outcome.SUCCEEDED
+
+
+def test_a_journal_lost_after_the_stove_went_on_still_ends_in_a_safe_stop(tmp_path, capsys):
+    backend = Backend()
+    (tmp_path / "logs").mkdir()
+    ctx = Context(backend, Journal(backend.clock, tmp_path / "logs" / "j.jsonl"))
+    root = Sequence("root", [StoveAction("on", "front_left", "high"), DeleteJournal("rm"), Wait("wait", 60.0)])
+    ending = run(root, ctx, "r.yaml")
+    assert set(backend.stove.power.values()) == {"off"}
+    assert ending.outcome is Outcome.FAILED and "the file was deleted during the run" in ending.reason
+    err = capsys.readouterr().err
+    assert err.startswith("cookbot: error: cannot write the journal (")
+    lines = journal_on_stderr(err)  # everything the file did not take, the first lost line included
+    assert lines[0]["event"] == "step_finished" and lines[0]["step"] == "rm"
+    assert [(e["device"], e["done"]) for e in lines if e["event"] == "safe_stop"] == [("stove", True),
+                                                                                      ("robot", True)]
+    assert lines[-1]["event"] == "run_finished"
+
+
+@pytest.mark.parametrize("wait", [float("nan"), float("inf")])
+def test_a_wait_that_is_not_finite_fails_the_run_instead_of_spinning(tmp_path, wait):
+    backend = Backend()
+    ctx = Context(backend, Journal(backend.clock, tmp_path / "j.jsonl"))
+    ending = run(Sequence("root", [StoveAction("on", "front_left", "high"), Wait("wait", wait)]), ctx, "r.yaml")
+    assert ending.outcome is Outcome.FAILED and "every wait must be finite" in ending.reason
+    assert set(backend.stove.power.values()) == {"off"} and math.isfinite(backend.clock.now())
+
+
+def test_dev_full_as_the_journal_gives_one_error_line_and_a_safe_stop(kitchen):
+    root, hour, _ = kitchen
+    result = cli(*replay(kitchen, hour, "--log", "/dev/full"))
+    assert result.returncode == 1
+    no_traceback(result)
+    messages = [line for line in result.stderr.splitlines() if not line.startswith("{")]
+    assert messages == ["cookbot: error: cannot write the journal (/dev/full: No space left on device); "
+                        "stopping the run safely, the rest of its journal follows on stderr"]
+    events = journal_on_stderr(result.stderr)
+    assert [(e["device"], e["done"]) for e in events if e["event"] == "safe_stop"] == [("stove", True),
+                                                                                       ("robot", True)]
+    assert events[-1]["event"] == "run_finished" and events[-1]["outcome"] == "failed"
+
+
+def _mount_tmpfs(folder: Path, options: str) -> None:
+    if os.geteuid() != 0 or shutil.which("mount") is None:
+        pytest.skip("mounting a tmpfs needs root")
+    folder.mkdir()
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(folder)], capture_output=True)
+    if done.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {done.stderr.decode().strip()}")
+
+
+@pytest.fixture
+def tiny_disk(tmp_path):
+    """A 64 KiB file system: a sim run's journal fills it within a few hundred simulated seconds."""
+    folder = tmp_path / "disk"
+    _mount_tmpfs(folder, "size=64k")
+    yield folder
+    subprocess.run(["umount", "-l", str(folder)], check=True)
+
+
+def test_a_full_disk_in_the_sim_still_switches_the_stove_off(kitchen, tiny_disk):
+    pytest.importorskip("pybullet")
+    root, _, days = kitchen
+    log = tiny_disk / "run.jsonl"
+    result = cli("run", days, "--backend", "sim", "--log", log)
+    assert result.returncode == 1, result.stderr[-3000:]
+    no_traceback(result)
+    assert [line for line in result.stderr.splitlines() if not line.startswith("{")] == [
+        f"cookbot: error: cannot write the journal ({log}: No space left on device); "
+        f"stopping the run safely, the rest of its journal follows on stderr"]
+    on_disk = journal(log)  # every line whole: the fragment the disk cut off was taken back
+    assert on_disk and log.read_text().endswith("\n") and on_disk[0]["event"] == "run_started"
+    rest = journal_on_stderr(result.stderr)
+    assert {e["run"] for e in on_disk} == {e["run"] for e in rest}
+    stops = [e for e in rest if e["event"] == "safe_stop"]
+    assert [(e["device"], e["done"]) for e in stops] == [("stove", True), ("robot", True)]
+    truth = [e for e in rest if e["event"] == "sim_truth"][-1]
+    assert set(truth["burners"].values()) == {"off"} and rest.index(truth) > rest.index(stops[-1])
+    assert rest[-1]["outcome"] == "failed" and "No space left on device" in rest[-1]["reason"]
+    assert rest[-1]["t"] < DAY  # stopped when the disk filled, not at the end of the wait
+
+
+def test_a_journal_folder_deleted_mid_run_stops_the_run_safely(kitchen, tmp_path):
+    root, hour, _ = kitchen
+    folder = tmp_path / "logs"
+    folder.mkdir()
+    log = folder / "run.jsonl"
+    with started_cli(*replay(kitchen, hour, "--log", log, "--speed", "1")) as process:
+        wait_for(has_started(log, "2. wait 1h"), 60, "the wait")
+        shutil.rmtree(folder)
+        deleted = time.monotonic()
+        out, err = process.communicate(timeout=30)
+    assert time.monotonic() - deleted < 5  # at once, not at the end of the hour-long wait
+    assert process.returncode == 1, err
+    assert "Traceback" not in err
+    assert [line for line in err.splitlines() if not line.startswith("{")] == [
+        f"cookbot: error: cannot write the journal ({log}: the file was deleted during the run); "
+        f"stopping the run safely, the rest of its journal follows on stderr"]
+    events = journal_on_stderr(err)
+    assert [e["step"] for e in events if e["event"] == "step_cancelled"][0] == "2. wait 1h"
+    assert [(e["device"], e["done"]) for e in events if e["event"] == "safe_stop"] == [("stove", True),
+                                                                                       ("robot", True)]
+    assert "failed at t =" in out
+
+
+# ----- every stop signal, in the sim, however long the wait -----
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT])
+def test_each_stop_signal_interrupts_a_long_sim_wait_and_stops_safely(kitchen, tmp_path, signum):
+    pytest.importorskip("pybullet")
+    root, _, days = kitchen
+    log = tmp_path / "signal.jsonl"
+    with started_cli("run", days, "--backend", "sim", "--log", log) as process:
+        wait_for(has_started(log, "2. wait 24h"), 90, "the first wait")
+        time.sleep(0.3)
+        process.send_signal(signum)
+        sent = time.monotonic()
+        out, err = process.communicate(timeout=30)
+    assert time.monotonic() - sent < 1.5
+    assert process.returncode == 128 + signum, err
+    events = journal(log)
+    started = next(e["t"] for e in events if e.get("step") == "2. wait 24h")
+    cancelled = next(e["t"] for e in events if e["event"] == "step_cancelled")
+    assert 0 < cancelled - started < DAY  # cut short, not simulated to its end
+    stops = [e for e in events if e["event"] == "safe_stop"]
+    assert [(e["device"], e["done"]) for e in stops] == [("stove", True), ("robot", True)]
+    truth = [e for e in events if e["event"] == "sim_truth"][-1]
+    assert set(truth["burners"].values()) == {"off"} and events.index(truth) > events.index(stops[-1])
+    assert events[-1]["outcome"] == "preempted" and events[-1]["reason"] == f"stopped by {signum.name}"
+    assert "days: preempted at t =" in out
+
+
+def test_the_sim_clock_returns_to_the_loop_within_a_slice_and_lands_exactly():
+    pytest.importorskip("pybullet")
+    from cookbot.hal import SLEEP_SLICE
+    from cookbot.hal.sim.backend import SimBackend
+
+    with SimBackend() as backend:
+        clock = backend.clock
+        started = time.monotonic()
+        clock.sleep_until(10 * DAY)
+        assert time.monotonic() - started < SLEEP_SLICE + 0.2 and 0 < clock.now() < 10 * DAY
+        target = clock.now() + 12.34
+        while clock.now() < target:
+            clock.sleep_until(target)
+        assert clock.now() == target
+
+
+# ----- options and outputs checked before work starts -----
+
+@pytest.fixture
+def read_only(tmp_path):
+    """A folder nothing may be written in: a read-only tmpfs as root, a mode-555 folder otherwise."""
+    folder = tmp_path / "read-only"
+    if os.geteuid() == 0:
+        _mount_tmpfs(folder, "ro,size=64k")
+        yield folder
+        subprocess.run(["umount", "-l", str(folder)], check=True)
+    else:
+        folder.mkdir(mode=0o555)
+        yield folder
+        folder.chmod(0o755)
+
+
+def test_a_bad_log_is_one_line_before_the_model_loads(kitchen, tmp_path, read_only):
+    """The shipped recipe with an encoder that cannot load: a --log checked first is the error reported."""
+    root = kitchen[0]
+    (tmp_path / "a folder").mkdir()
+    cases = {tmp_path / "no such folder" / "run.jsonl": f"there is no folder {tmp_path / 'no such folder'}",
+             tmp_path / "a folder": "is a directory; name a file in it",
+             read_only / "run.jsonl": "cannot be written (Read-only file system)"
+             if os.geteuid() == 0 else "cannot be written (Permission denied)"}
+    for log, message in cases.items():
+        result = cli("run", ROOT / "recipes" / "broccoli.yaml", "--frames", root / "frames", "--log", log,
+                     "--encoder", f"openclip:{tmp_path / 'missing.json'}/{tmp_path / 'missing.pt'}")
+        assert result.returncode == 2 and result.stdout == ""
+        assert result.stderr.splitlines() == [f"cookbot: error: journal {log}: {message}"]
+
+
+@pytest.mark.parametrize("args", [
+    ("--speed", "0"), ("--speed", "-1"), ("--speed", "nan"), ("--speed", "inf"),
+    ("--camera-timeout", "0"), ("--camera-timeout", "-5"), ("--camera-timeout", "nan"), ("--seed", "-1")])
+def test_run_refuses_numbers_that_would_hang_or_crash(kitchen, args):
+    root, hour, _ = kitchen
+    result = cli(*replay(kitchen, hour, *args))
+    assert result.returncode == 2
+    no_traceback(result)
+    assert f"argument {args[0]}: must be" in result.stderr.splitlines()[-1]
+
+
+@pytest.mark.parametrize("args", [("--fps", "-5"), ("--fps", "0"), ("--fps", "nan"), ("--seed", "-3")])
+def test_sim_record_refuses_numbers_that_would_run_forever_or_crash(tmp_path, args):
+    out = tmp_path / "recording"
+    result = cli("sim", "record", "--scenario", "butter_melting", "--out", out, *args)
+    assert result.returncode == 2 and not out.exists()
+    no_traceback(result)
+    assert f"argument {args[0]}: must be" in result.stderr.splitlines()[-1]
+
+
+def test_sim_record_refuses_a_file_as_its_folder(tmp_path):
+    out = tmp_path / "a file.txt"
+    out.write_text("keep me")
+    result = cli("sim", "record", "--scenario", "butter_melting", "--out", out)
+    assert result.returncode == 2 and out.read_text() == "keep me"
+    assert result.stderr.splitlines() == [f"cookbot: error: {out}: is a file, not a folder; choose another --out"]
+
+
+def test_sigterm_during_sim_record_removes_the_partial_folder(tmp_path):
+    pytest.importorskip("pybullet")
+    out = tmp_path / "partial"
+    with started_cli("sim", "record", "--scenario", "water_boiling", "--out", out) as process:
+        wait_for(lambda: out.is_dir() and len(list(out.glob("*.png"))) > 20, 90, "some frames")
+        process.send_signal(signal.SIGTERM)
+        _, err = process.communicate(timeout=30)
+    assert process.returncode == 143 and not out.exists()
+    assert err.splitlines()[-1] == f"cookbot: stopped by SIGTERM; removed the partial recording {out}"
+    assert "Traceback" not in err
+
+
+def test_train_encoder_will_not_overwrite_a_model_without_force(tmp_path):
+    shipped = ROOT / "weights" / "cookbot-sim.pt"
+    before = shipped.stat()
+    result = cli("train-encoder", "--steps", "1", "--scene-seeds", "1", "--states", "2", "--batch-size", "4",
+                 cwd=ROOT, timeout=60)
+    assert result.returncode == 2 and shipped.stat().st_mtime_ns == before.st_mtime_ns
+    assert result.stderr.splitlines() == [
+        "cookbot: error: weights/cookbot-sim.pt already exists: pass --force to overwrite it, or choose another "
+        "--out (weights/ holds the shipped model, which the shipped recognizers were calibrated with)"]
+
+
+def test_train_encoder_with_force_replaces_the_model_whole(tmp_path):
+    pytest.importorskip("pybullet")
+    pytest.importorskip("open_clip")
+    (tmp_path / "cookbot-sim.pt").write_bytes(b"an old model")
+    result = cli("train-encoder", "--out", tmp_path, "--force", "--steps", "1", "--scene-seeds", "1", "--states",
+                 "2", "--batch-size", "4", timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    import torch
+
+    state = torch.load(tmp_path / "cookbot-sim.pt", weights_only=True)
+    assert state and sorted(p.name for p in tmp_path.iterdir()) == ["cookbot-sim.json", "cookbot-sim.pt"]
