@@ -66,3 +66,115 @@ def test_paper_defaults():
     assert (s.population, s.generations, s.crossover_probability, s.mutation_probability, s.tournament_size) == (
         300, 300, 0.5, 0.2, 5)
     assert s.as_dict()["mutation_sigma"] == pytest.approx(0.1)
+
+
+# The tests below watch `optimize_ga` through the batches it scores: the first
+# batch is the initial population, each later one a generation's new individuals.
+
+
+def _run(settings: GASettings, n_prompts: int, first_scores=None, seed: int = 0):
+    """Run the GA, scoring the initial population by ``first_scores(population)`` (default: its row
+    index, so the last row is best) and every later individual 0; the batches scored, and the result."""
+    batches = []
+
+    def fitness(weights):
+        batches.append(weights.copy())
+        if len(batches) > 1:
+            return np.zeros(len(weights))
+        return np.arange(len(weights), dtype=float) if first_scores is None else first_scores(weights)
+
+    return batches, optimize_ga(fitness, n_prompts, settings, seed)
+
+
+def _parents(children: np.ndarray, initial: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For children made by mutation alone, the initial individual each came from (the one it
+    shares most genes with, exactly) and how many genes it shares."""
+    shared = (children[:, None, :] == initial[None, :, :]).sum(axis=2)
+    return shared.argmax(axis=1), shared.max(axis=1)
+
+
+def test_population_and_generations_set_the_number_of_evaluations():
+    # With crossover certain, every pair of each generation is blended, so every offspring is new.
+    batches, _ = _run(GASettings(population=12, generations=7, crossover_probability=1.0,
+                                 mutation_probability=0.0), 3)
+    assert [len(batch) for batch in batches] == [12] * 8
+
+
+def test_without_variation_nothing_new_is_ever_scored():
+    batches, best = _run(GASettings(population=12, generations=7, crossover_probability=0.0,
+                                    mutation_probability=0.0), 3)
+    assert [len(batch) for batch in batches] == [12]
+    assert best.tolist() == batches[0][-1].tolist()
+
+
+def test_the_best_individual_ever_seen_is_returned_not_the_last_generations():
+    batches, best = _run(GASettings(population=12, generations=5, crossover_probability=1.0,
+                                    mutation_probability=0.0), 3)
+    assert best.tolist() == batches[0][-1].tolist()  # the last generation scores 0 throughout
+    assert not any((batch == best).all(axis=1).any() for batch in batches[1:])
+
+
+def test_the_papers_probabilities_renew_sixty_percent_of_each_generation():
+    # varAnd keeps an individual unchanged with probability (1 - 0.5) * (1 - 0.2) = 0.4.
+    settings = GASettings(population=100, generations=20)
+    batches, _ = _run(settings, 4)
+    renewed = sum(len(batch) for batch in batches[1:]) / (settings.population * settings.generations)
+    assert 0.55 <= renewed <= 0.65, renewed
+
+
+@pytest.mark.parametrize("probability", [0.25, 0.75])
+def test_the_crossover_probability_is_the_share_of_pairs_blended(probability):
+    settings = GASettings(population=100, generations=20, crossover_probability=probability,
+                          mutation_probability=0.0)
+    batches, _ = _run(settings, 4)
+    renewed = sum(len(batch) for batch in batches[1:]) / (settings.population * settings.generations)
+    assert abs(renewed - probability) <= 0.05, renewed
+
+
+@pytest.mark.parametrize("alpha, outside", [(0.0, (0.0, 0.0)), (0.5, (0.15, 0.35)), (1.0, (0.25, 0.45))])
+def test_blend_alpha_sets_how_far_children_reach_beyond_their_parents(alpha, outside):
+    """Only initial rows 0 and 1 score, and tournaments of 1000 pick one of them every time, so
+    each generation-1 child is a blend of those two. cxBlend draws gamma from [-alpha, 1 + alpha]:
+    at alpha 0 every gene lies between its parents' genes; at 0.5 a child of both (half the pairs)
+    reaches outside them in half its genes, at 1.0 in two thirds."""
+    settings = GASettings(population=20, generations=1, crossover_probability=1.0, mutation_probability=0.0,
+                          blend_alpha=alpha, tournament_size=1000)
+    top_two = lambda weights: (np.arange(len(weights)) < 2).astype(float)  # noqa: E731
+    batches, _ = _run(settings, 50, top_two)
+    a, b = batches[0][0], batches[0][1]
+    low, high = np.minimum(a, b), np.maximum(a, b)
+    children = batches[1]
+    beyond = (children < low - 1e-12) | (children > high + 1e-12)
+    assert outside[0] <= beyond.mean() <= outside[1], beyond.mean()
+    if alpha > 0:  # a blend, not a swap of genes: children of both parents hold new values
+        assert not np.isin(children, np.concatenate([a, b])).all()
+
+
+@pytest.mark.parametrize("probability, sigma", [(0.5, 0.02), (0.2, 0.05)])
+def test_mutation_changes_the_share_of_genes_and_by_the_spread_the_settings_say(probability, sigma):
+    settings = GASettings(population=40, generations=1, crossover_probability=0.0, mutation_probability=1.0,
+                          gene_mutation_probability=probability, mutation_sigma=sigma)
+    batches, _ = _run(settings, 50)
+    initial, children = batches[0], batches[1]
+    assert len(children) == 40  # every individual mutated
+    parent, shared = _parents(children, initial)
+    changes = children - initial[parent]
+    changed = changes != 0
+    assert abs(changed.mean() - probability) <= 0.05, changed.mean()
+    # The median absolute change of a Gaussian is 0.674 sigma (clipping at 0 and 1 trims a few).
+    assert 0.55 * sigma <= np.median(np.abs(changes[changed])) <= 0.8 * sigma
+
+
+def test_tournament_size_sets_the_selection_pressure():
+    """Mutation alone leaves each child most of its parent's genes, so its parent is known."""
+    def parents_with(size):
+        settings = GASettings(population=40, generations=1, crossover_probability=0.0,
+                              mutation_probability=1.0, tournament_size=size)
+        batches, _ = _run(settings, 50)
+        return _parents(batches[1], batches[0])[0]
+
+    assert set(parents_with(1000).tolist()) == {39}  # every tournament holds the best, row 39
+    random_pick = parents_with(1)  # a tournament of one is a random pick
+    assert len(set(random_pick.tolist())) >= 15 and 10 <= random_pick.mean() <= 30
+    five = parents_with(5)  # the paper's: the best of five, mostly from the top rows
+    assert five.mean() >= 27 and len(set(five.tolist())) >= 8
