@@ -15,6 +15,7 @@ import pytest
 import yaml
 
 from conftest import expectations
+from cookbot.errors import CookbotError
 from cookbot.hal.ros2.config import load_robot_config
 from cookbot.perception.prompts import load_prompt_set
 from cookbot.perception.recognizer import load_recognizer
@@ -196,3 +197,91 @@ def test_prompt_set_fields_and_bytes(tmp_path):
     path.write_bytes(b"cookbot_prompts: 1\nprompts:\n- {text: caf\xe9, polarity: 1}\n")
     result = subprocess.run([str(COOKBOT), "prompts", "show", str(path)], capture_output=True, text=True, timeout=60)
     assert (result.returncode, result.stderr) == (2, f"{path}:3:13: byte 0xe9 is not UTF-8; save the file as UTF-8\n")
+
+
+#: Every way a tag can be written, on every kind of node, each refused at the tag:
+#: (content, "line:column: tag 'TAG'"). The ``cookbot_payload`` module (see `payload`)
+#: is imported -- its code run -- by any loader that constructs the python/ tags.
+TAGGED = {
+    "python/object/apply on a key": (b"? !!python/object/apply:cookbot_payload.touch []\n: 1\n",
+                                     "1:3: tag '!!python/object/apply:cookbot_payload.touch'"),
+    "python/object/apply on a value": (b"a: !!python/object/apply:cookbot_payload.touch []\n",
+                                       "1:4: tag '!!python/object/apply:cookbot_payload.touch'"),
+    "python/object/new in a list": (b"a:\n  - 1\n  - !!python/object/new:cookbot_payload.Touch []\n",
+                                    "3:5: tag '!!python/object/new:cookbot_payload.Touch'"),
+    "python/object on a mapping": (b"a: !!python/object:cookbot_payload.Touch {x: 1}\n",
+                                   "1:4: tag '!!python/object:cookbot_payload.Touch'"),
+    "python/name on a scalar": (b"a: !!python/name:cookbot_payload.touch\n",
+                                "1:4: tag '!!python/name:cookbot_payload.touch'"),
+    "python/module on a scalar": (b"a: !!python/module:cookbot_payload\n", "1:4: tag '!!python/module:cookbot_payload'"),
+    "python/name on a flow key": (b"{!!python/name:cookbot_payload.touch '': 1}\n",
+                                  "1:2: tag '!!python/name:cookbot_payload.touch'"),
+    "verbatim": (b"a: !<tag:yaml.org,2002:python/name:cookbot_payload.touch> ''\n",
+                 "1:4: tag '!!python/name:cookbot_payload.touch'"),
+    "%TAG shorthand": (b"%TAG !p! tag:yaml.org,2002:python/\n---\na: !p!module:cookbot_payload\n",
+                       "3:4: tag '!!python/module:cookbot_payload'"),
+    "python/tuple on a key": (b"? !!python/tuple [1, 2]\n: 1\n", "1:3: tag '!!python/tuple'"),
+    "on the document": (b"--- !!map\na: 1\n", "1:5: tag '!!map'"),
+    "map": (b"a: !!map {b: 1}\n", "1:4: tag '!!map'"),
+    "seq": (b"a: !!seq [1]\n", "1:4: tag '!!seq'"),
+    "binary": (b"a: !!binary aGk=\n", "1:4: tag '!!binary'"),
+    "timestamp": (b"a: !!timestamp 2001-12-14\n", "1:4: tag '!!timestamp'"),
+    "set": (b"a: !!set {x, y}\n", "1:4: tag '!!set'"),
+    "omap": (b"a: !!omap [x: 1]\n", "1:4: tag '!!omap'"),
+    "str": (b"a: !!str 1\n", "1:4: tag '!!str'"),
+    "local": (b"a: !thing 1\n", "1:4: tag '!thing'"),
+    "non-specific": (b"a: ! 1\n", "1:4: tag '!'"),
+}
+#: The hazards above that run code in a loader that constructs tags (`test_the_payloads_are_live`).
+RUNS_CODE = [name for name, (content, _) in TAGGED.items() if b"cookbot_payload" in content]
+
+
+@pytest.fixture
+def payload(tmp_path, monkeypatch):
+    """A module ``cookbot_payload`` on the import path that leaves a marker file when it is imported;
+    the marker's path."""
+    marker = tmp_path / "cookbot-payload-ran"
+    module = tmp_path / "payload"
+    module.mkdir()
+    (module / "cookbot_payload.py").write_text(
+        f"open({str(marker)!r}, 'w').close()\n\ndef touch(*args):\n    return args\n\n"
+        f"class Touch:\n    def __init__(self, *args):\n        self.args = args\n")
+    monkeypatch.syspath_prepend(str(module))
+    yield marker
+    sys.modules.pop("cookbot_payload", None)
+
+
+@pytest.mark.parametrize("hazard", RUNS_CODE)
+def test_the_payloads_are_live(payload, hazard):
+    """Each payload runs its module's code under a loader that constructs tags, so the refusals
+    below are tested against working exploits."""
+    yaml.load(TAGGED[hazard][0], Loader=yaml.UnsafeLoader)
+    assert payload.exists()
+
+
+@pytest.mark.parametrize("hazard", TAGGED)
+@pytest.mark.parametrize("reader", READERS)
+def test_every_yaml_reader_refuses_every_tag_and_runs_nothing(tmp_path, payload, reader, hazard):
+    content, expected = TAGGED[hazard]
+    name, read = READERS[reader]
+    path = tmp_path / name
+    path.parent.mkdir(exist_ok=True)
+    path.write_bytes(content)
+    with pytest.raises(SourceErrors) as raised:
+        read(path)
+    assert str(raised.value) == f"{path}:{expected} is not allowed"
+    assert not payload.exists() and "cookbot_payload" not in sys.modules
+
+
+def test_a_rosbag2_metadata_file_with_a_tag_runs_nothing_and_is_one_line(tmp_path, payload):
+    """A bag's metadata.yaml is read by rosbags (ruamel's safe loader), not by cookbot's reader."""
+    bag = tmp_path / "bag"
+    bag.mkdir()
+    (bag / "metadata.yaml").write_bytes(b"rosbag2_bagfile_information:\n  version: "
+                                        b"!!python/object/apply:cookbot_payload.touch []\n")
+    with pytest.raises(CookbotError) as raised:
+        open_recording(bag)
+    message = str(raised.value)
+    assert message.startswith(f"{bag}: not a readable rosbag2 (") and "python/object/apply" in message
+    assert "\n" not in message
+    assert not payload.exists() and "cookbot_payload" not in sys.modules

@@ -205,7 +205,8 @@ def _open_bag(path: Path, topic: str | None) -> Recording:
             images = {c.topic: c.msgtype for c in reader.connections if c.msgtype in IMAGE_TYPES}
             counts = {c.topic: c.msgcount for c in reader.connections if c.msgtype in IMAGE_TYPES}
     except Exception as err:  # rosbags raises its own error types for each storage backend
-        raise CookbotError(f"{path}: not a readable rosbag2 ({err})") from None
+        reason = str(err).splitlines()[0] if str(err) else type(err).__name__  # a YAML error spans lines
+        raise CookbotError(f"{path}: not a readable rosbag2 ({reason})") from None
     if topic is None:
         if len(images) != 1:
             found = ", ".join(sorted(images)) or "none"
