@@ -43,6 +43,9 @@ GENERATED = {
                            + "[{sequence: " * 5000 + "[{wait: 1s}]" + "}]" * 5000 + "\n",
     "number_5000_digits.yaml": "# expect: 4:11: a number with thousands of digits\nname: n\nsteps:\n  - wait: "
                                + "9" * 5000 + "\n",
+    # More digits than a float holds, fewer than the reader refuses: was an OverflowError traceback.
+    "number_400_digits.yaml": "# expect: 4:5: wait: Input should be a finite number\nname: n\nsteps:\n  - wait: "
+                              + "9" * 400 + "\n",
     "over_1_MiB.yaml": "# expect: 1:1: larger than 1024 KiB\nname: big\nsteps:\n" + "  - wait: 1s\n" * (MAX_BYTES // 12),
 }
 CASES = [p.name for p in RECIPES] + sorted(GENERATED)

@@ -38,7 +38,7 @@ def parse_duration(value: object) -> float:
         try:
             return float(value)
         except OverflowError:  # an integer beyond any float: refused as infinite
-            return math.copysign(math.inf, value)
+            return math.inf if value > 0 else -math.inf
     if not isinstance(value, str) or not value.strip():
         raise ValueError(_DURATION_HINT)
     text = value.strip()
