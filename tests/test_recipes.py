@@ -8,12 +8,14 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from conftest import expectations
 from cookbot.perception.calibration import calibrate
 from cookbot.perception.optimize import GASettings
 from cookbot.perception.synthetic import synthetic_similarities
-from cookbot.recipe.compiler import compile_recipe, graph
+from cookbot.recipe.compiler import compile_recipe, format_duration, graph
 from cookbot.recipe.loader import load_recipe
 from cookbot.yamlsource import SourceErrors
 from cookbot.recipe.schema import parse_duration, recipe_json_schema
@@ -112,3 +114,54 @@ def test_schema_is_json_schema_of_every_step_kind():
     result = subprocess.run([sys.executable, "-m", "cookbot.cli", "schema"], capture_output=True, text=True,
                             timeout=120)
     assert json.loads(result.stdout) == schema
+
+
+#: The units a duration may be written in, in seconds.
+UNITS = {"ms": 0.001, "s": 1.0, "sec": 1.0, "min": 60.0, "h": 3600.0}
+spaces = st.text(" \t", max_size=2)
+amounts = st.one_of(st.integers(0, 10 ** 6).map(str),
+                    st.tuples(st.integers(0, 9999), st.text("0123456789", min_size=1, max_size=4)).map(
+                        lambda whole_and_fraction: "%d.%s" % whole_and_fraction))
+parts = st.lists(st.tuples(amounts, spaces, st.sampled_from(sorted(UNITS)), spaces), min_size=1, max_size=4)
+
+
+@settings(max_examples=300, deadline=None)
+@given(parts=parts, lead=spaces, negative=st.booleans())
+def test_a_duration_is_the_sum_of_its_parts(parts, lead, negative):
+    text = lead + ("-" if negative else "") + "".join(f"{amount}{gap}{unit}{after}" for amount, gap, unit, after in parts)
+    expected = sum(float(amount) * UNITS[unit] for amount, _, unit, _ in parts)
+    assert parse_duration(text) == pytest.approx(-expected if negative else expected, rel=1e-12, abs=1e-15)
+
+
+@settings(max_examples=200, deadline=None)
+@given(value=st.one_of(st.integers(-10 ** 400, 10 ** 400), st.floats(allow_nan=False)))
+def test_a_number_is_a_number_of_seconds(value):
+    try:
+        as_float = float(value)
+    except OverflowError:  # an integer beyond any float: infinite, so the range check refuses it
+        as_float = float("inf") if value > 0 else float("-inf")
+    assert parse_duration(value) == as_float
+
+
+DURATION_PATTERN = next(form["pattern"] for form in recipe_json_schema()["$defs"]["WaitStep"]["properties"]["wait"]
+                        ["anyOf"] if form["type"] == "string")
+
+
+@settings(max_examples=400, deadline=None)
+@given(text=st.text("0123456789. \tmsechinx", max_size=14))
+def test_the_schema_pattern_accepts_exactly_the_durations_the_loader_reads(text):
+    """What an editor's JSON Schema says of a duration with units is what cookbot will say."""
+    try:
+        parse_duration(text)
+        parsed = True
+    except ValueError:
+        parsed = False
+    assert parsed == bool(re.fullmatch(DURATION_PATTERN, text)), text
+
+
+@settings(max_examples=200, deadline=None)
+@given(seconds=st.one_of(st.integers(0, 86400), st.integers(0, 24).map(lambda h: 3600 * h),
+                         st.integers(0, 1440).map(lambda m: 60 * m)))
+def test_a_steps_label_reads_back_as_its_duration(seconds):
+    label = format_duration(float(seconds))
+    assert parse_duration(label) == seconds, label

@@ -56,6 +56,12 @@ MUTANTS = [
            "class _Loader(yaml.SafeLoader):", "class _Loader(yaml.UnsafeLoader):",
            ("tests/test_hostile.py::test_every_yaml_reader_refuses_every_tag_and_runs_nothing",),
            also=(("        if event.tag is not None:\n", "        if False:\n"),)),
+    Mutant("duration-overflow", "cookbot/recipe/schema.py",  # the bug the property test found
+           "return math.inf if value > 0 else -math.inf", "return math.copysign(math.inf, value)",
+           ("tests/test_recipes.py::test_a_number_is_a_number_of_seconds",
+            "tests/test_hostile.py::test_hostile_recipe_is_refused_at_once_where_it_is[number_400_digits.yaml]",
+            "tests/test_hostile.py::test_validate_cli_refuses_hostile_recipe_in_one_line_per_problem"
+            "[number_400_digits.yaml]")),
     Mutant("alpha-below-zero", "cookbot/perception/sigmoid.py",
            "shorten = np.where(a + step_a < 0, 0.5 * a / np.abs(step_a), 1.0)", "shorten = np.ones_like(a)",
            ("tests/test_sigmoid.py::test_a_falling_curve_is_fitted_on_the_bounds",)),
