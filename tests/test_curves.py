@@ -1,8 +1,10 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from cookbot.errors import CookbotError
-from cookbot.perception.curves import SimilarityCurves, check_window, moving_average, window_starts
+from cookbot.perception.curves import EDGE_TOLERANCE, SimilarityCurves, check_window, moving_average, window_starts
 from cookbot.perception.similarity import SimilarityData
 
 
@@ -51,3 +53,46 @@ def test_recording_shorter_than_the_window_is_refused():
     with pytest.raises(CookbotError, match="too short for the 3 s averaging window"):
         check_window(data, 3.0, "short.npz")
     check_window(data, 0.0, "short.npz")
+
+
+def _starts_by_loop(timestamps, window_seconds, fps):
+    """Each frame's trailing window ``(t - window, t]`` by the definition, frame by frame."""
+    starts = []
+    for i, now in enumerate(timestamps):
+        if fps is not None:
+            starts.append(max(i - max(round(window_seconds * fps), 1) + 1, 0))
+        else:
+            inside = [j for j in range(i + 1) if timestamps[j] > now - window_seconds + EDGE_TOLERANCE]
+            starts.append(inside[0] if inside else i)
+    return starts
+
+
+#: Gaps between frames: any, or whole seconds, whose windows end exactly on frames.
+gaps = st.one_of(st.lists(st.floats(0.001, 5.0), min_size=1, max_size=200),
+                 st.lists(st.integers(1, 3).map(float), min_size=1, max_size=200))
+
+
+@settings(max_examples=200, deadline=None)
+@given(gaps=gaps, first=st.one_of(st.just(0.0), st.floats(-100.0, 100.0)),
+       window=st.one_of(st.floats(0.0, 30.0), st.integers(0, 10)), fixed=st.booleans(), fps=st.floats(0.5, 60.0))
+def test_window_starts_are_the_trailing_windows(gaps, first, window, fixed, fps):
+    timestamps = first + np.cumsum(gaps)
+    if fixed:
+        timestamps = first + np.arange(len(gaps)) / fps
+    starts = window_starts(timestamps, window, fps if fixed else None)
+    assert starts.tolist() == _starts_by_loop(timestamps.tolist(), window, fps if fixed else None)
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data(), n_frames=st.integers(1, 200), n_columns=st.integers(0, 3))
+def test_moving_average_is_the_mean_of_each_window(data, n_frames, n_columns):
+    shape = (n_frames,) if n_columns == 0 else (n_frames, n_columns)
+    values = np.array(data.draw(st.lists(st.floats(-1.0, 1.0), min_size=int(np.prod(shape)),
+                                         max_size=int(np.prod(shape))))).reshape(shape)
+    # Any trailing windows: each starts at or after the one before, and at or before its own frame.
+    lengths = data.draw(st.lists(st.integers(1, 50), min_size=n_frames, max_size=n_frames))
+    starts = np.maximum.accumulate(np.maximum(np.arange(n_frames) - np.array(lengths) + 1, 0))
+    averaged = moving_average(values, starts)
+    expected = [sum(values[j] for j in range(start, i + 1)) / (i + 1 - start) for i, start in enumerate(starts)]
+    assert averaged.shape == values.shape
+    assert np.allclose(averaged, np.array(expected).reshape(shape), rtol=0, atol=1e-12)
