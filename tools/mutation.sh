@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# Mutation testing of cookbot with cosmic-ray (docs/testing.md). Not part of CI, and
+# cosmic-ray is not in pyproject's extras: install it by hand first,
+#
+#     .venv/bin/pip install cosmic-ray
+#
+# Usage:
+#     tools/mutation.sh                    the quick set (QUICK below)
+#     tools/mutation.sh perception/curves.py executive/behaviours.py
+#     tools/mutation.sh all                every module of perception, executive and recipe
+#
+# Each module is mutated in a throw-away copy of the last commit (REV=... for
+# another; never the working tree, where others run tests), one mutant at a
+# time (one worker), against the test file(s) for that module in TESTS below;
+# PYTHONPATH points at the copy, so the CLI's subprocesses run the mutant too.
+# A mutant is killed when the tests fail or time out (TIMEOUT, default 120 s).
+# Operators that only make type errors on this code's floats and arrays (%, //, **,
+# shifts, ^ as replacements) are filtered out, to spend the time on the rest.
+#
+# Results go to $OUT (default /tmp/cookbot-mutation): per module the session
+# (MODULE.sqlite), its survivors with their diffs (MODULE.survivors.txt), and
+# one line per module in summary.txt: killed, survived, score.
+set -euo pipefail
+
+root=$(cd "$(dirname "$0")/.." && pwd)
+venv=${VENV:-$root/.venv}
+rev=${REV:-HEAD}
+out=${OUT:-/tmp/cookbot-mutation}
+timeout=${TIMEOUT:-120}
+
+# Module (under cookbot/) -> the test files that cover it.
+declare -A TESTS=(
+  [perception/curves.py]="tests/test_curves.py"
+  [perception/recognizer.py]="tests/test_recognizer.py"
+  [perception/calibration.py]="tests/test_recognizer.py"
+  [perception/optimize.py]="tests/test_optimize.py"
+  [perception/sigmoid.py]="tests/test_sigmoid.py"
+  [perception/similarity.py]="tests/test_similarity.py"
+  [perception/synthetic.py]="tests/test_sigmoid.py tests/test_recognizer.py"
+  [perception/prompts.py]="tests/test_prompts.py"
+  [perception/watcher.py]="tests/test_watcher.py tests/test_behaviours.py"
+  [perception/encoding.py]="tests/test_encoding.py"
+  [perception/recordings.py]="tests/test_recordings.py"
+  [perception/plot.py]="tests/test_cli.py"
+  [perception/encoders/__init__.py]="tests/test_encoders.py"
+  [perception/encoders/openclip.py]="tests/test_encoders.py"
+  [executive/behaviours.py]="tests/test_behaviours.py"
+  [executive/composites.py]="tests/test_executive.py"
+  [executive/state.py]="tests/test_executive.py tests/test_behaviours.py"
+  [executive/run.py]="tests/test_executive.py tests/test_run.py"
+  [executive/clock.py]="tests/test_executive.py"
+  [executive/journal.py]="tests/test_executive.py tests/test_run.py"
+  [executive/view.py]="tests/test_run.py"
+  [recipe/schema.py]="tests/test_recipes.py"
+  [recipe/loader.py]="tests/test_recipes.py tests/test_hostile.py"
+  [recipe/compiler.py]="tests/test_recipes.py"
+)
+QUICK=(perception/curves.py perception/recognizer.py executive/behaviours.py recipe/schema.py)
+
+if [ $# -eq 0 ]; then
+  modules=("${QUICK[@]}")
+elif [ "$1" = all ]; then
+  mapfile -t modules < <(printf '%s\n' "${!TESTS[@]}" | sort)
+else
+  modules=("$@")
+fi
+
+[ -x "$venv/bin/cosmic-ray" ] || { echo "no $venv/bin/cosmic-ray: run $venv/bin/pip install cosmic-ray" >&2; exit 2; }
+mkdir -p "$out"
+copy=$(mktemp -d -t cookbot-mutation-XXXXXX)
+trap 'rm -rf "$copy"' EXIT
+git -C "$root" archive "$rev" | tar -x -C "$copy"
+cd "$copy"
+export PYTHONPATH=$copy PYTHONDONTWRITEBYTECODE=1 PATH=$venv/bin:$PATH
+python - <<'EOF'
+import cookbot, os, sys
+if not cookbot.__file__.startswith(os.environ["PYTHONPATH"]):
+    sys.exit(f"the copy's tests would import cookbot from {cookbot.__file__}")
+EOF
+
+for module in "${modules[@]}"; do
+  tests=${TESTS[$module]:-}
+  [ -n "$tests" ] || { echo "no tests named for $module in TESTS" >&2; exit 2; }
+  name=${module//\//.}
+  name=${name%.py}
+  config=$copy/$name.toml
+  cat > "$config" <<EOF
+[cosmic-ray]
+module-path = "cookbot/$module"
+timeout = $timeout
+excluded-modules = []
+test-command = "python -m pytest -x -q -p no:cacheprovider $tests"
+
+[cosmic-ray.distributor]
+name = "local"
+
+[cosmic-ray.filters.operators-filter]
+exclude-operators = ["core/ReplaceBinaryOperator_.*_(Mod|FloorDiv|Pow|LShift|RShift|BitXor)$"]
+EOF
+  session=$out/$name.sqlite
+  rm -f "$session"
+  echo "== cookbot/$module against $tests"
+  cosmic-ray baseline "$config" || { echo "$module: the tests fail on the unmutated code" >&2; exit 1; }
+  cosmic-ray init "$config" "$session"
+  cr-filter-operators "$session" "$config"
+  started=$(date +%s)
+  cosmic-ray exec "$config" "$session"
+  cr-report --show-diff --surviving-only "$session" > "$out/$name.survivors.txt"
+  python - "$session" "$module" "$(( $(date +%s) - started ))" >> "$out/summary.txt" <<'EOF'
+import sys
+from cosmic_ray.work_db import WorkDB, use_db
+from cosmic_ray.work_item import TestOutcome, WorkerOutcome
+
+session, module, seconds = sys.argv[1:]
+with use_db(session, WorkDB.Mode.open) as db:
+    results = [result for _, result in db.completed_work_items]
+skipped = sum(r.worker_outcome == WorkerOutcome.SKIPPED for r in results)
+run = [r for r in results if r.worker_outcome != WorkerOutcome.SKIPPED]
+survived = sum(r.test_outcome == TestOutcome.SURVIVED for r in run)
+killed = len(run) - survived
+score = 100 * killed / len(run) if run else float("nan")
+print(f"cookbot/{module}: {killed} killed, {survived} survived of {len(run)} ({score:.1f} %), "
+      f"{skipped} filtered out, {seconds} s")
+EOF
+  tail -1 "$out/summary.txt"
+done
