@@ -66,6 +66,21 @@ def test_cache_hit_miss_and_invalidation(encoder, recording, tmp_path, tiny_clip
     assert encoder.images_seen == 60  # another encoder never reads the old entries
 
 
+def test_a_corrupt_cache_is_one_error_that_says_it_can_be_deleted(tmp_path):
+    path = tmp_path / "embeddings.sqlite"
+    path.write_bytes(np.random.default_rng(0).bytes(10000))
+    with pytest.raises(CookbotError, match="cannot use this embedding cache .*delete it") as err:
+        EmbeddingCache(path).get("ns", ["a"])
+    assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
+def test_a_cached_vector_of_another_size_is_one_error(encoder, recording, tmp_path):
+    cache = EmbeddingCache(tmp_path / "cache.sqlite")
+    cache.put(f"{encoder.id}|text", {p.text: np.ones(3, np.float32) for p in PROMPTS[:1]})
+    with pytest.raises(CookbotError, match="differ in size"):
+        encode_recording(recording, PROMPTS, encoder, cache=cache)
+
+
 def test_region_of_interest_crops_before_encoding(encoder, recording):
     roi = RegionOfInterest.parse("0.25,0.5,0.75,1")
     _, embeddings = embed_recording(recording, encoder, roi)

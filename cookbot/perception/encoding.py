@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import os
 import sqlite3
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,29 +31,54 @@ def default_cache_path() -> Path:
 
 
 class EmbeddingCache:
-    """Image embeddings on disk, in namespaces (encoder id and crop) of content keys."""
+    """Image embeddings on disk, in namespaces (encoder id and crop) of content keys.
+
+    Any problem with the file -- not a database, unreadable, read-only, a
+    vector of the wrong size -- is one `CookbotError` that names it and says
+    it is safe to delete: it holds nothing that cannot be computed again.
+    """
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._db = sqlite3.connect(self.path)
-        self._db.execute("CREATE TABLE IF NOT EXISTS embeddings (namespace TEXT, key TEXT, vector BLOB, "
-                         "PRIMARY KEY (namespace, key))")
+        with self._guarded():
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._db = sqlite3.connect(self.path)
+            self._db.execute("CREATE TABLE IF NOT EXISTS embeddings (namespace TEXT, key TEXT, vector BLOB, "
+                             "PRIMARY KEY (namespace, key))")
+
+    def _broken(self, reason: object) -> CookbotError:
+        return CookbotError(f"{self.path}: cannot use this embedding cache ({reason}); it only holds embeddings "
+                            f"cookbot can compute again: delete it, choose another with --cache or "
+                            f"COOKBOT_CACHE, or pass --no-cache")
+
+    @contextmanager
+    def _guarded(self) -> Iterator[None]:
+        try:
+            yield
+        except (sqlite3.Error, OSError) as err:
+            raise self._broken(err) from None
 
     def get(self, namespace: str, keys: Sequence[str]) -> dict[str, np.ndarray]:
         found: dict[str, np.ndarray] = {}
-        for start in range(0, len(keys), 500):
-            chunk = list(keys[start:start + 500])
-            rows = self._db.execute(
-                f"SELECT key, vector FROM embeddings WHERE namespace = ? AND key IN ({','.join('?' * len(chunk))})",
-                [namespace, *chunk])
-            found.update((key, np.frombuffer(vector, np.float32)) for key, vector in rows)
+        with self._guarded():
+            for start in range(0, len(keys), 500):
+                chunk = list(keys[start:start + 500])
+                rows = self._db.execute(
+                    f"SELECT key, vector FROM embeddings WHERE namespace = ? AND key IN ({','.join('?' * len(chunk))})",
+                    [namespace, *chunk])
+                found.update((key, np.frombuffer(vector, np.float32)) for key, vector in rows
+                             if isinstance(vector, bytes))
         return found
 
     def put(self, namespace: str, items: dict[str, np.ndarray]) -> None:
-        with self._db:
+        with self._guarded(), self._db:
             self._db.executemany("INSERT OR REPLACE INTO embeddings VALUES (?, ?, ?)",
                                  [(namespace, key, np.asarray(v, np.float32).tobytes()) for key, v in items.items()])
+
+    def check_size(self, vectors: Sequence[np.ndarray]) -> None:
+        """Refuse cached vectors whose size differs from the encoder's (a cache from another build)."""
+        if len({np.shape(v) for v in vectors}) > 1:
+            raise self._broken("its embeddings differ in size from the encoder's")
 
     def close(self) -> None:
         self._db.close()
@@ -146,6 +172,8 @@ def embed_recording(
     flush()
     if not vectors:
         raise CookbotError(f"{recording.path}: no frame of the recording could be decoded")
+    if cache:
+        cache.check_size(vectors)
     return np.array(stamps), np.stack(vectors).astype(np.float32)
 
 
@@ -161,7 +189,10 @@ def embed_texts(encoder: Encoder, texts: Sequence[str], cache: EmbeddingCache | 
         if cache:
             cache.put(namespace, fresh)
         cached.update(fresh)
-    return np.stack([cached[text] for text in texts])
+    vectors = [cached[text] for text in texts]
+    if cache:
+        cache.check_size(vectors)
+    return np.stack(vectors)
 
 
 def encode_recording(
