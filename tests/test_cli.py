@@ -69,9 +69,22 @@ def test_bad_recognizer_file_exit_2_with_one_line(cookbot, tmp_path):
     assert line.startswith("r.yaml:3:1: not valid YAML")
 
 
-def test_bad_option_values_are_refused(cookbot):
-    result = cookbot("calibrate", "--similarities", "s.npz", "--out", "r.yaml", "--mutation-probability", "2")
-    assert result.returncode == 2 and "between 0 and 1" in result.stderr
+@pytest.mark.parametrize("args, message", [
+    (("calibrate", "--similarities", "s.npz", "--out", "r.yaml", "--mutation-probability", "2"), "between 0 and 1"),
+    (("calibrate", "--similarities", "s.npz", "--out", "r.yaml", "--generations", "-1"), "0 or more"),
+    (("calibrate", "--similarities", "s.npz", "--out", "r.yaml", "--threshold", "0"), "above 0 and at most 1"),
+    (("calibrate", "--similarities", "s.npz", "--out", "missing/r.yaml"), "folder missing does not exist"),
+    (("calibrate", "--similarities", "s.npz", "--out", "."), "is a folder, not a file"),
+    (("evaluate", "r.yaml", "--similarities", "s.npz", "--plot", "missing/p.png"), "folder missing does not exist"),
+    (("synthesize", "--fps", "0", "--out", "s.npz"), "finite number above 0"),
+    (("synthesize", "--fps", "nan", "--out", "s.npz"), "finite number above 0"),
+    (("synthesize", "--frames", "1", "--out", "s.npz"), "must be 2 to"),
+    (("synthesize", "--frames", "100000000", "--out", "s.npz"), "must be 2 to"),
+])
+def test_bad_option_values_are_one_line_before_any_work(cookbot, args, message):
+    result = cookbot(*args)
+    line = _one_clean_error_line(result)
+    assert len(result.stderr.strip().splitlines()) == 1 and message in line
 
 
 def test_help_explains_each_command(cookbot):

@@ -18,8 +18,15 @@ from cookbot.cli import perception, recipes, sim
 from cookbot.errors import CookbotError
 
 
+class _Parser(argparse.ArgumentParser):
+    """Bad options as one line, like every other bad input, instead of the usage block first."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="cookbot",
         description="Run cooking recipes on a robot, and calibrate the vision-language state "
                     "recognizers their wait_until steps use.")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from pathlib import Path
 
 
@@ -14,10 +15,44 @@ def probability(text: str) -> float:
     return value
 
 
+def threshold(text: str) -> float:
+    """A detection threshold: 0 < t <= 1 (at 0 every frame fires; above 1 none ever can)."""
+    value = float(text)
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be above 0 and at most 1, got {text}")
+    return value
+
+
+def output_file(text: str) -> Path:
+    """A file a command will write: checked before any work starts, so a typo or a read-only disk
+    does not throw away a model load, a recording or a GA run."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
+    folder = path.parent
+    if not folder.is_dir():
+        raise argparse.ArgumentTypeError(f"{text}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise argparse.ArgumentTypeError(f"{text}: cannot write there (read-only or no permission)")
+    return path
+
+
 def positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
+    return value
+
+
+#: The most frames `synthesize` writes: 5.5 hours at 10 fps, a few hundred MB while it is built.
+MAX_SYNTHETIC_FRAMES = 200_000
+
+
+def frame_count(text: str) -> int:
+    """Frames of a synthetic recording: at least the two a fit needs, at most `MAX_SYNTHETIC_FRAMES`."""
+    value = int(text)
+    if not 2 <= value <= MAX_SYNTHETIC_FRAMES:
+        raise argparse.ArgumentTypeError(f"must be 2 to {MAX_SYNTHETIC_FRAMES:,}, got {text}")
     return value
 
 

@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
-    ENCODER_HELP, RECORDING_HELP, add_encoding_options, add_input_options, non_negative, positive_int, probability,
-    stderr_console,
+    ENCODER_HELP, RECORDING_HELP, add_encoding_options, add_input_options, frame_count, non_negative,
+    non_negative_int, output_file, positive, positive_int, probability, stderr_console, threshold,
 )
 from cookbot.errors import CookbotError
 
@@ -188,18 +188,18 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     cal.add_argument("--method", choices=("ga", "one", "all"), default="ga",
                      help="ga: the paper's genetic algorithm (OPT); one: best single prompt; all: equal weights "
                           "(default: ga)")
-    cal.add_argument("--out", required=True, type=Path, metavar="R.yaml", help="recognizer file to write")
+    cal.add_argument("--out", required=True, type=output_file, metavar="R.yaml", help="recognizer file to write")
     cal.add_argument("--name", help="recognizer name (default: the output file's stem)")
     cal.add_argument("--window", type=non_negative, default=3.0, metavar="SECONDS",
                      help="trailing moving-average window; 0 averages nothing, as for one frame per stir "
                           "(default: 3)")
-    cal.add_argument("--threshold", type=probability, default=0.8,
+    cal.add_argument("--threshold", type=threshold, default=0.8,
                      help="averaged scaled similarity at which the state counts as reached (default: 0.8)")
     cal.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
     ga = cal.add_argument_group("genetic algorithm (defaults: the paper's)")
-    ga.add_argument("--seed", type=int, default=0, help="random seed; same seed, same weights (default: 0)")
+    ga.add_argument("--seed", type=non_negative_int, default=0, help="random seed; same seed, same weights (default: 0)")
     ga.add_argument("--population", type=positive_int, default=300, help="individuals (default: 300)")
-    ga.add_argument("--generations", type=int, default=300, help="generations (default: 300)")
+    ga.add_argument("--generations", type=non_negative_int, default=300, help="generations (default: 300)")
     ga.add_argument("--crossover-probability", type=probability, default=0.5, help="cxBlend rate (default: 0.5)")
     ga.add_argument("--blend-alpha", type=non_negative, default=0.5, help="cxBlend alpha (default: 0.5)")
     ga.add_argument("--mutation-probability", type=probability, default=0.2,
@@ -218,7 +218,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     add_input_options(ev, with_prompts=False)
     ev.add_argument("--t-data", type=float, metavar="SECONDS",
                     help="annotated end of the state change (default: the file's t_data, if any)")
-    ev.add_argument("--plot", type=Path, metavar="OUT.png",
+    ev.add_argument("--plot", type=output_file, metavar="OUT.png",
                     help="draw raw value, average, sigmoid, detection and t_data, as the paper's figures")
     ev.add_argument("--json", action="store_true", help="print one JSON object instead of a line")
     ev.set_defaults(run=_evaluate)
@@ -230,7 +230,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     enc.add_argument("recording", type=Path, metavar="RECORDING", help=RECORDING_HELP)
     enc.add_argument("--prompts", required=True, type=Path, metavar="P.yaml", help="prompt set ('cookbot prompts generate')")
     enc.add_argument("--encoder", required=True, metavar="SPEC", help=ENCODER_HELP)
-    enc.add_argument("--out", required=True, type=Path, metavar="S.npz", help="similarity file to write")
+    enc.add_argument("--out", required=True, type=output_file, metavar="S.npz", help="similarity file to write")
     enc.add_argument("--roi", metavar="L,T,R,B", help="crop box in normalised coordinates, applied before encoding")
     add_encoding_options(enc)
     enc.set_defaults(run=_encode, similarities=None)
@@ -252,7 +252,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                      help="a form with {article} {state} {object} {container}; repeat for several "
                           "(default: the paper's three)")
     gen.add_argument("--max", type=positive_int, default=50, help="at most this many prompts (default: 50)")
-    gen.add_argument("--out", required=True, type=Path, metavar="P.yaml", help="prompt-set file to write")
+    gen.add_argument("--out", required=True, type=output_file, metavar="P.yaml", help="prompt-set file to write")
     gen.set_defaults(run=_prompts_generate)
     show = prompt_commands.add_parser("show", help="list a prompt set with polarities")
     show.add_argument("prompt_set", type=Path, metavar="P.yaml")
@@ -265,9 +265,9 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     syn.add_argument("--shape", choices=("gradual", "late", "early", "middle"), default="late",
                      help="(i) gradual, (ii) late as water boiling, (iii) early as egg frying, "
                           "(iv) middle as butter melting (default: late)")
-    syn.add_argument("--frames", type=positive_int, default=3000, help="T (default: 3000)")
+    syn.add_argument("--frames", type=frame_count, default=3000, help="T, 2 to 1,000,000 (default: 3000)")
     syn.add_argument("--prompts", type=positive_int, default=50, help="N (default: 50)")
-    syn.add_argument("--fps", type=float, default=10.0, help="frame rate (default: 10)")
-    syn.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    syn.add_argument("--out", required=True, type=Path, metavar="S.npz", help="file to write")
+    syn.add_argument("--fps", type=positive, default=10.0, help="frame rate (default: 10)")
+    syn.add_argument("--seed", type=non_negative_int, default=0, help="random seed (default: 0)")
+    syn.add_argument("--out", required=True, type=output_file, metavar="S.npz", help="file to write")
     syn.set_defaults(run=_synthesize)
