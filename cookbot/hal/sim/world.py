@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
+from cookbot.assets import shipped
 from cookbot.hal.sim.food import BURNER_EFFICIENCY, BURNER_WATTS, Broccoli, Butter, Egg, Onion, Pan, Water
 
-URDF = Path(__file__).resolve().parents[3] / "sim" / "pr2.urdf"
+URDF = shipped("sim") / "pr2.urdf"
 COUNTER_TOP = 0.85
 #: Burner centres (x forward, y left), metres in the robot's base frame.
 BURNERS = {"front_left": (0.62, 0.17), "front_right": (0.62, -0.17),

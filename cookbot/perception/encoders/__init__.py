@@ -21,6 +21,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from cookbot.assets import shipped
 from cookbot.errors import CookbotError
 
 
@@ -66,7 +67,7 @@ def encoder_id(spec: str, base: Path | None = None) -> str:
 
 
 #: Models that ship with cookbot: name -> (config, checkpoint) in weights/.
-WEIGHTS = Path(__file__).resolve().parents[3] / "weights"
+WEIGHTS = shipped("weights")
 SHIPPED = {"cookbot-sim": (WEIGHTS / "cookbot-sim.json", WEIGHTS / "cookbot-sim.pt")}
 
 
