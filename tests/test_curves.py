@@ -96,3 +96,43 @@ def test_moving_average_is_the_mean_of_each_window(data, n_frames, n_columns):
     expected = [sum(values[j] for j in range(start, i + 1)) / (i + 1 - start) for i, start in enumerate(starts)]
     assert averaged.shape == values.shape
     assert np.allclose(averaged, np.array(expected).reshape(shape), rtol=0, atol=1e-12)
+
+
+def test_a_recording_exactly_one_window_long_is_enough():
+    data = SimilarityData.at_fps(np.ones((31, 2)), np.array([1.0, -1.0]), fps=10.0)  # 0.0 .. 3.0 s
+    assert data.duration == 3.0
+    check_window(data, 3.0, "exact.npz")
+    with pytest.raises(CookbotError, match="too short"):
+        check_window(data, 3.0 + 1e-9, "exact.npz")
+
+
+def test_a_population_is_weighted_row_by_row(boiling):
+    curves = SimilarityCurves(boiling)
+    rng = np.random.default_rng(3)
+    population = rng.uniform(0, 1, (5, boiling.n_prompts))
+    weighted, averaged = curves.weighted(population), curves.averaged(population)
+    assert weighted.shape == averaged.shape == (5, boiling.n_frames)
+    for row, w in enumerate(population):
+        assert weighted[row] == pytest.approx(curves.weighted(w[None])[0], rel=1e-12)
+        assert averaged[row] == pytest.approx(curves.averaged(w[None])[0], rel=1e-12)
+
+
+def test_weights_that_sum_to_zero_give_a_zero_curve(boiling):
+    curves = SimilarityCurves(boiling)
+    weights = np.zeros((2, boiling.n_prompts))
+    weights[1, 0] = 1.0
+    weighted = curves.weighted(weights)
+    assert weighted[0].tolist() == [0.0] * boiling.n_frames
+    assert weighted[1] == pytest.approx(boiling.similarities[:, 0] * boiling.polarity[0])
+
+
+def test_the_score_of_a_changing_curve_is_its_fits_E(boiling):
+    curves = SimilarityCurves(boiling)
+    assert curves.threshold == 0.8  # the paper's C_thre
+    weights = np.vstack([np.ones(boiling.n_prompts), np.zeros(boiling.n_prompts)])
+    result = curves.evaluate(weights)
+    fit = result.fit
+    expected = fit.alpha[0] * fit.beta[0] / fit.sigma[0]
+    assert result.score[0] == pytest.approx(expected, rel=1e-12) and expected > 10
+    assert bool(fit.inside(0.8)[0])
+    assert result.score[1] == 0.0 and curves.score(weights).tolist() == result.score.tolist()

@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 from deap import tools
@@ -178,3 +180,19 @@ def test_tournament_size_sets_the_selection_pressure():
     assert len(set(random_pick.tolist())) >= 15 and 10 <= random_pick.mean() <= 30
     five = parents_with(5)  # the paper's: the best of five, mostly from the top rows
     assert five.mean() >= 27 and len(set(five.tolist())) >= 8
+
+
+def test_settings_are_frozen():
+    """One GASettings() is every caller's default: none may change it for the others."""
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        GASettings().population = 10
+
+
+def test_the_default_seed_is_zero():
+    """optimize_ga's own default, as calibrate's and ``cookbot calibrate --seed``'s: a run that
+    names no seed is the run the docs' numbers came from."""
+    def fitness(weights):
+        return weights[:, 0]
+
+    assert optimize_ga(fitness, 3, SMALL).tolist() == optimize_ga(fitness, 3, SMALL, seed=0).tolist()
+    assert optimize_ga(fitness, 3, SMALL).tolist() != optimize_ga(fitness, 3, SMALL, seed=1).tolist()
