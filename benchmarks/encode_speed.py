@@ -4,20 +4,28 @@ ViT-B-32 with random weights (timing only) on 224 x 224 frames on this CPU.
 cookbot's time includes reading and decoding the frames, the model's own
 preprocessing, hashing and caching, and the similarity product; the raw
 time is `model.encode_image` alone on tensors preprocessed beforehand.
-Targets (issue 3): overhead at most 25 %, a fully cached re-encode at least
-1000 frames per second.
+Each round times the raw pass and then cookbot's first encode (into a new
+cache), and the verdict is the median of the per-round ratios; a fully
+cached re-encode is timed after each round. Targets (issue 3): overhead at
+most 25 %, a fully cached re-encode at least 1000 frames per second.
 
-    python benchmarks/encode_speed.py [--frames 160] [--batch-size 16]
+    python benchmarks/encode_speed.py            # 5 rounds of 320 frames, about 3 minutes
+    python benchmarks/encode_speed.py --quick    # a smoke check
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parent))
+from rounds import add_round_options, interleave, report, spread  # noqa: E402
 
 
 def frames(n: int, size: int = 224) -> list[tuple[np.ndarray, float]]:
@@ -43,9 +51,12 @@ def main() -> None:
     from cookbot.perception.recordings import open_recording, write_folder
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--frames", type=int, default=160)
+    parser.add_argument("--frames", type=int, default=320)
     parser.add_argument("--batch-size", type=int, default=16)
+    add_round_options(parser, rounds=5)
     args = parser.parse_args()
+    if args.quick:
+        args.rounds, args.frames = 2, 48
 
     encoder = load_encoder("openclip:ViT-B-32", device="cpu", batch_size=args.batch_size)
     prompts = generate_prompts(PromptSpec(object="water", container="pot", changed=["boiled", "boiling"],
@@ -56,29 +67,36 @@ def main() -> None:
         images = [frame.image() for frame in recording.frames()]
         tensors = torch.stack([encoder.preprocess(Image.fromarray(image)) for image in images])
         print(f"ViT-B-32 (random weights), {args.frames} frames of 224 x 224, batch {args.batch_size}, "
-              f"{torch.get_num_threads()} threads")
+              f"{torch.get_num_threads()} threads; {args.rounds} rounds")
 
-        with torch.inference_mode():
-            encoder.model.encode_image(tensors[:args.batch_size])  # warm-up
+        def raw() -> None:
+            with torch.inference_mode():
+                for start in range(0, len(tensors), args.batch_size):
+                    encoder.model.encode_image(tensors[start:start + args.batch_size])
+
+        caches, cached = [], []
+
+        def cookbot() -> None:
+            cache = EmbeddingCache(Path(tmp) / f"cache{len(caches)}.sqlite")
+            caches.append(cache)
+            encode_recording(recording, prompts, encoder, cache=cache)
+
+        raw()  # warm-up
+        timings = interleave(raw, cookbot, args.rounds)
+        for cache in caches:
             started = time.perf_counter()
-            for start in range(0, len(tensors), args.batch_size):
-                encoder.model.encode_image(tensors[start:start + args.batch_size])
-            raw = time.perf_counter() - started
-
-        cache = EmbeddingCache(Path(tmp) / "cache.sqlite")
-        started = time.perf_counter()
-        encode_recording(recording, prompts, encoder, cache=cache)
-        first = time.perf_counter() - started
-        started = time.perf_counter()
-        encode_recording(recording, prompts, encoder, cache=cache)
-        cached = time.perf_counter() - started
-        cache.close()
+            encode_recording(recording, prompts, encoder, cache=cache)
+            cached.append(time.perf_counter() - started)
+            cache.close()
 
     n = args.frames
-    print(f"raw open_clip forward   {n / raw:8.1f} frames/s")
-    print(f"cookbot encode          {n / first:8.1f} frames/s   overhead {100 * (first / raw - 1):+.1f} % "
-          f"(ratio {first / raw:.3f}; target <= 1.25)")
-    print(f"cookbot cached re-encode {n / cached:7.1f} frames/s   (target >= 1000)")
+    report(timings, "raw open_clip forward", "cookbot encode")
+    overhead = [1 / ratio for ratio in timings.ratios]
+    print(f"  raw {n / statistics.median(timings.baseline):.1f} frames/s, cookbot "
+          f"{n / statistics.median(timings.candidate):.1f} frames/s")
+    print(f"overhead: {100 * (statistics.median(overhead) - 1):+.1f} % (median; cookbot/raw "
+          f"{spread(overhead, 'x')}; target <= 1.25)")
+    print(f"cached re-encode: {n / statistics.median(cached):.0f} frames/s (median of {len(cached)}; target >= 1000)")
 
 
 if __name__ == "__main__":

@@ -1,19 +1,26 @@
 """The paper's GA with a plain fitness (one scipy curve_fit per individual) against cookbot's batched one.
 
-Same matrix (T = 3000 at 10 fps, N = 50), same DEAP operators, population,
-generations and seed; prints both times, their ratio and both best E.
+Same matrix (T = 3000 at 10 fps, N = 50), same DEAP operators, population
+and seed. Each round runs the plain GA once and cookbot's ``--repeat``
+times (so that its side is a few seconds too), for ``--generations``
+generations each; prints both sides' time per GA, the median ratio over
+the rounds with its spread, and both best E (judged by scipy's fit).
 Target (issue 2): at least 50x faster, best E no worse than 2 % below plain.
 
-    python benchmarks/ga_speed.py                  # paper settings, about 3 minutes
-    python benchmarks/ga_speed.py --generations 30 # a quick look
+    python benchmarks/ga_speed.py             # 5 rounds of 30 generations, about 2 minutes
+    python benchmarks/ga_speed.py --quick     # a smoke check
 """
 
 from __future__ import annotations
 
 import argparse
-import time
+import sys
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parent))
+from rounds import add_round_options, interleave, report  # noqa: E402
 
 from cookbot.perception.curves import SimilarityCurves
 from cookbot.perception.optimize import GASettings, optimize_ga
@@ -46,28 +53,34 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=3000)
     parser.add_argument("--prompts", type=int, default=50)
     parser.add_argument("--population", type=int, default=300)
-    parser.add_argument("--generations", type=int, default=300)
+    parser.add_argument("--generations", type=int, default=30, help="generations per GA (default: 30)")
+    parser.add_argument("--repeat", type=int, default=8, help="cookbot GAs per round (default: 8)")
     parser.add_argument("--seed", type=int, default=0)
+    add_round_options(parser, rounds=5)
     args = parser.parse_args()
+    if args.quick:
+        args.rounds, args.generations, args.repeat = 2, 5, 2
 
     data = synthetic_similarities("late", args.frames, args.prompts, fps=10.0, seed=args.seed)
     curves = SimilarityCurves(data)
     settings = GASettings(population=args.population, generations=args.generations)
     print(f"T = {data.n_frames}, N = {data.n_prompts}, population {settings.population}, "
-          f"generations {settings.generations}, seed {args.seed}")
+          f"generations {settings.generations}, seed {args.seed}; {args.rounds} rounds")
+    plain = plain_fitness(curves)
+    best = {}
 
-    results = {}
-    for name, fitness in (("cookbot", curves.score), ("plain", plain_fitness(curves))):
-        started = time.perf_counter()
-        best = optimize_ga(fitness, data.n_prompts, settings, seed=args.seed)
-        seconds = time.perf_counter() - started
-        # Judge both winners by the reference (scipy) fit, so E means the same thing.
-        reference_e = float(plain_fitness(curves)(best[None])[0])
-        results[name] = (seconds, reference_e)
-        print(f"{name:8s} {seconds:8.1f} s   best E = {reference_e:.2f}")
+    def run(name, fitness, times):
+        for _ in range(times):
+            best[name] = optimize_ga(fitness, data.n_prompts, settings, seed=args.seed)
 
-    (fast_s, fast_e), (plain_s, plain_e) = results["cookbot"], results["plain"]
-    print(f"speed-up: {plain_s / fast_s:.1f}x   best E: {100 * (fast_e / plain_e - 1):+.2f} % against plain")
+    timings = interleave(lambda: run("plain", plain, 1), lambda: run("cookbot", curves.score, args.repeat),
+                         args.rounds)
+    timings.candidate[:] = [t / args.repeat for t in timings.candidate]
+    report(timings, "plain", "cookbot", per="GA")
+    # Judge both winners by the reference (scipy) fit, so E means the same thing.
+    plain_e, fast_e = (float(plain(best[name][None])[0]) for name in ("plain", "cookbot"))
+    print(f"  best E: plain {plain_e:.2f}, cookbot {fast_e:.2f} ({100 * (fast_e / plain_e - 1):+.2f} %)")
+    print(f"speed-up: {timings.ratio:.1f}x (median; target >= 50)")
 
 
 if __name__ == "__main__":
