@@ -5,6 +5,8 @@ Each state is driven tick by tick here, as the executive's loop drives it
 so a state that never finishes fails its test instead of hanging it.
 """
 
+import math
+
 import numpy as np
 import pytest
 
@@ -13,19 +15,24 @@ from cookbot.executive.behaviours import RobotAction, StoveAction, Wait, WaitUnt
 from cookbot.executive.clock import VirtualClock
 from cookbot.executive.journal import Journal
 from cookbot.executive.state import Context, Outcome
+from cookbot.hal.motions import Finished
 from cookbot.hal.replay import BURNERS, ReplayBackend, ReplayStove
 from cookbot.perception.recordings import open_recording, write_folder
 from cookbot.perception.watcher import Watcher
 
 
 class Robot:
-    """A robot that remembers what it was asked to do (the replay robot forgets)."""
+    """A robot that remembers what it was asked to do (the replay robot forgets); each motion ends at once."""
 
     def __init__(self):
         self.calls = []
 
     def __getattr__(self, name):
-        return lambda *args: self.calls.append((name, *args))
+        def verb(*args):
+            self.calls.append((name, *args))
+            return Finished()
+
+        return verb
 
 
 class Backend:
@@ -154,21 +161,31 @@ def camera_ctx(folder, values, stamps=None, spec_threshold=0.75):
                          ids=["the recognizer's threshold", "the recipe's threshold"])
 def test_wait_until_succeeds_when_the_average_is_exactly_the_threshold(tmp_path, spec_threshold, recipe_threshold):
     ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD, spec_threshold=spec_threshold)
-    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher, recipe_threshold)
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher.with_threshold(recipe_threshold))
     outcome, times = drive(state, ctx)
     assert outcome is Outcome.SUCCEEDED and times == [0.0, 1.0, 2.0, 3.0, 4.0]
     readings = events(ctx, "reading")
     assert [r["average"] for r in readings] == [0.5, 0.5, 0.5, round(7 / 12, 6), 0.75]
     assert [r["value"] for r in readings] == AT_THRESHOLD[:5]
     assert [r["frame_time"] for r in readings] == [0.0, 1.0, 2.0, 3.0, 4.0]
-    assert [(e["t"], e["recognizer"], e["average"]) for e in events(ctx, "recognized")] == [
-        (4.0, "water_boiling", 0.75)]
+    assert [(e["t"], e["recognizer"], e["average"], e["threshold"]) for e in events(ctx, "recognized")] == [
+        (4.0, "water_boiling", 0.75, 0.75)]
 
 
 def test_wait_until_a_higher_threshold_waits_longer(tmp_path):
     ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD, spec_threshold=0.75)
-    outcome, times = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher, 0.9), ctx)
+    outcome, times = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher.with_threshold(0.9)), ctx)
     assert outcome is Outcome.SUCCEEDED and times[-1] == 5.0
+
+
+def test_the_threshold_a_step_sets_is_the_one_its_eta_and_journal_use(tmp_path):
+    """A recipe threshold below the recognizer's: the step fires at it, and its last reading's ETA is 0, not
+    the time still left to the recognizer file's threshold."""
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD, spec_threshold=0.9)
+    outcome, _ = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher.with_threshold(0.75)), ctx)
+    assert outcome is Outcome.SUCCEEDED
+    assert (events(ctx, "reading")[-1]["average"], events(ctx, "reading")[-1]["eta"]) == (0.75, 0.0)
+    assert events(ctx, "recognized")[0]["threshold"] == 0.75
 
 
 def test_wait_until_starts_afresh_each_time(tmp_path):
@@ -192,11 +209,12 @@ def test_wait_until_reads_every_frame_that_is_due_in_one_tick(tmp_path):
 
 def test_wait_until_progress_is_the_average_over_the_target(tmp_path):
     ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD)
-    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher, 0.8)
+    watcher = watcher.with_threshold(0.8)
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher)
     assert state.progress(ctx) == {"fraction": 0.0}
     state.run_tick(ctx)
     assert state.progress(ctx) == {"fraction": 0.5 / 0.8, "value": 0.5, "eta": watcher.eta(0.5)}
-    assert watcher.eta(0.5) is not None and watcher.eta(0.5) > 0
+    assert watcher.eta(0.5) == pytest.approx(math.log(4))  # logit(0.8) - logit(0.5) at 1 per second
     outcomes = []
     for t in (1.0, 2.0, 3.0, 4.0, 5.0):
         ctx.backend.clock.sleep_until(t)

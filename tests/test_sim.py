@@ -10,8 +10,9 @@ import yaml
 
 pytest.importorskip("pybullet")
 
-from cookbot.hal import HardwareFault  # noqa: E402
-from cookbot.hal.sim.backend import SimBackend  # noqa: E402
+from cookbot.executive.run import settle  # noqa: E402
+from cookbot.hal import HardwareFault, MotionStatus  # noqa: E402
+from cookbot.hal.sim.backend import POSES, SimBackend  # noqa: E402
 from cookbot.hal.sim.food import Butter, Egg, Onion, Pan, Water  # noqa: E402
 from cookbot.hal.sim.scenarios import SCENARIOS, record  # noqa: E402
 from cookbot.hal.sim.world import Kitchen, mirrored  # noqa: E402
@@ -144,24 +145,47 @@ def test_robot_actions_and_their_failures():
     try:
         robot, kitchen = backend.robot, backend.kitchen
         start = backend.clock.now()
-        robot.pick("broccoli_sieve", "right")
+        motion = robot.pick("broccoli_sieve", "right")
+        assert motion.status is MotionStatus.RUNNING and backend.clock.now() == start  # started, not waited for
+        settle(backend, motion, 60)
         assert robot.held["right"] == "broccoli_sieve" and backend.clock.now() > start  # motions take time
         tool = kitchen.link_pose("r_gripper_tool_frame")[0]
         assert np.linalg.norm(kitchen.position("broccoli_sieve") - tool) < 0.1  # carried
-        robot.place("broccoli_sieve", "pot", "right")
+        settle(backend, robot.place("broccoli_sieve", "pot", "right"), 60)
         assert kitchen.contents.broccoli.in_water and robot.held["right"] is None
         with pytest.raises(HardwareFault, match="does not hold"):
-            robot.place("broccoli_sieve", "pan", "right")
+            settle(backend, robot.place("broccoli_sieve", "pan", "right"), 60)
         with pytest.raises(HardwareFault, match="no 'wok'"):
-            robot.pick("wok", "right")
+            settle(backend, robot.pick("wok", "right"), 60)
         kitchen.place("spatula", (2.0, 0.0, 0.9))
         with pytest.raises(HardwareFault, match="cannot reach"):
-            robot.pick("spatula", "left")
-        robot.stir("pan", 2, "right")
-        robot.safe_pose()
+            settle(backend, robot.pick("spatula", "left"), 60)
+        settle(backend, robot.stir("pan", 2, "right"), 60)
+        settle(backend, robot.safe_pose(), 60)
         assert np.allclose(kitchen.arm("r"), (-0.023593, 1.10728, -1.5566882, -2.124408, -1.4175, -1.8417, 0.21436))
         with pytest.raises(HardwareFault, match="unknown pose"):
-            robot.move_to("dance", "right")
+            settle(backend, robot.move_to("dance", "right"), 60)
+    finally:
+        backend.kitchen.close()
+
+
+def test_a_cancelled_motion_stops_where_it_is_and_the_safe_pose_cancels_what_runs():
+    backend = SimBackend(seed=1)
+    try:
+        robot, kitchen, clock = backend.robot, backend.kitchen, backend.clock
+        before = np.array(kitchen.arm("r"))
+        motion = robot.move_to("ready", "right")
+        clock.sleep_until(0.5)
+        motion.cancel()
+        stopped = np.array(kitchen.arm("r"))
+        clock.sleep_until(3.0)
+        assert motion.status is MotionStatus.CANCELLED and np.allclose(kitchen.arm("r"), stopped)
+        assert not np.allclose(stopped, before) and not np.allclose(stopped, POSES["ready"], atol=0.05)
+        left = robot.move_to("ready", "left")
+        clock.sleep_until(3.5)
+        settle(backend, robot.safe_pose(), 30)
+        assert left.status is MotionStatus.CANCELLED
+        assert np.allclose(kitchen.arm("l"), mirrored(POSES["safe"])) and np.allclose(kitchen.arm("r"), POSES["safe"])
     finally:
         backend.kitchen.close()
 
@@ -170,7 +194,7 @@ def test_nothing_grasped_when_the_gripper_closes_on_nothing():
     backend = SimBackend(seed=2)
     try:
         with pytest.raises(HardwareFault, match="nothing grasped: the right gripper closed on nothing at 'pot'"):
-            backend.robot.pick("pot", "right")  # reachable, but it has no handle to close on
+            settle(backend, backend.robot.pick("pot", "right"), 60)  # reachable, but it has no handle to close on
         assert backend.robot.held["right"] is None
     finally:
         backend.kitchen.close()

@@ -2,6 +2,7 @@ cookbot_recognizer: 1
 name: butter_melted
 encoder: openclip:cookbot-sim/sha256-7a93e356834a56b7
 roi: null
+look_at: pan
 prompts:
 - text: a melted butter
   polarity: 1

@@ -2,6 +2,7 @@ cookbot_recognizer: 1
 name: water_boiling
 encoder: openclip:cookbot-sim/sha256-7a93e356834a56b7
 roi: null
+look_at: pot
 prompts:
 - text: a boiled water
   polarity: 1

@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+from typing import Protocol
+
 from cookbot.executive.state import Context, Outcome, State
-from cookbot.hal import HardwareFault
+from cookbot.hal import Frame, HardwareFault, Motion, MotionStatus
+from cookbot.hal.verbs import VERBS
+
+#: How often (clock seconds) a running motion is polled: a signal or a time limit cuts it within this.
+MOTION_POLL = 0.1
 
 
 class StoveAction(State):
@@ -31,27 +37,34 @@ class StoveAction(State):
 
 
 class RobotAction(State):
-    """One arm action; a failure (unreachable, nothing grasped) is a `HardwareFault`."""
+    """One arm action, as py_trees' action demo has it: the motion is started in `start`, polled in
+    `tick` (every `MOTION_POLL` seconds), cancelled in `cancel`. A motion that fails (unreachable,
+    nothing grasped) is a `HardwareFault`."""
 
     kind = "robot"
 
     def __init__(self, label: str, do: str, arm: str, line: int | None = None, **fields: object):
         super().__init__(label, line)
+        if do not in VERBS:
+            raise ValueError(f"unknown robot verb '{do}' (known: {', '.join(VERBS)})")
         self.do, self.arm, self.fields = do, arm, {k: v for k, v in fields.items() if v is not None}
+        self.motion: Motion | None = None
 
     def start(self, ctx: Context) -> None:
         ctx.journal.emit("action", device="robot", do=self.do, arm=self.arm, **self.fields)
-        robot, f = ctx.backend.robot, self.fields
-        if self.do == "pick":
-            robot.pick(f["object"], self.arm)
-        elif self.do == "place":
-            robot.place(f["object"], f["into"], self.arm)
-        elif self.do == "pour":
-            robot.pour(f["object"], f["into"], self.arm)
-        elif self.do == "stir":
-            robot.stir(f["target"], int(f.get("times", 1)), self.arm)
-        elif self.do == "move":
-            robot.move_to(f["pose"], self.arm)
+        self.motion = VERBS[self.do].start(ctx.backend.robot, self.arm, self.fields)
+
+    def tick(self, ctx: Context) -> Outcome | None:
+        status = self.motion.status
+        if status is MotionStatus.SUCCEEDED:
+            return Outcome.SUCCEEDED
+        if status is not MotionStatus.RUNNING:
+            raise HardwareFault(self.motion.reason or f"the robot's '{self.do}' ended {status.value}")
+        ctx.wake_at(ctx.now() + MOTION_POLL)
+        return None
+
+    def cancel(self, ctx: Context) -> None:
+        self.motion.cancel()
 
 
 class Wait(State):
@@ -78,27 +91,51 @@ class Wait(State):
         return {"fraction": done, "eta": max(self.until - ctx.now(), 0.0)}
 
 
-class WaitUntil(State):
-    """Feed camera frames to a recognizer until its averaged score reaches the threshold.
+class Watcher(Protocol):
+    """What a ``wait_until`` feeds frames to: `cookbot.perception.watcher.Watcher`, or a stand-in.
 
-    Each frame is embedded (after the recognizer's crop) and fed with its
-    timestamp to the online `Recognizer`; every reading is journalled. No
-    frame for ``ctx.camera_timeout`` seconds is a camera fault.
+    Its ``threshold`` was fixed when the recipe was compiled: `Reading.done`,
+    the ETA and the journal all use that one.
+    """
+
+    threshold: float
+    look_at: str | None
+
+    def with_threshold(self, threshold: float | None) -> Watcher: ...
+
+    def reset(self) -> None: ...
+
+    def update(self, frame: Frame) -> Reading: ...
+
+    def eta(self, average: float) -> float | None: ...
+
+
+class Reading(Protocol):
+    value: float
+    average: float
+    done: bool
+
+
+class WaitUntil(State):
+    """Feed camera frames to a watcher until its reading is done (its average reached its threshold).
+
+    The camera is first aimed at what the step watches (``look_at``). Every
+    reading is journalled. No frame for ``ctx.camera_timeout`` seconds is a
+    camera fault.
     """
 
     kind = "wait_until"
 
-    def __init__(self, label: str, name: str, watcher, threshold: float | None = None, line: int | None = None):
+    def __init__(self, label: str, name: str, watcher: Watcher | None, look_at: str | None = None,
+                 line: int | None = None):
         super().__init__(label, line)
-        self.name, self.watcher, self.threshold = name, watcher, threshold
-        self.target = 0.0
+        self.name, self.watcher, self.look_at = name, watcher, look_at
         self.last_frame_at = 0.0
-        self.reading = None
+        self.reading: Reading | None = None
 
     def start(self, ctx: Context) -> None:
-        self.watcher.recognizer.reset()
-        self.target = self.threshold or self.watcher.recognizer.spec.threshold
-        ctx.backend.camera.watch(self.name)
+        self.watcher.reset()
+        ctx.backend.camera.watch(self.name, self.look_at)
         self.last_frame_at = ctx.now()
         self.reading = None
 
@@ -112,8 +149,9 @@ class WaitUntil(State):
             ctx.journal.emit("reading", recognizer=self.name, frame_time=round(frame.timestamp, 6),
                              value=round(self.reading.value, 6), average=round(self.reading.average, 6),
                              eta=None if eta is None else round(eta, 3))
-            if self.reading.average >= self.target:
-                ctx.journal.emit("recognized", recognizer=self.name, average=round(self.reading.average, 6))
+            if self.reading.done:
+                ctx.journal.emit("recognized", recognizer=self.name, average=round(self.reading.average, 6),
+                                 threshold=self.watcher.threshold)
                 return Outcome.SUCCEEDED
             frame = camera.read()
         deadline = self.last_frame_at + ctx.camera_timeout
@@ -126,7 +164,5 @@ class WaitUntil(State):
     def progress(self, ctx: Context) -> dict:
         if self.reading is None:
             return {"fraction": 0.0}
-        eta = self.watcher.eta(self.reading.average)
-        return {"fraction": min(max(self.reading.average / self.target, 0.0), 1.0),
-                "value": self.reading.average, "eta": eta}
-
+        return {"fraction": min(max(self.reading.average / self.watcher.threshold, 0.0), 1.0),
+                "value": self.reading.average, "eta": self.watcher.eta(self.reading.average)}

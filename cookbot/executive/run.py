@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import signal
+import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import NamedTuple
@@ -19,10 +20,12 @@ from typing import NamedTuple
 from cookbot import __version__
 from cookbot.executive.journal import Journal
 from cookbot.executive.state import Context, Outcome, State
-from cookbot.hal import Backend
+from cookbot.hal import Backend, HardwareFault, Motion, MotionStatus
 
 #: How long the loop sleeps when no state asked for a wake-up time.
 POLL_SECONDS = 0.05
+#: The most clock (and wall) seconds the arms get to reach the safe pose before the stop gives up on them.
+SAFE_POSE_SECONDS = 30.0
 
 #: The signals that stop a run (Ctrl-C, `kill`, a closed terminal or ssh session, Ctrl-\\): each one
 #: cancels every running state and runs the safe stop, and the process exits with `signal_exit_status`.
@@ -75,15 +78,32 @@ def execute(root: State, ctx: Context, cancelled: Callable[[], bool]) -> Outcome
         ctx.backend.clock.sleep_until(min(ctx.wake_times, default=ctx.now() + POLL_SECONDS))
 
 
+def settle(backend: Backend, motion: Motion, seconds: float = SAFE_POSE_SECONDS) -> None:
+    """Poll ``motion`` until it ends, for at most ``seconds`` of clock time and as much wall time (a
+    clock that has stopped cannot hold the stop either); past that cancel it. A motion that did not
+    succeed is a `HardwareFault`."""
+    clock = backend.clock
+    deadline, wall_deadline = clock.now() + seconds, time.monotonic() + seconds
+    while motion.status is MotionStatus.RUNNING:
+        if clock.now() >= deadline or time.monotonic() >= wall_deadline:
+            motion.cancel()
+            raise HardwareFault(f"the robot's motion did not end within {seconds:g} s")
+        clock.sleep_until(min(clock.now() + POLL_SECONDS, deadline))
+    if motion.status is not MotionStatus.SUCCEEDED:
+        raise HardwareFault(motion.reason or f"the robot's motion ended {motion.status.value}")
+
+
 def safe_stop(backend: Backend, journal: Journal) -> None:
-    """Every burner off, then the arms to a safe pose, each tried even if the other fails; only then the journal.
+    """Every burner off, then the arms to a safe pose (in at most `SAFE_POSE_SECONDS`), each tried even
+    if the other fails; only then the journal.
 
     Nothing is written before the devices are commanded: the journal's
     lines carry the clock times at which each was done.
     """
     started = backend.clock.now()
     results = []
-    for device, action in (("stove", backend.stove.all_off), ("robot", backend.robot.safe_pose)):
+    for device, action in (("stove", backend.stove.all_off),
+                           ("robot", lambda: settle(backend, backend.robot.safe_pose()))):
         try:
             action()
             results.append((device, backend.clock.now(), None))

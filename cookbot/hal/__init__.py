@@ -7,6 +7,7 @@ manager so that leaving it, however the run ends, reaches `Backend.close`.
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -61,25 +62,57 @@ class Stove(Protocol):
     def all_off(self) -> None: ...
 
 
+class MotionStatus(str, enum.Enum):
+    RUNNING = "running"
+    SUCCEEDED = "succeeded"
+    FAILED = "failed"  # `Motion.reason` says why
+    CANCELLED = "cancelled"
+
+
+class Motion(Protocol):
+    """A robot action under way, like a ROS 2 action's goal handle: started by a `Robot` verb,
+    polled through `status` (which never blocks), stopped where it is by `cancel`.
+
+    In the sim it moves on as the sim clock advances; on a robot, as the controllers report.
+    """
+
+    @property
+    def status(self) -> MotionStatus: ...
+
+    @property
+    def reason(self) -> str | None:
+        """Why it failed (unreachable, nothing grasped); None otherwise."""
+        ...
+
+    def cancel(self) -> None:
+        """Stop the motion where it is; nothing once it has ended."""
+        ...
+
+
 class Robot(Protocol):
-    def pick(self, obj: str, arm: str) -> None: ...
+    """Every verb starts a `Motion` and returns at once; `cookbot.hal.verbs.VERBS` says which recipe
+    step calls which verb."""
 
-    def place(self, obj: str, into: str, arm: str) -> None: ...
+    def pick(self, obj: str, arm: str) -> Motion: ...
 
-    def pour(self, obj: str, into: str, arm: str) -> None: ...
+    def place(self, obj: str, into: str, arm: str) -> Motion: ...
 
-    def stir(self, target: str, times: int, arm: str) -> None: ...
+    def pour(self, obj: str, into: str, arm: str) -> Motion: ...
 
-    def move_to(self, pose: str, arm: str) -> None: ...
+    def stir(self, target: str, times: int, arm: str) -> Motion: ...
 
-    def safe_pose(self) -> None:
-        """Both arms to a pose clear of the stove, releasing nothing hot on the way."""
+    def move_to(self, pose: str, arm: str) -> Motion: ...
+
+    def safe_pose(self) -> Motion:
+        """Cancel every motion still running, then both arms to a pose clear of the stove,
+        releasing nothing hot on the way."""
         ...
 
 
 class Camera(Protocol):
-    def watch(self, target: str) -> None:
-        """Aim at (or, for recorded frames, switch to) what recognizer ``target`` watches."""
+    def watch(self, recognizer: str, look_at: str | None) -> None:
+        """Get ready for ``recognizer``'s frames: aim at ``look_at`` (an object, e.g. ``pot``; None: stay
+        as aimed) where the backend can aim, or switch to that recognizer's recording."""
         ...
 
     def read(self) -> Frame | None:

@@ -12,6 +12,7 @@ from collections.abc import Iterator
 from cookbot.errors import CookbotError
 from cookbot.executive.clock import VirtualClock
 from cookbot.hal import POWERS, Frame, HardwareFault
+from cookbot.hal.motions import Finished
 from cookbot.perception.recordings import Frame as RecordedFrame
 from cookbot.perception.recordings import Recording, checked_frames, report_corrupt
 
@@ -35,19 +36,26 @@ class ReplayStove:
 
 
 class ReplayRobot:
-    """Performs nothing: a dry run shows what the robot would have been asked to do."""
+    """Performs nothing: a dry run shows what the robot would have been asked to do. Every motion has
+    ended as soon as it is asked for."""
 
-    def pick(self, obj: str, arm: str) -> None: ...
+    def pick(self, obj: str, arm: str) -> Finished:
+        return Finished()
 
-    def place(self, obj: str, into: str, arm: str) -> None: ...
+    def place(self, obj: str, into: str, arm: str) -> Finished:
+        return Finished()
 
-    def pour(self, obj: str, into: str, arm: str) -> None: ...
+    def pour(self, obj: str, into: str, arm: str) -> Finished:
+        return Finished()
 
-    def stir(self, target: str, times: int, arm: str) -> None: ...
+    def stir(self, target: str, times: int, arm: str) -> Finished:
+        return Finished()
 
-    def move_to(self, pose: str, arm: str) -> None: ...
+    def move_to(self, pose: str, arm: str) -> Finished:
+        return Finished()
 
-    def safe_pose(self) -> None: ...
+    def safe_pose(self) -> Finished:
+        return Finished()
 
 
 class ReplayCamera:
@@ -60,10 +68,11 @@ class ReplayCamera:
         self._recording: Recording | None = None
         self._offset = 0.0
 
-    def watch(self, target: str) -> None:
-        recording = self.recordings.get(target, self.default)
+    def watch(self, recognizer: str, look_at: str | None) -> None:
+        """Play ``recognizer``'s recording from its start (it was filmed wherever it looked)."""
+        recording = self.recordings.get(recognizer, self.default)
         if recording is None:
-            raise HardwareFault(f"no recording to replay for '{target}': pass --frames {target}=PATH")
+            raise HardwareFault(f"no recording to replay for '{recognizer}': pass --frames {recognizer}=PATH")
         self._recording = recording
         self._frames = checked_frames(recording)
         self._next = next(self._frames, None)

@@ -152,8 +152,9 @@ def evaluate(spec: RecognizerSpec, data: SimilarityData, t_data: float | None = 
     if data.encoder and spec.encoder and data.encoder != spec.encoder:
         raise CookbotError(f"{source or 'similarities'}: encoded with '{data.encoder}' but recognizer "
                            f"'{spec.name}' was calibrated with '{spec.encoder}'")
-    values, averages = Recognizer(spec).replay(data)
-    reached = np.flatnonzero(averages >= spec.threshold)
+    recognizer = Recognizer(spec)
+    values, averages = recognizer.replay(data)
+    reached = np.flatnonzero(averages >= recognizer.threshold)
     t_detected = float(data.timestamps[reached[0]]) if reached.size else None
     return Judgement(data.timestamps, values, averages, t_detected,
-                     data.t_data if t_data is None else t_data, fit_sigmoids(averages[None]), spec.threshold)
+                     data.t_data if t_data is None else t_data, fit_sigmoids(averages[None]), recognizer.threshold)

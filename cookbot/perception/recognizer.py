@@ -65,6 +65,8 @@ class RecognizerSpec(Strict):
     encoder: str | None = None
     roi: Box | None = Field(
         default=None, description="crop box (left, top, right, bottom), normalised, applied before encoding")
+    look_at: str | None = Field(default=None, min_length=1,
+                                description="what the camera should be aimed at (e.g. pot), for backends that aim it")
     prompts: list[WeightedPrompt] = Field(min_length=1)
     window_seconds: Seconds
     fps: FrameRate | None = None
@@ -125,11 +127,15 @@ class Recognizer:
         spec: the recognizer file's contents.
         prompt_embeddings: (N, D) unit text embeddings of ``spec.prompts``, needed
             only to feed image embeddings to `update`.
+        threshold: where `Reading.done` turns true; None for the file's. A recipe's
+            ``wait_until`` may set its own, once, when it is compiled.
     """
 
-    def __init__(self, spec: RecognizerSpec, prompt_embeddings: np.ndarray | None = None):
+    def __init__(self, spec: RecognizerSpec, prompt_embeddings: np.ndarray | None = None,
+                 threshold: float | None = None):
         self.spec = spec
         self.prompt_embeddings = prompt_embeddings
+        self.threshold = spec.threshold if threshold is None else threshold
         self._signed_weights = spec.polarity * spec.weights / spec.weights.sum()
         self._window_frames = max(round(spec.window_seconds * spec.fps), 1) if spec.fps else None
         self.reset()
@@ -161,7 +167,7 @@ class Recognizer:
                 self._window.popleft()
         self._window.append((timestamp, value))
         average = float(np.mean([v for _, v in self._window]))
-        self._done = self._done or average >= self.spec.threshold
+        self._done = self._done or average >= self.threshold
         return Reading(timestamp, value, average, self._done)
 
     def replay(self, data: SimilarityData) -> tuple[np.ndarray, np.ndarray]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -16,11 +17,12 @@ from cookbot.perception.recognizer import Reading, Recognizer, RecognizerSpec
 ETA_FROM = 0.05
 
 
-def sigmoid_eta(average: float, alpha_per_second: float, beta_seconds: float, threshold: float) -> float | None:
+def sigmoid_eta(average: float, alpha_per_second: float, threshold: float) -> float | None:
     """Seconds until the average should reach ``threshold``, read off the calibrated sigmoid.
 
     The current average is placed on the sigmoid (``t = beta + logit(a) / alpha``);
-    the time left is the distance to where the sigmoid reaches the threshold.
+    the time left is the distance to where the sigmoid reaches the threshold,
+    in which ``beta`` cancels out.
     None when the fit has no slope, or while the average still sits on the
     flat start (below ``ETA_FROM``), where it says nothing about when the change will come.
     """
@@ -36,7 +38,9 @@ class Watcher:
     """Embeds each frame (after the recognizer's crop) and feeds the online recognizer.
 
     Refuses an encoder other than the one the recognizer file names: its
-    weights and scaling mean nothing in another embedding space.
+    weights and scaling mean nothing in another embedding space. It fires at
+    the recognizer file's threshold; `with_threshold` gives one for a step
+    that sets its own.
     """
 
     def __init__(self, spec: RecognizerSpec, encoder: Encoder, cache: EmbeddingCache | None = None):
@@ -47,6 +51,22 @@ class Watcher:
         self.roi = RegionOfInterest(*spec.roi) if spec.roi else None
         texts = embed_texts(encoder, [p.text for p in spec.prompts], cache)
         self.recognizer = Recognizer(spec, prompt_embeddings=texts)
+        self.look_at = spec.look_at
+
+    @property
+    def threshold(self) -> float:
+        return self.recognizer.threshold
+
+    def with_threshold(self, threshold: float | None) -> Watcher:
+        """A fresh watcher on the same encoder and prompt embeddings that fires at ``threshold``
+        (None: the recognizer file's); its readings, ETA and firing all use it."""
+        twin = copy.copy(self)
+        twin.recognizer = Recognizer(self.recognizer.spec, self.recognizer.prompt_embeddings, threshold)
+        return twin
+
+    def reset(self) -> None:
+        """Forget every frame seen (a new ``wait_until`` begins)."""
+        self.recognizer.reset()
 
     def update(self, frame) -> Reading:
         image = self.roi.crop(frame.image) if self.roi else frame.image
@@ -54,5 +74,5 @@ class Watcher:
         return self.recognizer.update(embedding, frame.timestamp)
 
     def eta(self, average: float) -> float | None:
-        fit, spec = self.recognizer.spec.fit, self.recognizer.spec
-        return sigmoid_eta(average, fit.alpha_per_second, fit.beta_seconds, spec.threshold)
+        """Seconds until ``average`` should reach this watcher's threshold (None: no estimate yet)."""
+        return sigmoid_eta(average, self.recognizer.spec.fit.alpha_per_second, self.threshold)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from cookbot.executive.behaviours import RobotAction, StoveAction, Wait, WaitUntil
 from cookbot.executive.composites import Parallel, Sequence, TimeLimit
 from cookbot.executive.state import State
+from cookbot.hal.verbs import VERBS
 from cookbot.recipe.loader import LoadedRecipe
 from cookbot.recipe.schema import (
     RobotStep, SequenceStep, Step, StoveStep, WaitStep, WaitUntilStep,
@@ -23,10 +24,7 @@ def describe(step: Step) -> str:
         return f"stove {step.stove.burner} {step.stove.power}"
     if isinstance(step, RobotStep):
         r = step.robot
-        what = {"pick": f"pick {r.object}", "place": f"place {r.object} into {r.into}",
-                "pour": f"pour {r.object} into {r.into}", "stir": f"stir {r.target} x{r.times}",
-                "move": f"move to {r.pose}"}[r.do]
-        return f"robot {what}" + (" (left arm)" if r.arm == "left" else "")
+        return f"robot {VERBS[r.do].describe(r.verb_fields())}" + (" (left arm)" if r.arm == "left" else "")
     if isinstance(step, WaitStep):
         return f"wait {format_duration(step.wait)}"
     if isinstance(step, WaitUntilStep):
@@ -53,14 +51,16 @@ def compile_recipe(loaded: LoadedRecipe, watchers: dict | None = None) -> Sequen
             if isinstance(step, StoveStep):
                 state: State = StoveAction(label, step.stove.burner, step.stove.power, line)
             elif isinstance(step, RobotStep):
-                r = step.robot
-                state = RobotAction(label, r.do, r.arm, line, object=r.object, into=r.into, target=r.target,
-                                    times=r.times if r.do == "stir" else None, pose=r.pose)
+                state = RobotAction(label, step.robot.do, step.robot.arm, line, **step.robot.verb_fields())
             elif isinstance(step, WaitStep):
                 state = Wait(label, step.wait, line)
             elif isinstance(step, WaitUntilStep):
                 w = step.wait_until
-                state = WaitUntil(label, w.recognizer, watchers.get(w.recognizer), w.threshold, line)
+                watcher = watchers.get(w.recognizer)
+                if watcher is not None:
+                    watcher = watcher.with_threshold(w.threshold)
+                look_at = w.look_at or (watcher.look_at if watcher is not None else None)
+                state = WaitUntil(label, w.recognizer, watcher, look_at, line)
                 if w.timeout is not None:
                     state = TimeLimit(f"{label} (timeout {format_duration(w.timeout)})", state, w.timeout,
                                       w.on_timeout, line)

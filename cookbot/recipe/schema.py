@@ -19,6 +19,7 @@ from typing import Annotated, Literal, Union
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from cookbot.hal import POWERS
+from cookbot.hal.verbs import VERB_FIELDS, VERBS
 from cookbot.limits import MAX_SECONDS, Probability, Seconds, Strict, Strokes
 
 _UNITS = {"ms": 0.001, "s": 1.0, "sec": 1.0, "min": 60.0, "h": 3600.0}
@@ -70,38 +71,31 @@ class StoveCommand(Strict):
     power: Literal[POWERS]  # type: ignore[valid-type]
 
 
-#: The fields each robot action needs besides ``do`` and ``arm``.
-ROBOT_FIELDS = {
-    "pick": ("object",),
-    "place": ("object", "into"),
-    "pour": ("object", "into"),
-    "stir": ("target",),
-    "move": ("pose",),
-}
-
-
 class RobotCommand(Strict):
-    """One arm action: pick, place into, pour into, stir, or move to a named pose."""
+    """One arm action: a verb of `cookbot.hal.verbs.VERBS` with the fields it takes."""
 
-    do: Literal[tuple(ROBOT_FIELDS)]  # type: ignore[valid-type]
+    do: Literal[tuple(VERBS)]  # type: ignore[valid-type]
     arm: Literal["left", "right"] = "right"
     object: str | None = None
     into: str | None = None
     target: str | None = None
-    times: Strokes = Field(default=1, description="strokes, for stir")
+    times: Strokes | None = Field(default=None, description="strokes, for stir (default 1)")
     pose: str | None = None
 
     @model_validator(mode="after")
     def _fields_for_action(self) -> RobotCommand:
-        needed = ROBOT_FIELDS[self.do]
-        missing = [name for name in needed if getattr(self, name) is None]
+        verb = VERBS[self.do]
+        missing = [name for name in verb.needs if getattr(self, name) is None]
         if missing:
             raise ValueError(f"'{self.do}' needs field '{missing[0]}'")
-        extra = [name for name in ("object", "into", "target", "pose")
-                 if name not in needed and getattr(self, name) is not None]
+        extra = [name for name in VERB_FIELDS if name not in verb.fields and getattr(self, name) is not None]
         if extra:
             raise ValueError(f"'{self.do}' takes no field '{extra[0]}'")
         return self
+
+    def verb_fields(self) -> dict[str, object]:
+        """The fields this step gives its verb (those left out take the verb's defaults)."""
+        return {name: getattr(self, name) for name in VERBS[self.do].fields if getattr(self, name) is not None}
 
 
 class WaitUntil(Strict):
@@ -109,6 +103,8 @@ class WaitUntil(Strict):
 
     recognizer: str = Field(min_length=1, description="a name from the recipe's recognizers")
     threshold: Probability | None = Field(default=None, description="default: the recognizer's (0.8)")
+    look_at: str | None = Field(default=None, min_length=1, description="what the camera aims at; "
+                                                                        "default: the recognizer's look_at")
     timeout: Timeout | None = None
     on_timeout: Literal["abort", "continue"] = "abort"
 

@@ -2,9 +2,10 @@
 
 Imported only by ``cookbot run --backend ros2``; everything it converts
 goes through `cookbot.hal.ros2.messages`, which is tested without ROS. The
-node spins in a background thread, so the executive's tick loop waits on
-futures with deadlines and never blocks on ROS itself. Untested here (no
-ROS 2 on the development machines): see docs/ros2.md.
+node spins in a background thread; a robot motion holds its goal handle and
+moves on each time it is polled, so the executive's tick never blocks on ROS.
+The goal plans (`goal`, `answer`) are tested with stand-in futures; the rest
+needs ROS 2 (see docs/ros2.md).
 """
 
 from __future__ import annotations
@@ -12,10 +13,12 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections.abc import Callable
 
 import numpy as np
 
-from cookbot.hal import Frame, HardwareFault
+from cookbot.hal import Frame, HardwareFault, MotionStatus
+from cookbot.hal.motions import Plan, PlannedMotion, together
 from cookbot.hal.ros2.config import RobotConfig
 from cookbot.hal.ros2.messages import TrajectoryTypes, frame_from_message, joint_trajectory, waypoints
 
@@ -66,8 +69,8 @@ class RosCamera:
         with self._lock:
             self._latest = message
 
-    def watch(self, target: str) -> None:
-        """One head camera: what it watches is where the robot looks."""
+    def watch(self, recognizer: str, look_at: str | None) -> None:
+        """One head camera, aimed by whoever drives the head: the robot's frames are taken as they come."""
 
     def read(self) -> Frame | None:
         with self._lock:
@@ -113,8 +116,61 @@ class RosStove:
             self.set_power(burner, "off")
 
 
+class RosMotion(PlannedMotion):
+    """A motion on the robot: every poll of `status` moves its plan on as far as the controllers'
+    answers allow, without waiting for any."""
+
+    @property
+    def status(self) -> MotionStatus:
+        self.advance()
+        return self._status
+
+
+def answer(future, seconds: float, what: str) -> Plan:
+    """Wait, one poll at a time, for an rclpy future (at most ``seconds`` of wall time); its result."""
+    deadline = time.monotonic() + seconds
+    while not future.done():
+        if time.monotonic() > deadline:
+            raise HardwareFault(f"{what}: no answer within {seconds:g} s")
+        yield
+    return future.result()
+
+
+def available(is_ready: Callable[[], bool], seconds: float, what: str) -> Plan:
+    """Wait, one poll at a time, until an action server or service is ready (at most ``seconds``)."""
+    deadline = time.monotonic() + seconds
+    while not is_ready():
+        if time.monotonic() > deadline:
+            raise HardwareFault(f"{what} is not available within {seconds:g} s")
+        yield
+
+
+def goal(client, name: str, request, server_timeout: float, goal_timeout: float) -> Plan:
+    """Send an action goal and wait for its result through the goal handle (rclpy's ClientGoalHandle).
+
+    A goal still running when the plan is closed (its motion cancelled) or
+    out of time is cancelled on the server (``cancel_goal_async``).
+    """
+    yield from available(client.server_is_ready, server_timeout, f"action server {name}")
+    handle = yield from answer(client.send_goal_async(request), server_timeout, f"{name} goal")
+    if not handle.accepted:
+        raise HardwareFault(f"{name} rejected the goal")
+    finished = False
+    try:
+        result = yield from answer(handle.get_result_async(), goal_timeout, f"{name} result")
+        finished = True
+    finally:
+        if not finished:
+            handle.cancel_goal_async()
+    return result
+
+
 class RosRobot:
-    """Arms through FollowJointTrajectory, grippers through GripperCommand, targets through an IK service."""
+    """Arms through FollowJointTrajectory, grippers through GripperCommand, targets through an IK service.
+
+    Each verb returns a `RosMotion` whose plan sends one goal after another;
+    cancelling it cancels the goal under way.
+    """
 
     def __init__(self, node, config: RobotConfig):
         from builtin_interfaces.msg import Duration, Time
@@ -131,52 +187,44 @@ class RosRobot:
                       for arm, c in config.arms.items()}
         self._grippers = {arm: ActionClient(node, GripperCommand, c.gripper_action) for arm, c in config.arms.items()}
         self._joints: dict[str, float] = {}
-        self._active: list = []
+        self._motions: list[RosMotion] = []
         node.create_subscription(JointState, "/joint_states", self._receive_joints, 10)
 
     def _receive_joints(self, message) -> None:
         self._joints.update(zip(message.name, message.position))
 
-    def _server(self, client, name: str) -> None:
-        if not client.wait_for_server(timeout_sec=self.config.server_timeout):
-            raise HardwareFault(f"action server {name} is not available within {self.config.server_timeout:g} s")
+    def _start(self, plan: Plan) -> RosMotion:
+        motion = RosMotion(plan)
+        self._motions = [m for m in self._motions if m.status is MotionStatus.RUNNING] + [motion]
+        return motion
 
-    def _send(self, client, name: str, goal) -> object:
-        self._server(client, name)
-        handle = _wait(client.send_goal_async(goal), self.config.server_timeout, f"{name} goal")
-        if not handle.accepted:
-            raise HardwareFault(f"{name} rejected the goal")
-        self._active.append(handle)
-        try:
-            result = _wait(handle.get_result_async(), self.config.goal_timeout, f"{name} result")
-        finally:
-            self._active.remove(handle)
-        return result
+    def _goal(self, client, name: str, request) -> Plan:
+        return goal(client, name, request, self.config.server_timeout, self.config.goal_timeout)
 
     def _arm(self, arm: str):
         if arm not in self.config.arms:
             raise HardwareFault(f"this robot has no {arm} arm")
         return self.config.arms[arm]
 
-    def _move_joints(self, arm: str, goal) -> None:
+    def _move_joints(self, arm: str, target) -> Plan:
         config = self._arm(arm)
         missing = [j for j in config.joints if j not in self._joints]
         if missing:
             raise HardwareFault(f"no joint state for {missing[0]} on /joint_states")
         start = [self._joints[j] for j in config.joints]
-        request = self._Follow.Goal(trajectory=joint_trajectory(self._types, config.joints, waypoints(start, goal)))
-        result = self._send(self._arms[arm], config.trajectory_action, request).result
+        request = self._Follow.Goal(trajectory=joint_trajectory(self._types, config.joints, waypoints(start, target)))
+        result = (yield from self._goal(self._arms[arm], config.trajectory_action, request)).result
         if result.error_code != 0:
             raise HardwareFault(f"{config.trajectory_action} aborted the motion (error {result.error_code}: "
                                 f"{result.error_string})")
 
-    def _gripper(self, arm: str, position: float) -> float:
+    def _gripper(self, arm: str, position: float) -> Plan:
         config = self._arm(arm)
-        goal = self._Grip.Goal()
-        goal.command.position, goal.command.max_effort = position, config.gripper_effort
-        return self._send(self._grippers[arm], config.gripper_action, goal).result.position
+        request = self._Grip.Goal()
+        request.command.position, request.command.max_effort = position, config.gripper_effort
+        return (yield from self._goal(self._grippers[arm], config.gripper_action, request)).result.position
 
-    def _solve(self, arm: str, xyz) -> list[float]:
+    def _solve(self, arm: str, xyz) -> Plan:
         """Joint angles for the tool at ``xyz`` (gripper down) from the configured IK service."""
         from geometry_msgs.msg import PoseStamped
         from moveit_msgs.srv import GetPositionIK
@@ -184,8 +232,7 @@ class RosRobot:
         if self.config.ik_service is None:
             raise HardwareFault("Cartesian targets need 'ik_service' in the robot config")
         client = self.node.create_client(GetPositionIK, self.config.ik_service)
-        if not client.wait_for_service(timeout_sec=self.config.server_timeout):
-            raise HardwareFault(f"IK service {self.config.ik_service} is not available")
+        yield from available(client.service_is_ready, self.config.server_timeout, f"IK service {self.config.ik_service}")
         request = GetPositionIK.Request()
         request.ik_request.group_name = f"{arm}_arm"
         target = PoseStamped()
@@ -193,10 +240,10 @@ class RosRobot:
         target.pose.position.x, target.pose.position.y, target.pose.position.z = (float(v) for v in xyz)
         target.pose.orientation.y = target.pose.orientation.w = math.sqrt(0.5)  # x axis pointing down
         request.ik_request.pose_stamped = target
-        answer = _wait(client.call_async(request), self.config.server_timeout, "IK service")
-        if answer.error_code.val != 1:
+        reply = yield from answer(client.call_async(request), self.config.server_timeout, "IK service")
+        if reply.error_code.val != 1:
             raise HardwareFault(f"{arm} arm cannot reach ({xyz[0]:.2f}, {xyz[1]:.2f}, {xyz[2]:.2f})")
-        solution = dict(zip(answer.solution.joint_state.name, answer.solution.joint_state.position))
+        solution = dict(zip(reply.solution.joint_state.name, reply.solution.joint_state.position))
         return [solution[j] for j in self._arm(arm).joints]
 
     def _where(self, obj: str) -> np.ndarray:
@@ -204,43 +251,61 @@ class RosRobot:
             raise HardwareFault(f"the robot config gives no position for '{obj}' (add it under 'objects')")
         return np.array(self.config.objects[obj], float)
 
-    def pick(self, obj: str, arm: str) -> None:
+    def _reach(self, arm: str, xyz) -> Plan:
+        yield from self._move_joints(arm, (yield from self._solve(arm, xyz)))
+
+    def pick(self, obj: str, arm: str) -> RosMotion:
+        return self._start(self._pick(obj, arm))
+
+    def _pick(self, obj: str, arm: str) -> Plan:
         spot = self._where(obj)
-        self._gripper(arm, self._arm(arm).gripper_open)
-        self._move_joints(arm, self._solve(arm, spot + [0, 0, 0.12]))
-        self._move_joints(arm, self._solve(arm, spot))
-        if self._gripper(arm, self._arm(arm).gripper_closed) <= self._arm(arm).gripper_closed + 0.003:
+        yield from self._gripper(arm, self._arm(arm).gripper_open)
+        yield from self._reach(arm, spot + [0, 0, 0.12])
+        yield from self._reach(arm, spot)
+        if (yield from self._gripper(arm, self._arm(arm).gripper_closed)) <= self._arm(arm).gripper_closed + 0.003:
             raise HardwareFault(f"nothing grasped: the {arm} gripper closed on nothing at '{obj}'")
-        self._move_joints(arm, self._solve(arm, spot + [0, 0, 0.15]))
+        yield from self._reach(arm, spot + [0, 0, 0.15])
 
-    def place(self, obj: str, into: str, arm: str) -> None:
-        self._move_joints(arm, self._solve(arm, self._where(into) + [0, 0, 0.25]))
-        self._gripper(arm, self._arm(arm).gripper_open)
+    def place(self, obj: str, into: str, arm: str) -> RosMotion:
+        return self._start(self._place(into, arm))
 
-    def pour(self, obj: str, into: str, arm: str) -> None:
-        above = self._solve(arm, self._where(into) + [0, 0, 0.25])
-        self._move_joints(arm, above)
-        self._move_joints(arm, above[:-1] + [above[-1] + 1.8])
-        self._move_joints(arm, above)
+    def _place(self, into: str, arm: str) -> Plan:
+        yield from self._reach(arm, self._where(into) + [0, 0, 0.25])
+        yield from self._gripper(arm, self._arm(arm).gripper_open)
 
-    def stir(self, target: str, times: int, arm: str) -> None:
+    def pour(self, obj: str, into: str, arm: str) -> RosMotion:
+        return self._start(self._pour(into, arm))
+
+    def _pour(self, into: str, arm: str) -> Plan:
+        above = yield from self._solve(arm, self._where(into) + [0, 0, 0.25])
+        yield from self._move_joints(arm, above)
+        yield from self._move_joints(arm, above[:-1] + [above[-1] + 1.8])
+        yield from self._move_joints(arm, above)
+
+    def stir(self, target: str, times: int, arm: str) -> RosMotion:
+        return self._start(self._stir(target, times, arm))
+
+    def _stir(self, target: str, times: int, arm: str) -> Plan:
         centre = self._where(target) + [0, 0, 0.15]
         for _ in range(times):
             for a in np.linspace(0, 2 * math.pi, 5)[:-1]:
-                self._move_joints(arm, self._solve(arm, centre + 0.05 * np.array([math.cos(a), math.sin(a), 0])))
+                yield from self._reach(arm, centre + 0.05 * np.array([math.cos(a), math.sin(a), 0]))
 
-    def move_to(self, pose: str, arm: str) -> None:
+    def move_to(self, pose: str, arm: str) -> RosMotion:
+        return self._start(self._pose(pose, arm))
+
+    def _pose(self, pose: str, arm: str) -> Plan:
         if pose not in self.config.poses or arm not in self.config.poses[pose]:
             raise HardwareFault(f"the robot config has no pose '{pose}' for the {arm} arm")
-        self._move_joints(arm, self.config.poses[pose][arm])
+        yield from self._move_joints(arm, self.config.poses[pose][arm])
 
-    def safe_pose(self) -> None:
-        """Cancel every goal still running, then both arms to the 'safe' pose."""
-        for handle in list(self._active):
-            handle.cancel_goal_async()
-        for arm in self.config.arms:
-            if "safe" in self.config.poses and arm in self.config.poses["safe"]:
-                self.move_to("safe", arm)
+    def safe_pose(self) -> RosMotion:
+        """Cancel every motion still running (and so its goal), then every arm to the 'safe' pose at once."""
+        for motion in self._motions:
+            motion.cancel()
+        self._motions = []
+        arms = [arm for arm in self.config.arms if arm in self.config.poses.get("safe", {})]
+        return self._start(together(*(self._pose("safe", arm) for arm in arms)))
 
 
 class Ros2Backend:

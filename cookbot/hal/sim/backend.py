@@ -16,11 +16,10 @@ import time
 
 import numpy as np
 
-from cookbot.hal import POWERS, SLEEP_SLICE, Frame, HardwareFault
+from cookbot.hal import POWERS, SLEEP_SLICE, Frame, HardwareFault, MotionStatus
+from cookbot.hal.motions import Plan, PlannedMotion, together
 from cookbot.hal.sim.world import ARM_JOINTS, BURNERS, TUCKED, Kitchen, Variation, mirrored
 
-#: Where the head looks for each recognizer; by its name's first word otherwise.
-WATCHED = {"water": "pot", "butter": "pan", "egg": "pan", "onion": "pan", "broccoli": "pot"}
 #: Named arm poses (right arm; the left mirrors).
 POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}
 #: Objects with a handle the gripper can close on.
@@ -28,17 +27,20 @@ GRASPABLE = ("broccoli_sieve", "spatula")
 GRASP_REACH = 0.06  # m: an object's grasp point this close to the tool frame is grasped
 IK_TOLERANCE = 0.03  # m: a target the arm gets no closer to than this is unreachable
 TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
+STEP = 0.1  # s: the longest step of simulated time
 
 
 class SimClock:
     """Simulated time: `sleep_until` steps the kitchen 0.1 s at a time, for at most `SLEEP_SLICE` of wall time.
 
-    A long wait is many calls, each returning to the run loop, which sees a
-    signal between them; the steps are the same however they are split.
+    Each step moves the robot's motions on first, then the food: both arms,
+    the stove and the camera's view all move on together. A long wait is
+    many calls, each returning to the run loop, which sees a signal between
+    them; the steps are the same however they are split.
     """
 
-    def __init__(self, kitchen: Kitchen):
-        self.kitchen = kitchen
+    def __init__(self, kitchen: Kitchen, robot: SimRobot):
+        self.kitchen, self.robot = kitchen, robot
 
     def now(self) -> float:
         return self.kitchen.now
@@ -46,7 +48,9 @@ class SimClock:
     def sleep_until(self, t: float) -> None:
         until = time.monotonic() + SLEEP_SLICE
         while self.kitchen.now < t and time.monotonic() < until:
-            self.kitchen.advance(min(0.1, t - self.kitchen.now))
+            dt = min(STEP, t - self.kitchen.now)
+            self.robot.step(dt)
+            self.kitchen.advance(dt)
             if t - self.kitchen.now < 1e-9:  # land exactly on t, whatever the rounding of the steps
                 self.kitchen.now = t
 
@@ -73,9 +77,13 @@ class SimCamera:
         self.kitchen, self.period, self.size = kitchen, 1.0 / fps, size
         self._next = 0.0
 
-    def watch(self, target: str) -> None:
-        vessel = WATCHED.get(target.split("_")[0], "pot" if "pot" in self.kitchen.bodies else "pan")
-        self.kitchen.aim_head(self.kitchen.position(vessel))
+    def watch(self, recognizer: str, look_at: str | None) -> None:
+        """Aim the head at ``look_at`` (an object in the kitchen; None: stay as aimed); a frame is due now."""
+        if look_at is not None:
+            if look_at not in self.kitchen.bodies:
+                raise HardwareFault(f"'{recognizer}' looks at '{look_at}', but there is no '{look_at}' in this "
+                                    f"kitchen")
+            self.kitchen.aim_head(self.kitchen.position(look_at))
         self._next = self.kitchen.now
 
     def read(self) -> Frame | None:
@@ -89,10 +97,15 @@ class SimCamera:
 
 
 class SimRobot:
-    """Arm actions by inverse kinematics, smooth joint-space motion and kinematic grasping."""
+    """Arm actions by inverse kinematics, smooth joint-space motion and kinematic grasping.
+
+    Each verb returns a `PlannedMotion` at once; `step` (called by the sim
+    clock) moves every running motion on, so two arms move at the same time.
+    """
 
     def __init__(self, kitchen: Kitchen):
         self.kitchen = kitchen
+        self._motions: list[PlannedMotion] = []
         self.held: dict[str, str | None] = {"left": None, "right": None}
         self._grip_offset: dict[str, np.ndarray] = {}
         p, k = kitchen.p, kitchen
@@ -154,18 +167,31 @@ class SimRobot:
                                 f"closest {reached * 100:.0f} cm away")
         return tuple(float(v) for v in q)
 
-    def _move(self, arm: str, q, speed: float = 0.8) -> None:
-        """Interpolate the arm to ``q`` in joint space; time passes, and what it holds moves with it."""
+    def _start(self, plan: Plan) -> PlannedMotion:
+        motion = PlannedMotion(plan)
+        if motion.status is MotionStatus.RUNNING:
+            self._motions.append(motion)
+        return motion
+
+    def step(self, dt: float) -> None:
+        """Move every running motion on by ``dt`` simulated seconds."""
+        for motion in list(self._motions):
+            motion.advance(dt)
+        self._motions = [m for m in self._motions if m.status is MotionStatus.RUNNING]
+
+    def _move(self, arm: str, q, speed: float = 0.8) -> Plan:
+        """Interpolate the arm to ``q`` in joint space as time is sent in; what it holds moves with it."""
         k, side = self.kitchen, self._side(arm)
         start = np.array(k.arm(side))
         goal = np.array(q)
         duration = max(float(np.max(np.abs(goal - start))) / speed, 0.3)
-        steps = max(int(duration / 0.05), 1)
-        for i in range(1, steps + 1):
-            s = 0.5 - 0.5 * math.cos(math.pi * i / steps)  # smooth start and stop
+        elapsed = 0.0
+        while elapsed < duration - 1e-9:
+            dt = yield
+            elapsed += dt
+            s = 0.5 - 0.5 * math.cos(math.pi * min(elapsed / duration, 1.0))  # smooth start and stop
             k.set_arm(side, start + s * (goal - start))
             self._carry(arm)
-            k.advance(duration / steps)
 
     def _carry(self, arm: str) -> None:
         held = self.held[arm]
@@ -184,13 +210,16 @@ class SimRobot:
             self.kitchen.set_joint(f"{side}_gripper_{finger}_finger_joint", opening)
             self.kitchen.set_joint(f"{side}_gripper_{finger}_finger_tip_joint", opening)
 
-    def pick(self, obj: str, arm: str) -> None:
+    def pick(self, obj: str, arm: str) -> PlannedMotion:
+        return self._start(self._pick(obj, arm))
+
+    def _pick(self, obj: str, arm: str) -> Plan:
         if self.held[arm] is not None:
             raise HardwareFault(f"the {arm} gripper already holds '{self.held[arm]}'")
         grasp = self._grasp_point(obj)
         self._fingers(arm, 0.5)
-        self._move(arm, self._solve(arm, grasp + [0, 0, 0.12]))
-        self._move(arm, self._solve(arm, grasp))
+        yield from self._move(arm, self._solve(arm, grasp + [0, 0, 0.12]))
+        yield from self._move(arm, self._solve(arm, grasp))
         tool = self.kitchen.link_pose(f"{self._side(arm)}_gripper_tool_frame")[0]
         handle = self.kitchen.position(obj) + [0.0, 0.0, 0.05]
         if obj not in GRASPABLE or np.linalg.norm(tool - handle) > GRASP_REACH:
@@ -198,8 +227,8 @@ class SimRobot:
             raise HardwareFault(f"nothing grasped: the {arm} gripper closed on nothing at '{obj}'")
         self._fingers(arm, 0.1)
         self.held[arm], self._grip_offset[arm] = obj, self.kitchen.position(obj) - tool
-        self._move(arm, self._solve(arm, grasp + [0, 0, 0.15]))
-        self._move(arm, self._solve(arm, self._carry_point(arm)))
+        yield from self._move(arm, self._solve(arm, grasp + [0, 0, 0.15]))
+        yield from self._move(arm, self._solve(arm, self._carry_point(arm)))
 
     @staticmethod
     def _carry_point(arm: str) -> np.ndarray:
@@ -211,10 +240,13 @@ class SimRobot:
             raise HardwareFault(f"there is no '{container}' in this kitchen")
         return self.kitchen.position(container) + np.array([0.0, 0.0, 0.25])
 
-    def place(self, obj: str, into: str, arm: str) -> None:
+    def place(self, obj: str, into: str, arm: str) -> PlannedMotion:
+        return self._start(self._place(obj, into, arm))
+
+    def _place(self, obj: str, into: str, arm: str) -> Plan:
         if self.held[arm] != obj:
             raise HardwareFault(f"the {arm} gripper does not hold '{obj}'")
-        self._move(arm, self._solve(arm, self._over(into)))
+        yield from self._move(arm, self._solve(arm, self._over(into)))
         self._fingers(arm, 0.5)
         self.held[arm] = None
         base = self.kitchen.position(into)
@@ -222,37 +254,49 @@ class SimRobot:
         broccoli = self.kitchen.contents.broccoli
         if obj == "broccoli_sieve" and broccoli is not None:
             broccoli.in_water = into == "pot"
-        self.move_to("tuck", arm)
+        yield from self._pose("tuck", arm)
 
-    def pour(self, obj: str, into: str, arm: str) -> None:
+    def pour(self, obj: str, into: str, arm: str) -> PlannedMotion:
+        return self._start(self._pour(obj, into, arm))
+
+    def _pour(self, obj: str, into: str, arm: str) -> Plan:
         if self.held[arm] != obj:
             raise HardwareFault(f"the {arm} gripper does not hold '{obj}'")
         q = self._solve(arm, self._over(into))
-        self._move(arm, q)
+        yield from self._move(arm, q)
         tilted = (*q[:6], q[6] + 1.8)
-        self._move(arm, tilted)
+        yield from self._move(arm, tilted)
         broccoli = self.kitchen.contents.broccoli
         if obj == "broccoli_sieve" and broccoli is not None:
             broccoli.in_water = False
             self.kitchen.florets_in = into
-        self._move(arm, q)
+        yield from self._move(arm, q)
 
-    def stir(self, target: str, times: int, arm: str) -> None:
+    def stir(self, target: str, times: int, arm: str) -> PlannedMotion:
+        return self._start(self._stir(target, times, arm))
+
+    def _stir(self, target: str, times: int, arm: str) -> Plan:
         centre = self._over(target) - [0, 0, 0.1]  # the spatula reaches the rest of the way down
         for _ in range(times):
             for a in np.linspace(0, 2 * math.pi, 5)[:-1]:
                 point = centre + 0.05 * np.array([math.cos(a), math.sin(a), 0.0])
-                self._move(arm, self._solve(arm, point), speed=2.0)
+                yield from self._move(arm, self._solve(arm, point), speed=2.0)
             self.kitchen.stir()
 
-    def move_to(self, pose: str, arm: str) -> None:
+    def move_to(self, pose: str, arm: str) -> PlannedMotion:
+        return self._start(self._pose(pose, arm))
+
+    def _pose(self, pose: str, arm: str) -> Plan:
         if pose not in POSES:
             raise HardwareFault(f"unknown pose '{pose}' (known: {', '.join(POSES)})")
-        self._move(arm, POSES[pose] if arm == "right" else mirrored(POSES[pose]))
+        yield from self._move(arm, POSES[pose] if arm == "right" else mirrored(POSES[pose]))
 
-    def safe_pose(self) -> None:
-        for arm in ("right", "left"):
-            self.move_to("safe", arm)
+    def safe_pose(self) -> PlannedMotion:
+        """Stop every motion where it is, then both arms to the safe pose together."""
+        for motion in self._motions:
+            motion.cancel()
+        self._motions = []
+        return self._start(together(self._pose("safe", "right"), self._pose("safe", "left")))
 
 
 class SimBackend:
@@ -263,11 +307,11 @@ class SimBackend:
     def __init__(self, seed: int = 0, gui: bool = False,
                  items: frozenset[str] = frozenset({"pot", "pan", "butter", "broccoli", "spatula"})):
         self.kitchen = Kitchen(set(items), Variation.from_seed(seed), seed, gui)
-        self.clock = SimClock(self.kitchen)
+        self.robot = SimRobot(self.kitchen)
+        self.clock = SimClock(self.kitchen, self.robot)
         self.kitchen.observer = self._observe
         self._next_truth = 0.0
         self.stove = SimStove(self.kitchen)
-        self.robot = SimRobot(self.kitchen)
         self.camera = SimCamera(self.kitchen)
         self.journal = None
 
