@@ -136,3 +136,24 @@ def test_the_score_of_a_changing_curve_is_its_fits_E(boiling):
     assert result.score[0] == pytest.approx(expected, rel=1e-12) and expected > 10
     assert bool(fit.inside(0.8)[0])
     assert result.score[1] == 0.0 and curves.score(weights).tolist() == result.score.tolist()
+
+
+def test_a_flat_curve_is_scaled_to_zeros_and_scores_zero():
+    data = SimilarityData.at_fps(np.full((50, 2), 0.25), np.array([1.0, -1.0]), fps=10.0)
+    result = SimilarityCurves(data, window_seconds=0.5).evaluate(np.array([[1.0, 0.0], [0.5, 0.5]]))
+    assert (result.high == result.low).all()
+    assert result.scaled.tolist() == [[0.0] * 50] * 2  # not 0/0
+    assert result.score.tolist() == [0.0, 0.0]
+
+
+@pytest.mark.parametrize("window", [-1e-9, -0.5, -3.0])
+def test_a_negative_window_is_refused(window):
+    data = SimilarityData.at_fps(np.ones((40, 2)), np.array([1.0, -1.0]), fps=10.0)
+    with pytest.raises(CookbotError, match="the averaging window must be >= 0 s"):
+        check_window(data, window, "w.npz")
+
+
+def test_an_evaluation_is_frozen(boiling):
+    result = SimilarityCurves(boiling).evaluate(np.ones((1, boiling.n_prompts)))
+    with pytest.raises(AttributeError):
+        result.threshold = 0.5

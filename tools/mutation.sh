@@ -20,6 +20,10 @@
 # Results go to $OUT (default /tmp/cookbot-mutation): per module the session
 # (MODULE.sqlite), its survivors with their diffs (MODULE.survivors.txt), and
 # one line per module in summary.txt: killed, survived, score.
+#
+# RECHECK=1 tools/mutation.sh MODULE... runs only the survivors of the last run
+# again, against the tests of REV (after adding tests that should kill them);
+# the module's source must be the one that run mutated.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -98,11 +102,20 @@ name = "local"
 exclude-operators = ["core/ReplaceBinaryOperator_.*_(Mod|FloorDiv|Pow|LShift|RShift|BitXor)$"]
 EOF
   session=$out/$name.sqlite
-  rm -f "$session"
+  source_hash=$(sha256sum "cookbot/$module" | cut -d' ' -f1)
   echo "== cookbot/$module against $tests"
   cosmic-ray baseline "$config" || { echo "$module: the tests fail on the unmutated code" >&2; exit 1; }
-  cosmic-ray init "$config" "$session"
-  cr-filter-operators "$session" "$config"
+  if [ "${RECHECK:-}" = 1 ]; then
+    [ -f "$session" ] && [ "$(cat "$out/$name.source-sha256" 2>/dev/null)" = "$source_hash" ] || {
+      echo "$module: no earlier run of this source to recheck" >&2; exit 2; }
+    python -c "import sqlite3, sys; db = sqlite3.connect(sys.argv[1]); \
+db.execute(\"DELETE FROM work_results WHERE test_outcome = 'SURVIVED'\"); db.commit()" "$session"
+  else
+    rm -f "$session"
+    cosmic-ray init "$config" "$session"
+    cr-filter-operators "$session" "$config"
+    echo "$source_hash" > "$out/$name.source-sha256"
+  fi
   started=$(date +%s)
   cosmic-ray exec "$config" "$session"
   cr-report --show-diff --surviving-only "$session" > "$out/$name.survivors.txt"
