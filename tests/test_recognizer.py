@@ -6,7 +6,7 @@ from conftest import AT_THRESHOLD, exact_spec
 from cookbot.errors import CookbotError
 from cookbot.perception.calibration import calibrate, evaluate
 from cookbot.perception.optimize import GASettings
-from cookbot.perception.recognizer import Recognizer, load_recognizer
+from cookbot.perception.recognizer import Recognizer, WeightedPrompt, load_recognizer
 from cookbot.perception.similarity import SimilarityData
 from cookbot.perception.synthetic import synthetic_similarities
 
@@ -129,3 +129,71 @@ def test_evaluate_detects_at_the_frame_whose_average_is_exactly_the_threshold():
     judgement = evaluate(exact_spec(0.75), data, t_data=4.0)
     assert judgement.averages[4] == 0.75
     assert judgement.t_detected == 4.0 and judgement.t_diff == 0.0
+
+
+def _with(spec, **changes):
+    """``spec``'s fields as the file holds them, with ``changes`` (dotted names reach into the fit,
+    the calibration and the first prompt), validated again."""
+    raw = spec.model_dump(mode="json")
+    for name, value in changes.items():
+        *parents, leaf = name.split("__")
+        target = raw
+        for parent in parents:
+            target = target[parent][0] if parent == "prompts" else target[parent]
+        target[leaf] = value
+    return type(spec).model_validate(raw)
+
+
+@pytest.mark.parametrize("field, lowest, refused", [
+    ("prompts__text", "a", ""), ("name", "a", ""),
+    ("fit__alpha", 0.0, -0.5), ("fit__beta", 0.0, -0.5), ("fit__alpha_per_second", 0.0, -0.5),
+    ("fit__sigma", 0.0, -0.5), ("fit__E", 0.0, -0.5),
+    ("calibration__frames", 2, 1), ("calibration__seconds", 0.0, -0.5),
+    ("threshold", 1e-9, 0.0), ("window_seconds", 0.0, -0.5),
+])
+def test_each_field_has_its_lowest_value(field, lowest, refused):
+    spec = exact_spec()
+    assert _with(spec, **{field: lowest}) is not None
+    with pytest.raises(ValueError, match=field.split("__")[-1]):
+        _with(spec, **{field: refused})
+
+
+def test_weights_must_not_all_be_zero_and_a_max_must_exceed_a_min():
+    spec = exact_spec()
+    with pytest.raises(ValueError, match="at least one weight must be positive"):
+        _with(spec, prompts__weight=0.0)
+    for a_max in (0.0, -0.5):  # a_min is 0
+        with pytest.raises(ValueError, match="must be greater than a_min"):
+            _with(spec, a_max=a_max)
+
+
+def test_weights_are_relative():
+    """A file whose weights do not sum to 1 (written by hand) means the same normalised weights."""
+    rows = np.array([[0.2, 0.6], [0.9, 0.1], [0.5, 0.5]])
+    halves = exact_spec().model_copy(update={"prompts": [
+        WeightedPrompt(text="boiling water", polarity=1, weight=1.0),
+        WeightedPrompt(text="calm water", polarity=-1, weight=1.0)]})
+    quarters = halves.model_copy(update={"prompts": [p.model_copy(update={"weight": 0.25}) for p in halves.prompts]})
+    expected = (rows[:, 0] - rows[:, 1]) / 2
+    assert Recognizer(halves).weighted(rows) == pytest.approx(expected, rel=1e-12)
+    assert Recognizer(quarters).weighted(rows) == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_window_of_zero_seconds_averages_one_frame():
+    """As the paper's onion recognizer (--window 0): online, offline, fixed rate or not."""
+    for fps in (1.0, None):
+        spec = exact_spec(fps=fps).model_copy(update={"window_seconds": 0.0})
+        recognizer = Recognizer(spec)
+        online = [recognizer.update_similarities(np.array([v]), float(t)).average for t, v in enumerate(AT_THRESHOLD)]
+        data = SimilarityData.at_fps(np.array(AT_THRESHOLD)[:, None], np.array([1.0]), fps=1.0)
+        assert online == AT_THRESHOLD and Recognizer(spec).replay(data)[1].tolist() == AT_THRESHOLD
+
+
+def test_the_file_keeps_its_field_order_and_writes_text_as_it_is(tmp_path):
+    spec = exact_spec().model_copy(update={"prompts": [
+        WeightedPrompt(text="des œufs au plat", polarity=1, weight=1.0)]})
+    path = tmp_path / "eggs.yaml"
+    spec.save(path)
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith("cookbot_recognizer: 1\nname: exact\n") and "des œufs au plat" in text
+    assert load_recognizer(path) == spec

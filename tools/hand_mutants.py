@@ -149,9 +149,15 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("names", nargs="*", help="mutants to run (default: all)")
     parser.add_argument("--rev", help="mutate a copy of this commit (e.g. HEAD), not of the working tree")
+    parser.add_argument("--files", action="store_true",
+                        help="run each mutant's whole test files, not only the tests named (e.g. with --rev of a "
+                             "commit before those tests, to see the mutant survive there)")
     parser.add_argument("--list", action="store_true", help="list the mutants and exit")
     args = parser.parse_args()
     chosen = [m for m in MUTANTS if not args.names or m.name in args.names]
+    if args.files:
+        chosen = [Mutant(m.name, m.file, m.old, m.new, tuple(dict.fromkeys(t.split("::")[0] for t in m.tests)), m.also)
+                  for m in chosen]
     unknown = set(args.names) - {m.name for m in MUTANTS}
     if args.list or unknown:
         for mutant in MUTANTS:
