@@ -158,8 +158,10 @@ def test_each_field_has_its_lowest_value(field, lowest, refused):
         _with(spec, **{field: refused})
 
 
-def test_weights_must_not_all_be_zero_and_a_max_must_exceed_a_min():
+def test_a_recognizer_needs_a_prompt_a_positive_weight_and_a_max_above_a_min():
     spec = exact_spec()
+    with pytest.raises(ValueError, match="prompts"):
+        _with(spec, prompts=[])
     with pytest.raises(ValueError, match="at least one weight must be positive"):
         _with(spec, prompts__weight=0.0)
     for a_max in (0.0, -0.5):  # a_min is 0
