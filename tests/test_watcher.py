@@ -16,3 +16,7 @@ def test_eta_is_the_distance_along_the_sigmoid_to_the_threshold():
 def test_no_eta_before_the_change_begins_or_without_a_slope():
     assert sigmoid_eta(ETA_FROM / 2, 0.1, 0.8) is None
     assert sigmoid_eta(0.5, 0.0, 0.8) is None
+
+
+def test_no_eta_for_a_threshold_the_sigmoid_never_reaches():
+    assert sigmoid_eta(0.5, 0.1, 1.0) is None

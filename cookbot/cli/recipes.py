@@ -87,27 +87,6 @@ def _backend(args: argparse.Namespace, loaded):
     return SimBackend(seed=args.seed, gui=args.gui)
 
 
-def _watchers(args: argparse.Namespace, loaded) -> dict:
-    """A watcher for each recognizer the recipe names, with the encoder they were calibrated with."""
-    from cookbot.perception.encoders import load_encoder
-    from cookbot.perception.encoding import EmbeddingCache, default_cache_path
-    from cookbot.perception.recognizer import load_recognizer
-    from cookbot.perception.watcher import Watcher
-
-    if not loaded.recognizer_files:
-        return {}
-    spec = args.encoder or loaded.recipe.encoder
-    if spec is None:
-        raise CookbotError(f"{args.recipe}: name the encoder its recognizers need, with 'encoder:' in the "
-                           f"recipe or --encoder SPEC")
-    encoder = load_encoder(spec, base=None if args.encoder else loaded.path.parent)
-    cache = EmbeddingCache(args.cache or default_cache_path())
-    try:
-        return {name: Watcher(load_recognizer(file), encoder, cache) for name, file in loaded.recognizer_files.items()}
-    finally:
-        cache.close()
-
-
 def _print_results(lines: list[str]) -> None:
     """The summary on stdout. A reader that has gone (``| head``, a closed terminal) is no failure of the
     run: the outcome alone sets the exit status, so stdout is quietly pointed at /dev/null."""
@@ -120,40 +99,32 @@ def _print_results(lines: list[str]) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from cookbot.executive.journal import Journal, JournalFile
-    from cookbot.executive.run import run, signal_exit_status
-    from cookbot.executive.state import Context, Outcome
+    from cookbot.executive.journal import JournalFile
+    from cookbot.executive.run import signal_exit_status
+    from cookbot.executive.state import Outcome
     from cookbot.executive.view import LiveView, PlainView
-    from cookbot.recipe.compiler import compile_recipe
     from cookbot.recipe.loader import load_recipe
+    from cookbot.runner import RecipeRun, load_watchers
 
     loaded = load_recipe(args.recipe)
     log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
     try:
         backend = _backend(args, loaded)
-        root = compile_recipe(loaded, _watchers(args, loaded))
+        recipe_run = RecipeRun(loaded, backend, load_watchers(loaded, args.encoder, args.cache), log,
+                               args.camera_timeout)
     except BaseException:
         if log:
             log.close()
         raise
-    journal = Journal(backend.clock, log)
-    record_state = None
-    if hasattr(backend, "report_truth"):  # the sim writes its ground truth into the journal, and at the end
-        backend.journal = journal
-        record_state = backend.report_truth
-    ctx = Context(backend, journal, camera_timeout=args.camera_timeout)
     live = not args.plain and sys.stdout.isatty()
-    view = LiveView(root, ctx) if live else PlainView()
-    journal.listeners.append(view)
-    try:
-        with backend:
-            if live:
-                with view:
-                    ending = run(root, ctx, str(args.recipe), record_state)
-            else:
-                ending = run(root, ctx, str(args.recipe), record_state)
-    finally:
-        journal.close()
+    view = LiveView(recipe_run.root, recipe_run.ctx) if live else PlainView()
+    recipe_run.watch(view)
+    if live:
+        with view:
+            ending = recipe_run.start()
+    else:
+        ending = recipe_run.start()
+    journal = recipe_run.journal
     lines = [f"{e['recognizer']} fired at t = {e['t']:.1f} s" for e in journal.events if e["event"] == "recognized"]
     lines.append(f"{loaded.recipe.name}: {ending.outcome.value} at t = {backend.clock.now():.1f} s"
                  + (f" ({ending.reason})" if ending.reason else ""))

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import signal
+import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -41,7 +42,13 @@ def signal_exit_status(signum: int) -> int:
 
 @contextmanager
 def handling_stop_signals(handler: SignalHandler) -> Iterator[None]:
-    """Route every one of `STOP_SIGNALS` to ``handler`` inside the block; the previous handlers after it."""
+    """Route every one of `STOP_SIGNALS` to ``handler`` inside the block; the previous handlers after it.
+
+    Only the main thread receives signals: a run in another thread is stopped by its ``stop`` callable.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
     previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
     try:
         yield
@@ -114,10 +121,11 @@ def safe_stop(backend: Backend, journal: Journal) -> None:
         journal.emit("safe_stop", t=t, device=device, done=error is None, **({"reason": error} if error else {}))
 
 
-def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None] | None = None) -> Ending:
+def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None] | None = None,
+        stop: Callable[[], bool] = lambda: False) -> Ending:
     """Run a compiled recipe to its end. Whatever ends it other than success --
-    a fault, an abort, a signal, a journal that cannot be written, a bug --
-    the safe stop runs before this returns.
+    a fault, an abort, a signal, ``stop()`` turning true, a journal that
+    cannot be written, a bug -- the safe stop runs before this returns.
 
     ``record_state``, if given, journals the backend's final state (the
     sim's ground truth) after any safe stop, before ``run_finished``. The
@@ -130,11 +138,13 @@ def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None]
     with handling_stop_signals(lambda signum, frame: received.append(signum)):
         journal.emit("run_started", recipe=recipe, backend=ctx.backend.name, cookbot=__version__)
         try:
-            outcome = execute(root, ctx, lambda: bool(received) or not journal.writable())
+            outcome = execute(root, ctx, lambda: bool(received) or stop() or not journal.writable())
             if outcome is Outcome.PREEMPTED and received:
                 reason = f"stopped by {signal.Signals(received[0]).name}"
-            elif outcome is Outcome.PREEMPTED:
+            elif outcome is Outcome.PREEMPTED and journal.failure:
                 outcome, reason = Outcome.FAILED, f"cannot write the journal ({journal.failure})"
+            elif outcome is Outcome.PREEMPTED:
+                reason = "cancelled"
         except Exception as err:  # a bug or an unexpected backend error still ends in a safe stop
             outcome, reason = Outcome.FAILED, f"{type(err).__name__}: {err}"
         finally:
@@ -145,5 +155,5 @@ def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None]
         if reason is None and outcome is not Outcome.SUCCEEDED:
             reason = next((e.get("reason") for e in reversed(journal.events) if e.get("reason")), None)
         journal.emit("run_finished", outcome=outcome.value, **({"reason": reason} if reason else {}))
-    signum = received[0] if outcome is Outcome.PREEMPTED else None
+    signum = received[0] if outcome is Outcome.PREEMPTED and received else None
     return Ending(outcome, reason, signum)

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from typing import Protocol
+from collections.abc import Callable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -137,3 +138,17 @@ class Backend(Protocol):
     def __enter__(self) -> Backend: ...
 
     def __exit__(self, *exc: object) -> None: ...
+
+
+@runtime_checkable
+class GroundTruth(Protocol):
+    """A backend that knows what really happened (the sim): a run journals it as ``sim_truth``, every so
+    often while it runs (the backend says when) and once more at the end, after any safe stop."""
+
+    def truth(self) -> dict:
+        """The state of the world now (burner settings, temperatures, when a change happened)."""
+        ...
+
+    def report_truth_to(self, report: Callable[[dict], None]) -> None:
+        """From now on, call ``report`` with `truth` as often as the backend sees fit."""
+        ...

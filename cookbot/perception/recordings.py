@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import io
 import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -71,11 +72,18 @@ class Recording:
 
 
 def decode_image(data: bytes) -> np.ndarray | None:
-    """Encoded image bytes (PNG, JPEG, ...) to RGB, or None if they do not decode."""
-    import cv2
+    """Encoded image bytes (PNG, JPEG, ...) to RGB, or None if they do not decode.
 
-    image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
-    return None if image is None else cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+    Pillow (which matplotlib, a core dependency, brings) reads them, so
+    recording folders need none of the optional extras.
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(io.BytesIO(data)) as image:
+            return np.asarray(image.convert("RGB"))
+    except (UnidentifiedImageError, OSError, SyntaxError, ValueError):  # not an image, or cut short
+        return None
 
 
 def meta_path(path: Path) -> Path:
@@ -283,10 +291,10 @@ class FolderWriter:
         self.count = 0
 
     def add(self, image: np.ndarray, timestamp: float) -> None:
-        import cv2
+        from PIL import Image
 
         name = f"frame_{self.count:06d}.png"
-        cv2.imwrite(str(self.folder / name), cv2.cvtColor(np.asarray(image, np.uint8), cv2.COLOR_RGB2BGR))
+        Image.fromarray(np.asarray(image, np.uint8)).save(self.folder / name, compress_level=1)
         self._csv.writerow([name, repr(float(timestamp))])
         self.count += 1
 

@@ -23,10 +23,11 @@ def sigmoid_eta(average: float, alpha_per_second: float, threshold: float) -> fl
     The current average is placed on the sigmoid (``t = beta + logit(a) / alpha``);
     the time left is the distance to where the sigmoid reaches the threshold,
     in which ``beta`` cancels out.
-    None when the fit has no slope, or while the average still sits on the
-    flat start (below ``ETA_FROM``), where it says nothing about when the change will come.
+    None when the fit has no slope, for a threshold of 1 (which the sigmoid
+    never reaches), or while the average still sits on the flat start (below
+    ``ETA_FROM``), where it says nothing about when the change will come.
     """
-    if alpha_per_second <= 0 or average < ETA_FROM:
+    if alpha_per_second <= 0 or average < ETA_FROM or threshold >= 1:
         return None
     clipped = min(average, 1 - 1e-3)
     now_on_curve = math.log(clipped / (1 - clipped)) / alpha_per_second

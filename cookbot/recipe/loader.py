@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pydantic import ValidationError
 
@@ -20,14 +21,18 @@ from cookbot.recipe.schema import (
 )
 from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems, read_document
 
+if TYPE_CHECKING:
+    from cookbot.perception.recognizer import RecognizerSpec
+
 
 @dataclass
 class LoadedRecipe:
-    """A valid recipe, with its recognizer files resolved and where each step was written."""
+    """A valid recipe, with its recognizer files read (once: a run builds its watchers from these) and
+    where each step was written."""
 
     path: Path
     recipe: Recipe
-    recognizer_files: dict[str, Path]
+    recognizers: dict[str, RecognizerSpec]
     positions: dict[Location, tuple[int, int]] = field(repr=False)
 
     def line_of(self, location: Location) -> int:
@@ -112,7 +117,7 @@ def _check_parallel(document: Document, step: ParallelStep, location: Location) 
                 held.setdefault(resource, branch_index)
 
 
-def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[str, Path]:
+def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[str, RecognizerSpec]:
     from cookbot.perception.encoders import encoder_id
     from cookbot.perception.recognizer import load_recognizer
 
@@ -125,7 +130,7 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
             expected = encoder_id(recipe.encoder, base)
         except CookbotError as err:
             document.problem(("encoder",), str(err))
-    files: dict[str, Path] = {}
+    specs: dict[str, RecognizerSpec] = {}
     for name, relative in recipe.recognizers.items():
         file = (base / relative).resolve()
         try:
@@ -137,8 +142,8 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
         if expected and spec.encoder and spec.encoder != expected:
             document.problem(("recognizers", name), f"recognizer '{name}' was calibrated with encoder "
                                                     f"'{spec.encoder}', but this recipe uses '{expected}'")
-        files[name] = file
-    return files
+        specs[name] = spec
+    return specs
 
 
 def load_recipe(path: str | Path) -> LoadedRecipe:
@@ -157,7 +162,7 @@ def load_recipe(path: str | Path) -> LoadedRecipe:
     except ValidationError as err:
         pydantic_problems(document, (), err)
         raise SourceErrors(document.problems) from None
-    files = _check_recognizers(document, recipe, path.parent)
+    specs = _check_recognizers(document, recipe, path.parent)
     for step, location in walk_steps(steps, ("steps",)):
         if isinstance(step, WaitUntilStep) and step.wait_until.recognizer not in recipe.recognizers:
             document.problem(location + ("wait_until", "recognizer"),
@@ -166,4 +171,4 @@ def load_recipe(path: str | Path) -> LoadedRecipe:
             _check_parallel(document, step, location)
     if document.problems:
         raise SourceErrors(document.problems)
-    return LoadedRecipe(path, recipe, files, document.positions)
+    return LoadedRecipe(path, recipe, specs, document.positions)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -313,7 +314,7 @@ class SimBackend:
         self._next_truth = 0.0
         self.stove = SimStove(self.kitchen)
         self.camera = SimCamera(self.kitchen)
-        self.journal = None
+        self._report: Callable[[dict], None] | None = None
 
     def truth(self) -> dict:
         """The simulator's ground truth, for scoring recognizers against it."""
@@ -330,15 +331,16 @@ class SimBackend:
             truth["broccoli_brightness"] = round(c.broccoli.brightness, 3)
         return truth
 
+    def report_truth_to(self, report: Callable[[dict], None]) -> None:
+        """`cookbot.hal.GroundTruth`: ``report`` gets the truth every ``TRUTH_EVERY`` simulated seconds."""
+        self._report = report
+
     def _observe(self) -> None:
         """Every ``TRUTH_EVERY`` simulated seconds, whatever is running (a wait or an arm motion)."""
         if self.kitchen.now >= self._next_truth:
             self._next_truth += TRUTH_EVERY
-            self.report_truth()
-
-    def report_truth(self) -> None:
-        if self.journal is not None:
-            self.journal.emit("sim_truth", **self.truth())
+            if self._report is not None:
+                self._report(self.truth())
 
     def __enter__(self) -> SimBackend:
         return self
