@@ -5,6 +5,7 @@ import yaml
 from conftest import AT_THRESHOLD, exact_spec
 from cookbot.errors import CookbotError
 from cookbot.perception.calibration import calibrate, evaluate
+from cookbot.perception.curves import EDGE_TOLERANCE
 from cookbot.perception.optimize import GASettings
 from cookbot.perception.recognizer import Recognizer, WeightedPrompt, load_recognizer
 from cookbot.perception.similarity import SimilarityData
@@ -199,3 +200,20 @@ def test_the_file_keeps_its_field_order_and_writes_text_as_it_is(tmp_path):
     text = path.read_text(encoding="utf-8")
     assert text.startswith("cookbot_recognizer: 1\nname: exact\n") and "des œufs au plat" in text
     assert load_recognizer(path) == spec
+
+
+def test_a_frame_exactly_one_window_old_leaves_the_window_online_as_offline():
+    """The window is ``(t - window, t]``, its edge blurred by EDGE_TOLERANCE: a frame at
+    ``t - window + EDGE_TOLERANCE`` is out, online as in `window_starts`."""
+    spec = exact_spec(fps=None)  # a 3 s window by timestamps
+    stamps = [EDGE_TOLERANCE, 1.0, 3.0]
+    data = SimilarityData(np.array([[1.0], [0.0], [0.0]]), np.array([1.0]), np.array(stamps))
+    recognizer = Recognizer(spec)
+    online = [recognizer.update_similarities(row, t).average for row, t in zip(data.similarities, stamps)]
+    assert online == Recognizer(spec).replay(data)[1].tolist() == [1.0, 0.5, 0.0]
+
+
+def test_a_reading_is_frozen():
+    reading = Recognizer(exact_spec()).update_similarities(np.array([0.5]), 0.0)
+    with pytest.raises(AttributeError):
+        reading.done = True
