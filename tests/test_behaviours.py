@@ -12,12 +12,12 @@ import pytest
 
 from conftest import AT_THRESHOLD, exact_spec
 from cookbot.executive.behaviours import RobotAction, StoveAction, Wait, WaitUntil
-from cookbot.executive.clock import VirtualClock
+from cookbot.hal.clocks import VirtualClock
 from cookbot.executive.journal import Journal
 from cookbot.executive.state import Context, Outcome
 from cookbot.hal.motions import Finished
 from cookbot.hal.replay import BURNERS, ReplayBackend, ReplayStove
-from cookbot.perception.recordings import open_recording, write_folder
+from cookbot.media import open_recording, write_folder
 from cookbot.perception.watcher import Watcher
 
 
@@ -237,3 +237,94 @@ def test_wait_until_names_the_recording_it_watches(tmp_path):
     assert outcome is Outcome.FAILED
     assert "no recording to replay for 'egg_fried'" in events(ctx, "step_finished")[-1]["reason"]
 
+
+
+class Stove(ReplayStove):
+    """The replay stove, remembering each command as well as the settings."""
+
+    def __init__(self):
+        super().__init__()
+        self.calls = []
+
+    def set_power(self, burner, power):
+        self.calls.append(("set_power", burner, power))
+        super().set_power(burner, power)
+
+    def all_off(self):
+        self.calls.append(("all_off",))
+        super().all_off()
+
+
+def parsed(text: str) -> str:
+    """``text`` as a new string object, as a recipe's parsed fields are (not the interned literal)."""
+    return "".join(list(text))
+
+
+def test_all_burners_off_is_the_stoves_own_all_off(ctx):
+    ctx.backend.stove = Stove()
+    drive(StoveAction("all off", parsed("all"), parsed("off")), ctx)
+    drive(StoveAction("all high", parsed("all"), parsed("high")), ctx)
+    assert ctx.backend.stove.calls == [("all_off",)] + [("set_power", burner, "high") for burner in BURNERS]
+
+
+def test_robot_action_fields_parsed_from_a_recipe(ctx):
+    for do, fields in [("pick", {"object": "a"}), ("place", {"object": "a", "into": "b"}),
+                       ("pour", {"object": "a", "into": "b"}), ("stir", {"target": "b", "times": 2}),
+                       ("move", {"pose": "home"})]:
+        drive(RobotAction(do, parsed(do), parsed("left"), **fields), ctx)
+    assert [call[0] for call in ctx.backend.robot.calls] == ["pick", "place", "pour", "stir", "move_to"]
+
+
+class LiveCamera:
+    """A camera that serves each of its frames once the clock reaches it, and cannot tell
+    when the next will come (``next_frame_time`` None), as a live camera cannot."""
+
+    def __init__(self, clock, frames):
+        self.clock, self.frames = clock, list(frames)
+
+    def watch(self, target, look_at=None):
+        pass
+
+    def read(self):
+        if self.frames and self.frames[0].timestamp <= self.clock.now():
+            return self.frames.pop(0)
+        return None
+
+    def next_frame_time(self):
+        return None
+
+
+def test_wait_until_polls_a_camera_that_cannot_say_when_its_next_frame_comes(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD)
+    ctx.backend.clock.sleep_until(10.0)
+    ctx.backend.camera = LiveCamera(ctx.backend.clock, [])
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher)
+    assert state.run_tick(ctx) is None
+    assert ctx.wake_times == [pytest.approx(10.05)]  # POLL: 50 ms later, well before the camera deadline
+
+
+def test_a_tick_past_the_camera_deadline_is_a_fault(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "gap", [0.5, 0.5, 1.0], stamps=[0.0, 1.0, 30.0])
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher)
+    state.run_tick(ctx)
+    ctx.backend.clock.sleep_until(1.0)
+    assert state.run_tick(ctx) is None
+    ctx.backend.clock.sleep_until(9.5)  # the deadline (1 + 5 s) went by between ticks
+    assert state.run_tick(ctx) is Outcome.FAILED
+
+
+def test_readings_are_journalled_to_the_microsecond_with_their_eta(tmp_path):
+    values = [0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
+    stamps = [0.1234567 * (1 + i) for i in range(len(values))]
+    ctx, watcher = camera_ctx(tmp_path / "fine", values, stamps=stamps, spec_threshold=0.75)
+    outcome, _ = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher), ctx)
+    assert outcome is Outcome.SUCCEEDED
+    readings, recognized = events(ctx, "reading"), events(ctx, "recognized")
+    averages = [0.5, 0.55, 0.6, 0.7, 0.8]  # of the frames as stored: brightness 100, 120, 140, 160, 180
+    # The replay camera serves a recording from the clock's start: frame times are offset by the first's.
+    assert [r["frame_time"] for r in readings] == [round(t + (0.0 - stamps[0]), 6) for t in stamps[:5]]
+    assert readings[1]["frame_time"] == 0.123457
+    assert [r["average"] for r in readings] == [round(a, 6) for a in averages]
+    assert [r["eta"] for r in readings] == [round(watcher.eta(a), 3) for a in averages]
+    assert all(r["eta"] is not None for r in readings) and readings[0]["eta"] > 0
+    assert recognized == [{**recognized[0], "recognizer": "water_boiling", "average": round(averages[-1], 6)}]

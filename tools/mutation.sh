@@ -126,14 +126,20 @@ from cosmic_ray.work_item import TestOutcome, WorkerOutcome
 
 session, module, seconds = sys.argv[1:]
 with use_db(session, WorkDB.Mode.open) as db:
-    results = [result for _, result in db.completed_work_items]
-skipped = sum(r.worker_outcome == WorkerOutcome.SKIPPED for r in results)
-run = [r for r in results if r.worker_outcome != WorkerOutcome.SKIPPED]
-survived = sum(r.test_outcome == TestOutcome.SURVIVED for r in run)
-killed = len(run) - survived
+    done = list(db.completed_work_items)
+run = [(item, result) for item, result in done if result.worker_outcome != WorkerOutcome.SKIPPED]
+survivors = [(item, result) for item, result in run if result.test_outcome == TestOutcome.SURVIVED]
+# `X | None` in a def line is an annotation, never evaluated under `from __future__ import annotations`:
+# its mutants are equivalent by construction, counted apart.
+annotations = [item for item, result in survivors if "BitOr" in item.mutations[0].operator_name
+               and any(line.startswith("-") and line[1:].lstrip().startswith("def ")
+                       for line in (result.diff or "").splitlines())]
+killed = len(run) - len(survivors)
 score = 100 * killed / len(run) if run else float("nan")
-print(f"cookbot/{module}: {killed} killed, {survived} survived of {len(run)} ({score:.1f} %), "
-      f"{skipped} filtered out, {seconds} s")
+rest = len(run) - len(annotations)
+print(f"cookbot/{module}: {killed} killed, {len(survivors)} survived of {len(run)} ({score:.1f} %); "
+      f"without the {len(annotations)} annotation mutants {100 * killed / rest if rest else float('nan'):.1f} %; "
+      f"{len(done) - len(run)} filtered out, {seconds} s")
 EOF
   tail -1 "$out/summary.txt"
 done
