@@ -48,7 +48,7 @@ def main() -> None:
     from cookbot.perception.encoders import load_encoder
     from cookbot.perception.encoding import EmbeddingCache, encode_recording
     from cookbot.perception.prompts import PromptSpec, generate_prompts
-    from cookbot.perception.recordings import open_recording, write_folder
+    from cookbot.media import open_recording, write_folder
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=320)

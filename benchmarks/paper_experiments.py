@@ -39,13 +39,13 @@ def main() -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from cookbot.hal.sim.scenarios import record
+    from cookbot.lab.scenarios import record
     from cookbot.perception.calibration import calibrate, evaluate
     from cookbot.perception.encoders import load_encoder
     from cookbot.perception.encoding import EmbeddingCache, encode_recording
     from cookbot.perception.plot import draw_judgement
     from cookbot.perception.prompts import PromptSpec, generate_prompts
-    from cookbot.perception.recordings import open_recording
+    from cookbot.media import open_recording
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--work", type=Path, help="keep recordings and the embedding cache here (default: a temp dir)")

@@ -19,7 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from cookbot.hal.sim.scenarios import record
+from cookbot.lab.scenarios import record
 
 sys.path.insert(0, str(Path(__file__).parent))
 from rounds import add_round_options, spread  # noqa: E402

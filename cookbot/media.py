@@ -1,6 +1,7 @@
-"""Recordings: the camera frames of one state change, from a folder, a video or a ROS 2 bag.
+"""Media I/O, shared by perception and the backends: the frames of one state change from a folder,
+a video or a ROS 2 bag, and the folder writer.
 
-Every reader yields `Frame` objects in time order. A frame carries a
+Every reader yields `RecordedFrame` objects in time order. A frame carries a
 ``key`` computed from its stored bytes, so the embedding cache can answer
 without decoding the image; the pixels are decoded only when asked for.
 The folder form (images + ``frames.csv`` + ``meta.yaml``) is also what
@@ -32,7 +33,7 @@ BAG_SUFFIXES = (".mcap", ".db3")
 
 
 @dataclass
-class Frame:
+class RecordedFrame:
     """One camera frame: its time, a key naming its content, and its pixels on demand."""
 
     index: int
@@ -58,7 +59,7 @@ class Recording:
 
     path: Path
     kind: str
-    reader: Callable[[], Iterator[Frame]] = field(repr=False)
+    reader: Callable[[], Iterator[RecordedFrame]] = field(repr=False)
     t_data: float | None = None
     fps: float | None = None
     length: int | None = None  # number of frames, where the container says so
@@ -67,7 +68,7 @@ class Recording:
     def name(self) -> str:
         return self.path.stem if self.path.is_file() else self.path.name
 
-    def frames(self) -> Iterator[Frame]:
+    def frames(self) -> Iterator[RecordedFrame]:
         return self.reader()
 
 
@@ -139,10 +140,10 @@ def _open_folder(folder: Path, fps: float | None) -> Recording:
     files = sorted(p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
     timestamps = _folder_timestamps(folder, files, fps) if files else []
 
-    def frames() -> Iterator[Frame]:
+    def frames() -> Iterator[RecordedFrame]:
         for index, (file, stamp) in enumerate(zip(files, timestamps)):
             data = file.read_bytes()
-            yield Frame(index, stamp, content_key(data), lambda data=data: decode_image(data))
+            yield RecordedFrame(index, stamp, content_key(data), lambda data=data: decode_image(data))
 
     return Recording(folder, "folder", frames, meta.t_data, fps, len(files))
 
@@ -161,7 +162,7 @@ def _open_video(path: Path, fps: float | None) -> Recording:
         raise CookbotError(f"{path}: the video has no frame rate; pass --fps")
     video_key = content_key(path.read_bytes())
 
-    def frames() -> Iterator[Frame]:
+    def frames() -> Iterator[RecordedFrame]:
         capture = cv2.VideoCapture(str(path))
         try:
             index = 0
@@ -170,7 +171,7 @@ def _open_video(path: Path, fps: float | None) -> Recording:
                 if not ok:
                     break
                 rgb = cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
-                yield Frame(index, index / rate, content_key(video_key.encode(), str(index).encode()),
+                yield RecordedFrame(index, index / rate, content_key(video_key.encode(), str(index).encode()),
                             lambda rgb=rgb: rgb)
                 index += 1
         finally:
@@ -224,7 +225,7 @@ def _open_bag(path: Path, topic: str | None) -> Recording:
         raise CookbotError(f"{path}: no sensor_msgs Image or CompressedImage topic '{topic}' "
                            f"(image topics: {', '.join(sorted(images)) or 'none'})")
 
-    def frames() -> Iterator[Frame]:
+    def frames() -> Iterator[RecordedFrame]:
         with AnyReader([bag]) as reader:
             connections = [c for c in reader.connections if c.topic == topic]
             for index, (connection, bag_time, raw) in enumerate(reader.messages(connections=connections)):
@@ -232,7 +233,7 @@ def _open_bag(path: Path, topic: str | None) -> Recording:
                 stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
                 if stamp == 0:
                     stamp = bag_time * 1e-9
-                yield Frame(index, stamp, content_key(bytes(raw)), lambda m=message: image_from_message(m))
+                yield RecordedFrame(index, stamp, content_key(bytes(raw)), lambda m=message: image_from_message(m))
 
     return Recording(path, "rosbag2", frames, _read_meta(path).t_data, None, counts[topic])
 
@@ -256,7 +257,7 @@ def open_recording(path: str | Path, fps: float | None = None, topic: str | None
                        f"or a rosbag2 folder, .mcap or .db3)")
 
 
-def checked_frames(recording: Recording) -> Iterator[Frame]:
+def checked_frames(recording: Recording) -> Iterator[RecordedFrame]:
     """The recording's frames, refusing any not later than the one before it, or none at all."""
     previous = -np.inf
     count = 0
@@ -271,7 +272,7 @@ def checked_frames(recording: Recording) -> Iterator[Frame]:
         raise CookbotError(f"{recording.path}: the recording holds no frames")
 
 
-def report_corrupt(recording: Recording, frame: Frame, on_corrupt: str) -> None:
+def report_corrupt(recording: Recording, frame: RecordedFrame, on_corrupt: str) -> None:
     """A frame did not decode: ``fail`` refuses the recording, ``skip`` says so on stderr and goes on."""
     message = f"{recording.path}: frame {frame.index} (t = {frame.timestamp:.3f} s) does not decode"
     if on_corrupt == "fail":

@@ -48,7 +48,7 @@ def test_id_names_architecture_and_checkpoint_content(tiny_clip, tmp_path):
 
 def test_offline_pretrained_tag_is_one_clear_line(tmp_path):
     from cookbot.perception.prompts import Prompt, save_prompt_set
-    from cookbot.perception.recordings import write_folder
+    from cookbot.media import write_folder
 
     write_folder(cooking_frames(3), tmp_path / "rec", fps=10.0)
     save_prompt_set(tmp_path / "p.yaml", [Prompt(text="boiling water", polarity=1)])

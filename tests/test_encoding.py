@@ -7,7 +7,7 @@ from conftest import cooking_frames
 from cookbot.errors import CookbotError
 from cookbot.perception.encoding import EmbeddingCache, RegionOfInterest, embed_recording, encode_recording
 from cookbot.perception.prompts import Prompt
-from cookbot.perception.recordings import open_recording, write_folder
+from cookbot.media import open_recording, write_folder
 
 pytest.importorskip("open_clip")
 

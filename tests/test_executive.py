@@ -5,7 +5,7 @@ import json
 import pytest
 
 from cookbot.executive.behaviours import StoveAction, Wait
-from cookbot.executive.clock import VirtualClock, WallClock
+from cookbot.hal.clocks import VirtualClock, WallClock
 from cookbot.executive.composites import Parallel, Sequence, TimeLimit
 from cookbot.executive.journal import Journal
 from cookbot.executive.run import execute, run, safe_stop

@@ -19,7 +19,7 @@ from cookbot.errors import CookbotError
 from cookbot.hal.ros2.config import load_robot_config
 from cookbot.perception.prompts import load_prompt_set
 from cookbot.perception.recognizer import load_recognizer
-from cookbot.perception.recordings import open_recording
+from cookbot.media import open_recording
 from cookbot.recipe.loader import load_recipe
 from cookbot import yamlsource
 from cookbot.yamlsource import MAX_BYTES, SourceErrors

@@ -12,10 +12,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import expectations
+from cookbot.executive.graph import format_duration, graph
 from cookbot.perception.calibration import calibrate
 from cookbot.perception.optimize import GASettings
 from cookbot.perception.synthetic import synthetic_similarities
-from cookbot.recipe.compiler import compile_recipe, format_duration, graph
+from cookbot.recipe.compiler import compile_recipe
 from cookbot.recipe.loader import load_recipe
 from cookbot.yamlsource import SourceErrors
 from cookbot.recipe.schema import parse_duration, recipe_json_schema

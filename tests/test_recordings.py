@@ -3,7 +3,7 @@ import pytest
 
 from conftest import cooking_frames
 from cookbot.errors import CookbotError
-from cookbot.perception.recordings import checked_frames, open_recording, report_corrupt, write_folder
+from cookbot.media import checked_frames, open_recording, report_corrupt, write_folder
 
 
 def test_folder_round_trip_with_timestamps_and_t_data(tmp_path):

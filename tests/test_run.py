@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from conftest import cooking_frames
-from cookbot.perception.recordings import write_folder
+from cookbot.media import write_folder
 
 pytest.importorskip("open_clip")
 
@@ -23,7 +23,7 @@ def kitchen(tmp_path_factory, tiny_clip):
     from cookbot.perception.encoding import encode_recording
     from cookbot.perception.optimize import GASettings
     from cookbot.perception.prompts import PromptSpec, generate_prompts
-    from cookbot.perception.recordings import open_recording
+    from cookbot.media import open_recording
 
     root = tmp_path_factory.mktemp("kitchen")
     encoder = load_encoder(tiny_clip)

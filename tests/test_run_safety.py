@@ -25,7 +25,7 @@ import yaml
 
 from conftest import cooking_frames
 from cookbot.executive.behaviours import StoveAction, Wait
-from cookbot.executive.clock import VirtualClock
+from cookbot.hal.clocks import VirtualClock
 from cookbot.executive.journal import Journal, JournalFile
 from cookbot.executive.run import run
 from cookbot.executive.state import Context, Outcome, State
@@ -90,7 +90,7 @@ def has_started(log: Path, step: str):
 def kitchen(tmp_path_factory):
     """A folder with a recording (the replay backend needs one) and recipes with no recognizers."""
     root = tmp_path_factory.mktemp("safety")
-    from cookbot.perception.recordings import write_folder
+    from cookbot.media import write_folder
 
     write_folder(cooking_frames(20), root / "frames", fps=10.0)
 

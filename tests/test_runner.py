@@ -10,7 +10,7 @@ from conftest import cooking_frames
 from cookbot.executive.state import Outcome
 from cookbot.hal.replay import ReplayBackend
 from cookbot.perception.recognizer import Reading
-from cookbot.perception.recordings import open_recording, write_folder
+from cookbot.media import open_recording, write_folder
 from cookbot.recipe.loader import load_recipe
 from cookbot.runner import RecipeRun
 

@@ -14,9 +14,9 @@ from cookbot.executive.run import settle  # noqa: E402
 from cookbot.hal import HardwareFault, MotionStatus  # noqa: E402
 from cookbot.hal.sim.backend import POSES, SimBackend  # noqa: E402
 from cookbot.hal.sim.food import Butter, Egg, Onion, Pan, Water  # noqa: E402
-from cookbot.hal.sim.scenarios import SCENARIOS, record  # noqa: E402
+from cookbot.lab.scenarios import SCENARIOS, record  # noqa: E402
 from cookbot.hal.sim.world import Kitchen, mirrored  # noqa: E402
-from cookbot.perception.recordings import checked_frames, open_recording  # noqa: E402
+from cookbot.media import checked_frames, open_recording  # noqa: E402
 
 # shared/reference/pr2_kinematics.md, section 6: right arm, torso 0.10 m, poses in base_link.
 REFERENCE = {

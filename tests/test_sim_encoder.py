@@ -6,7 +6,7 @@ import pytest
 pytest.importorskip("open_clip")
 pytest.importorskip("pybullet")
 
-from cookbot.hal.sim.encoder_training import caption, render_dataset, train  # noqa: E402
+from cookbot.lab.encoder_training import caption, render_dataset, train  # noqa: E402
 from cookbot.hal.sim.world import Kitchen, Variation  # noqa: E402
 from cookbot.perception.encoders import SHIPPED, encoder_id, load_encoder  # noqa: E402
 

@@ -40,7 +40,7 @@ def _encode_recording(args: argparse.Namespace, prompts, roi):
 
     from cookbot.perception.encoders import load_encoder
     from cookbot.perception.encoding import EmbeddingCache, RegionOfInterest, default_cache_path, encode_recording
-    from cookbot.perception.recordings import open_recording
+    from cookbot.media import open_recording
 
     recording = open_recording(args.recording, fps=args.fps, topic=args.topic)
     if roi is None and getattr(args, "roi", None):

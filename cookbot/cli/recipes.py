@@ -34,7 +34,8 @@ def _validate(args: argparse.Namespace) -> int:
 
 
 def _graph(args: argparse.Namespace) -> int:
-    from cookbot.recipe.compiler import compile_recipe, graph
+    from cookbot.executive.graph import graph
+    from cookbot.recipe.compiler import compile_recipe
     from cookbot.recipe.loader import load_recipe
 
     print(graph(compile_recipe(load_recipe(args.recipe)), args.format))
@@ -50,7 +51,7 @@ def _schema(args: argparse.Namespace) -> int:
 
 def _replay_backend(args: argparse.Namespace, loaded):
     from cookbot.hal.replay import ReplayBackend
-    from cookbot.perception.recordings import open_recording
+    from cookbot.media import open_recording
 
     default, recordings = None, {}
     for entry in args.frames or []:

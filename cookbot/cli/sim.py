@@ -29,7 +29,7 @@ def _sim_record(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, Progress, TextColumn
 
     from cookbot.executive.run import handling_stop_signals, signal_exit_status
-    from cookbot.hal.sim.scenarios import record
+    from cookbot.lab.scenarios import record
 
     if args.out.exists() and not args.out.is_dir():
         raise CookbotError(f"{args.out}: is a file, not a folder; choose another --out")
@@ -53,7 +53,7 @@ def _sim_record(args: argparse.Namespace) -> int:
                   f"{args.out}", file=sys.stderr)
             return signal_exit_status(err.signum)
         raise
-    from cookbot.perception.recordings import open_recording
+    from cookbot.media import open_recording
 
     recording = open_recording(folder)
     print(f"wrote {folder}: {recording.length} frames, t_data = {recording.t_data:.1f} s")
@@ -61,7 +61,7 @@ def _sim_record(args: argparse.Namespace) -> int:
 
 
 def _train_encoder(args: argparse.Namespace) -> int:
-    from cookbot.hal.sim.encoder_training import train
+    from cookbot.lab.encoder_training import train
 
     existing = [path for path in (args.out / "cookbot-sim.json", args.out / "cookbot-sim.pt") if path.exists()]
     if existing and not args.force:  # the default --out holds the shipped model the shipped recognizers need

@@ -75,8 +75,9 @@ class Parallel(State):
 
 
 class TimeLimit(State):
-    """Give a child ``seconds`` to finish; past that, cancel it and report `Outcome.TIMED_OUT`,
-    which ``on_timeout`` turns into an abort of the run or into carrying on."""
+    """Give a child ``seconds`` of clock time to finish; past that, cancel it (a motion stops where it
+    is), journal a ``timeout`` and end as ``on_timeout`` says: `Outcome.ABORTED` for ``abort``,
+    `Outcome.SUCCEEDED` (carry on) for ``continue``."""
 
     kind = "time_limit"
 

@@ -24,11 +24,10 @@ class Outcome(str, enum.Enum):
 
 @dataclass
 class Context:
-    """What every state may use: the backend, the journal, the recognizers, and wake-up requests."""
+    """What every state may use: the backend, the journal, the camera's timeout, and wake-up requests."""
 
     backend: Backend
     journal: Journal
-    recognizers: dict = field(default_factory=dict)
     camera_timeout: float = 5.0
     wake_times: list[float] = field(default_factory=list)
 

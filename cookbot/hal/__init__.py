@@ -16,6 +16,9 @@ import numpy as np
 
 #: Burner settings a recipe may ask for, weakest first.
 POWERS = ("off", "low", "medium", "high")
+#: The PR2's seven arm joints, shoulder to wrist, without the side's prefix (``r_``, ``l_``) or ``_joint``.
+ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex", "forearm_roll", "wrist_flex",
+              "wrist_roll")
 
 
 class HardwareFault(Exception):

@@ -1,4 +1,5 @@
-"""Clocks: wall time for a real robot, virtual time for replays (the sim has its own, `SimClock`).
+"""Clocks beside the `cookbot.hal.Clock` protocol they implement: wall time for a real robot, virtual time
+for replays (the sim has its own, `SimClock`).
 
 Each ``sleep_until`` returns within `SLEEP_SLICE` of wall time, so the run
 loop sees a cancellation however long the wait (the `Clock` protocol).

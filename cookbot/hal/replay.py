@@ -10,11 +10,11 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from cookbot.errors import CookbotError
-from cookbot.executive.clock import VirtualClock
+from cookbot.hal.clocks import VirtualClock
 from cookbot.hal import POWERS, Frame, HardwareFault
 from cookbot.hal.motions import Finished
-from cookbot.perception.recordings import Frame as RecordedFrame
-from cookbot.perception.recordings import Recording, checked_frames, report_corrupt
+from cookbot.media import RecordedFrame
+from cookbot.media import Recording, checked_frames, report_corrupt
 
 BURNERS = ("front_left", "front_right", "back_left", "back_right")
 

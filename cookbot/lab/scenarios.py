@@ -10,7 +10,7 @@ import numpy as np
 
 from cookbot.hal.sim.food import ROLLING_BOIL_SECONDS
 from cookbot.hal.sim.world import Kitchen, Variation
-from cookbot.perception.recordings import FolderWriter
+from cookbot.media import FolderWriter
 
 
 @dataclass(frozen=True)

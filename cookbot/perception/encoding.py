@@ -21,7 +21,7 @@ from cookbot.errors import CookbotError
 from cookbot.limits import check_box
 from cookbot.perception.encoders import Encoder
 from cookbot.perception.prompts import Prompt
-from cookbot.perception.recordings import Frame, Recording, checked_frames, report_corrupt
+from cookbot.media import RecordedFrame, Recording, checked_frames, report_corrupt
 from cookbot.perception.similarity import SimilarityData
 
 
@@ -139,7 +139,7 @@ def embed_recording(
     namespace = f"{encoder.id}|roi={roi.as_list() if roi else 'full'}"
     stamps: list[float] = []
     vectors: list[np.ndarray] = []
-    chunk: list[Frame] = []
+    chunk: list[RecordedFrame] = []
 
     def flush() -> None:
         cached = cache.get(namespace, [f.key for f in chunk]) if cache else {}

@@ -98,7 +98,7 @@ class RobotCommand(Strict):
         return {name: getattr(self, name) for name in VERBS[self.do].fields if getattr(self, name) is not None}
 
 
-class WaitUntil(Strict):
+class WaitUntilCommand(Strict):
     """Wait until a recognizer says the state has been reached."""
 
     recognizer: str = Field(min_length=1, description="a name from the recipe's recognizers")
@@ -122,7 +122,7 @@ class WaitStep(Strict):
 
 
 class WaitUntilStep(Strict):
-    wait_until: WaitUntil
+    wait_until: WaitUntilCommand
 
 
 class SequenceStep(Strict):

@@ -5,7 +5,6 @@ cookbot_robot: 1
 camera:
   topic: /wide_stereo/left/image_color/compressed
   compressed: true
-  timeout: 5.0
 arms:
   right:
     trajectory_action: /r_arm_controller/follow_joint_trajectory

@@ -12,11 +12,10 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from cookbot.hal import ARM_JOINTS
 from cookbot.limits import Strict
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
-ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex", "forearm_roll", "wrist_flex",
-              "wrist_roll")
 
 
 class Camera(Strict):
@@ -24,7 +23,6 @@ class Camera(Strict):
 
     topic: str = "/wide_stereo/left/image_color"
     compressed: bool = False
-    timeout: float = Field(default=5.0, gt=0, description="s without a frame before the run stops safely")
 
 
 class Arm(Strict):

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cookbot.hal import Frame, HardwareFault
-from cookbot.perception.recordings import image_from_message
+from cookbot.media import image_from_message
 
 
 def stamp_seconds(stamp) -> float:

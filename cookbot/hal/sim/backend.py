@@ -17,9 +17,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from cookbot.hal import POWERS, SLEEP_SLICE, Frame, HardwareFault, MotionStatus
+from cookbot.hal import ARM_JOINTS, POWERS, SLEEP_SLICE, Frame, HardwareFault, MotionStatus
 from cookbot.hal.motions import Plan, PlannedMotion, together
-from cookbot.hal.sim.world import ARM_JOINTS, BURNERS, TUCKED, Kitchen, Variation, mirrored
+from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 
 #: Named arm poses (right arm; the left mirrors).
 POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}

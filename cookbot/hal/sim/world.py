@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cookbot.assets import shipped
+from cookbot.hal import ARM_JOINTS
 from cookbot.hal.sim.food import BURNER_EFFICIENCY, BURNER_WATTS, Broccoli, Butter, Egg, Onion, Pan, Water
 
 URDF = shipped("sim") / "pr2.urdf"
@@ -21,8 +22,6 @@ COUNTER_TOP = 0.85
 #: Burner centres (x forward, y left), metres in the robot's base frame.
 BURNERS = {"front_left": (0.62, 0.17), "front_right": (0.62, -0.17),
            "back_left": (0.86, 0.17), "back_right": (0.86, -0.17)}
-ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex", "forearm_roll", "wrist_flex",
-              "wrist_roll")
 #: The reference's tuck-like right-arm configuration (C5); the left mirrors it.
 TUCKED = (-0.023593, 1.10728, -1.5566882, -2.124408, -1.4175, -1.8417, 0.21436)
 
