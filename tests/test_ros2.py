@@ -139,3 +139,85 @@ def test_the_node_beats_and_turns_camera_messages_into_frames():
             frame = frame or backend.camera.read()
         listener.destroy_node()
     assert beats and frame is not None and frame.image.shape == (4, 4, 3)
+
+
+class Future:
+    """Stands in for an rclpy Future (this machine has no ROS 2): done once it has a result."""
+
+    def __init__(self, result=None):
+        self._result = result
+
+    def done(self):
+        return self._result is not None
+
+    def result(self):
+        return self._result
+
+
+class GoalHandle:
+    """Stands in for rclpy's ClientGoalHandle: a result to come, and the cancel requests it got."""
+
+    def __init__(self, accepted=True):
+        self.accepted, self.result, self.cancels = accepted, Future(), 0
+
+    def get_result_async(self):
+        return self.result
+
+    def cancel_goal_async(self):
+        self.cancels += 1
+        return Future(True)
+
+
+class ActionClient:
+    def __init__(self, handle, ready=True):
+        self.handle, self.ready, self.sent = handle, ready, []
+
+    def server_is_ready(self):
+        return self.ready
+
+    def send_goal_async(self, request):
+        self.sent.append(request)
+        return Future(self.handle)
+
+
+def test_a_ros_motion_polls_its_goal_and_cancels_it_on_the_server():
+    from cookbot.hal import MotionStatus
+    from cookbot.hal.ros2.backend import RosMotion, goal
+
+    first, second = GoalHandle(), GoalHandle()
+    clients = ActionClient(first), ActionClient(second)
+
+    def plan():
+        yield from goal(clients[0], "/arm", "to the pot", 5.0, 60.0)
+        yield from goal(clients[1], "/arm", "back", 5.0, 60.0)
+
+    motion = RosMotion(plan())
+    assert motion.status is MotionStatus.RUNNING and clients[0].sent == ["to the pot"] and not clients[1].sent
+    first.result._result = "arrived"
+    assert motion.status is MotionStatus.RUNNING and clients[1].sent == ["back"]
+    motion.cancel()
+    assert motion.status is MotionStatus.CANCELLED and (first.cancels, second.cancels) == (0, 1)
+
+    done = GoalHandle()
+    done.result._result = "arrived"
+    finished = RosMotion(goal(ActionClient(done), "/arm", "g", 5.0, 60.0))
+    assert finished.status is MotionStatus.SUCCEEDED and done.cancels == 0
+
+
+@pytest.mark.parametrize("client, reason", [
+    (ActionClient(GoalHandle(accepted=False)), "/arm rejected the goal"),
+    (ActionClient(GoalHandle(), ready=False), "action server /arm is not available within 0.05 s"),
+    (ActionClient(GoalHandle()), "/arm result: no answer within 0.05 s"),
+])
+def test_a_ros_motion_fails_with_the_reason_and_cancels_a_goal_out_of_time(client, reason):
+    import time
+
+    from cookbot.hal import MotionStatus
+    from cookbot.hal.ros2.backend import RosMotion, goal
+
+    motion = RosMotion(goal(client, "/arm", "g", 0.05, 0.05))
+    deadline = time.monotonic() + 5
+    while motion.status is MotionStatus.RUNNING and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert (motion.status, motion.reason) == (MotionStatus.FAILED, reason)
+    assert client.handle.cancels == (1 if "result" in reason else 0)
