@@ -166,3 +166,46 @@ def test_the_schema_pattern_accepts_exactly_the_durations_the_loader_reads(text)
 def test_a_steps_label_reads_back_as_its_duration(seconds):
     label = format_duration(float(seconds))
     assert parse_duration(label) == seconds, label
+
+
+def test_every_verb_in_the_table_is_a_step_with_its_fields_and_its_label():
+    from pydantic import ValidationError
+
+    from cookbot.hal.verbs import VERBS
+    from cookbot.recipe.compiler import describe
+    from cookbot.recipe.schema import RobotCommand, RobotStep
+
+    for name, verb in VERBS.items():
+        fields = {field: "pan" for field in verb.needs}
+        command = RobotCommand(do=name, **fields)
+        assert describe(RobotStep(robot=command)) == f"robot {verb.describe(fields)}"
+        with pytest.raises(ValidationError, match=f"'{name}' needs field '{verb.needs[0]}'"):
+            RobotCommand(do=name)
+    with pytest.raises(ValidationError, match="'pick' takes no field 'times'"):
+        RobotCommand(do="pick", object="sieve", times=3)
+    assert set(recipe_json_schema()["$defs"]["RobotCommand"]["properties"]["do"]["enum"]) == set(VERBS)
+
+
+class Bound:
+    """A stand-in watcher that only says which threshold it fires at."""
+
+    look_at = "pot"
+
+    def __init__(self, threshold=0.8):
+        self.threshold = threshold
+
+    def with_threshold(self, threshold):
+        return Bound(self.threshold if threshold is None else threshold)
+
+
+def test_the_compiler_fixes_each_wait_until_s_threshold_and_what_it_looks_at(corpus):
+    recipe = corpus / "watching.yaml"
+    recipe.write_text(f"name: watching\nencoder: openclip:ViT-B-32/openai\n"
+                      f"recognizers: {{water_boiling: {corpus / 'ok.yaml'}}}\nsteps:\n"
+                      f"  - wait_until: {{recognizer: water_boiling, threshold: 0.6, look_at: pan}}\n"
+                      f"  - wait_until: {{recognizer: water_boiling}}\n")
+    shared = Bound()
+    first, second = compile_recipe(load_recipe(recipe), {"water_boiling": shared}).steps
+    assert (first.watcher.threshold, first.look_at) == (0.6, "pan")
+    assert (second.watcher.threshold, second.look_at) == (0.8, "pot")
+    assert first.watcher is not second.watcher and shared.threshold == 0.8

@@ -190,6 +190,25 @@ def test_a_cancelled_motion_stops_where_it_is_and_the_safe_pose_cancels_what_run
         backend.kitchen.close()
 
 
+def test_the_camera_looks_where_it_is_told_not_where_a_name_suggests():
+    backend = SimBackend(seed=0)
+    try:
+        kitchen, camera = backend.kitchen, backend.camera
+        head = lambda: (kitchen.joint("head_pan_joint"), kitchen.joint("head_tilt_joint"))  # noqa: E731
+        camera.watch("water_boiling", "pan")  # the name says water; the step says pan
+        at_pan = head()
+        kitchen.aim_head(kitchen.position("pan"))
+        assert head() == at_pan and at_pan[0] < 0  # the pan stands to the robot's right
+        camera.watch("butter_melted", "pot")
+        assert head()[0] > 0
+        camera.watch("butter_melted", None)  # nothing said: the head stays as it is
+        assert head()[0] > 0
+        with pytest.raises(HardwareFault, match="'egg' looks at 'wok', but there is no 'wok' in this kitchen"):
+            camera.watch("egg", "wok")
+    finally:
+        backend.kitchen.close()
+
+
 def test_nothing_grasped_when_the_gripper_closes_on_nothing():
     backend = SimBackend(seed=2)
     try:
