@@ -1,12 +1,14 @@
 """The ``sim`` backend: the PR2 in the PyBullet kitchen, on simulated time.
 
-The clock is the kitchen's: sleeping steps the food models, so a recipe
-runs as fast as the CPU allows, in slices the run loop can interrupt. The
-camera renders the head camera only when a frame is due (10 per simulated
-second) while a ``wait_until`` reads it; robot actions move the arms
-smoothly in joint space (time passes and the food keeps cooking
-meanwhile). Ground truth goes to the journal as ``sim_truth`` events every
-5 simulated seconds, and once more when the run is over.
+The clock is the kitchen's: sleeping steps the robot's motions and the
+food models together, so a recipe runs as fast as the CPU allows, in
+slices the run loop can interrupt. The camera renders the head camera
+only when a frame is due (10 per simulated second) while a ``wait_until``
+reads it, aimed where the step says it looks. A robot verb returns a
+motion at once, which moves the arm smoothly in joint space as the clock
+steps (both arms at once, the food cooking meanwhile) until it ends or is
+cancelled. Ground truth goes to whoever asked (`SimBackend.report_truth_to`)
+every 5 simulated seconds.
 """
 
 from __future__ import annotations
