@@ -146,7 +146,7 @@ def _with(spec, **changes):
 
 
 @pytest.mark.parametrize("field, lowest, refused", [
-    ("prompts__text", "a", ""), ("name", "a", ""),
+    ("prompts__text", "a", ""), ("name", "a", ""), ("look_at", "a", ""),
     ("fit__alpha", 0.0, -0.5), ("fit__beta", 0.0, -0.5), ("fit__alpha_per_second", 0.0, -0.5),
     ("fit__sigma", 0.0, -0.5), ("fit__E", 0.0, -0.5),
     ("calibration__frames", 2, 1), ("calibration__seconds", 0.0, -0.5),
