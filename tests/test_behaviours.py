@@ -11,13 +11,15 @@ import numpy as np
 import pytest
 
 from conftest import AT_THRESHOLD, exact_spec
-from cookbot.executive.behaviours import RobotAction, StoveAction, Wait, WaitUntil
+from cookbot.executive.behaviours import MOTION_POLL, RobotAction, StoveAction, Wait, WaitUntil
 from cookbot.hal.clocks import VirtualClock
 from cookbot.executive.journal import Journal
 from cookbot.executive.state import Context, Outcome
-from cookbot.hal.motions import Finished
+from cookbot.hal import HardwareFault, MotionStatus
+from cookbot.hal.motions import Finished, PlannedMotion
 from cookbot.hal.replay import BURNERS, ReplayBackend, ReplayStove
 from cookbot.media import open_recording, write_folder
+from cookbot.perception.recognizer import Recognizer
 from cookbot.perception.watcher import Watcher
 
 
@@ -328,3 +330,81 @@ def test_readings_are_journalled_to_the_microsecond_with_their_eta(tmp_path):
     assert [r["eta"] for r in readings] == [round(watcher.eta(a), 3) for a in averages]
     assert all(r["eta"] is not None for r in readings) and readings[0]["eta"] > 0
     assert recognized == [{**recognized[0], "recognizer": "water_boiling", "average": round(averages[-1], 6)}]
+
+
+class SlowRobot:
+    """A robot whose every motion is a real `PlannedMotion` of ``steps`` waits, failing at ``fail_at``;
+    the test advances it, as the sim's clock or a robot's controllers would."""
+
+    def __init__(self, steps=2, fail_at=None):
+        self.steps, self.fail_at, self.motions = steps, fail_at, []
+
+    def __getattr__(self, name):
+        def verb(*args):
+            def plan():
+                for step in range(self.steps):
+                    if step == self.fail_at:
+                        raise HardwareFault(f"{name}: the gripper closed on nothing")
+                    yield
+
+            self.motions.append(PlannedMotion(plan()))
+            return self.motions[-1]
+
+        return verb
+
+
+def test_a_running_motion_is_polled_until_it_ends(ctx):
+    ctx.backend.robot = SlowRobot(steps=2)
+    action = RobotAction("move", "move", "right", pose="home")
+    assert action.run_tick(ctx) is None and ctx.wake_times == [pytest.approx(MOTION_POLL)]
+    motion = ctx.backend.robot.motions[0]
+    motion.advance()
+    ctx.backend.clock.sleep_until(MOTION_POLL)
+    ctx.wake_times.clear()
+    assert action.run_tick(ctx) is None and ctx.wake_times == [pytest.approx(2 * MOTION_POLL)]
+    motion.advance()
+    assert motion.status is MotionStatus.SUCCEEDED and action.run_tick(ctx) is Outcome.SUCCEEDED
+
+
+def test_a_failed_motion_fails_the_step_with_its_reason(ctx):
+    ctx.backend.robot = SlowRobot(steps=3, fail_at=1)
+    action = RobotAction("pick", "pick", "left", object="lid")
+    assert action.run_tick(ctx) is None
+    ctx.backend.robot.motions[0].advance()
+    assert action.run_tick(ctx) is Outcome.FAILED
+    assert events(ctx, "step_finished")[-1]["reason"] == "pick: the gripper closed on nothing"
+
+
+def test_a_motion_cancelled_elsewhere_fails_the_step_and_says_so(ctx):
+    ctx.backend.robot = SlowRobot(steps=3)
+    action = RobotAction("stir", "stir", "right", target="pot")
+    action.run_tick(ctx)
+    ctx.backend.robot.motions[0].cancel()  # e.g. the robot's own controller gave up
+    assert action.run_tick(ctx) is Outcome.FAILED
+    assert events(ctx, "step_finished")[-1]["reason"] == "the robot's 'stir' ended cancelled"
+
+
+def test_cancelling_the_step_cancels_its_motion(ctx):
+    ctx.backend.robot = SlowRobot(steps=3)
+    action = RobotAction("move", "move", "right", pose="home")
+    action.run_tick(ctx)
+    action.run_cancel(ctx)
+    assert ctx.backend.robot.motions[0].status is MotionStatus.CANCELLED
+
+
+def test_values_and_averages_are_journalled_to_six_places_and_progress_never_goes_below_zero(tmp_path):
+    """With a_min 0.25 and a_max 1 the scaled values are thirds: none is exact in six places."""
+    ctx, watcher = camera_ctx(tmp_path / "thirds", [0.0, 0.5, 1.0, 1.0, 1.0])
+    spec = watcher.recognizer.spec.model_copy(update={"a_min": 0.25})
+    watcher.recognizer = Recognizer(spec, watcher.recognizer.prompt_embeddings, 0.75)
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher)
+    state.run_tick(ctx)
+    assert state.progress(ctx)["fraction"] == 0.0  # the first value, -1/3, is below a_min
+    outcome, _ = drive(state, ctx)
+    values = [-1 / 3, 1 / 3, 1.0, 1.0]
+    averages = [-1 / 3, 0.0, 1 / 3, 7 / 9]
+    readings = events(ctx, "reading")
+    assert outcome is Outcome.SUCCEEDED
+    assert [r["value"] for r in readings] == [round(v, 6) for v in values]
+    assert [r["average"] for r in readings] == [round(a, 6) for a in averages]
+    assert events(ctx, "recognized")[0]["average"] == round(7 / 9, 6)
