@@ -192,8 +192,8 @@ def image_from_message(message) -> np.ndarray | None:
         return None
     channels, order = layout
     data = np.frombuffer(bytes(message.data), np.uint8)
-    if data.size < message.height * message.step:
-        return None
+    if message.step < message.width * channels or data.size < message.height * message.step:
+        return None  # rows shorter than the image is wide, or fewer rows than it is high: corrupt
     rows = data[: message.height * message.step].reshape(message.height, message.step)
     image = rows[:, : message.width * channels].reshape(message.height, message.width, channels)
     if channels == 1:
@@ -203,54 +203,105 @@ def image_from_message(message) -> np.ndarray | None:
 
 
 IMAGE_TYPES = ("sensor_msgs/msg/Image", "sensor_msgs/msg/CompressedImage")
+#: The ROS 2 distribution whose message definitions read a bag that stores none (bags before Iron).
+DEFAULT_ROS_DISTRO = "humble"
 
 
-def _open_bag(path: Path, topic: str | None) -> Recording:
-    from rosbags.highlevel import AnyReader
+def ros_distros() -> list[str]:
+    """The ROS 2 distributions whose message definitions rosbags knows, oldest first."""
+    from rosbags.typesys import Stores
 
+    return [store.name.removeprefix("ROS2_").lower() for store in Stores if store.name.startswith("ROS2_")]
+
+
+def _bag_typestore(path: Path, connection, distro: str):
+    """The message types to read ``connection`` with: the bag's own definition where it stores one,
+    the distribution's where it stores none (bags before Iron) or where its own does not parse (noted)."""
+    from rosbags.interfaces import MessageDefinitionFormat
+    from rosbags.typesys import Stores, get_types_from_idl, get_types_from_msg, get_typestore
+
+    definition = connection.msgdef
+    if definition.format != MessageDefinitionFormat.NONE:
+        try:
+            if definition.format == MessageDefinitionFormat.MSG:
+                types = get_types_from_msg(definition.data, connection.msgtype)
+            else:  # IDL: one document, or several each after a line of '=' and "IDL: name"
+                separator = "=" * 80 + "\n"
+                documents = ([part.split("\n", 1)[1] for part in definition.data.split(separator)[1:]]
+                             if definition.data.startswith(separator) else [definition.data])
+                types = {name: fields for idl in documents for name, fields in get_types_from_idl(idl).items()}
+            typestore = get_typestore(Stores.EMPTY)
+            typestore.register(types)
+            return typestore
+        except Exception as err:  # rosbags raises several error types for definitions it cannot parse
+            reason = str(err).splitlines()[0] if str(err) else type(err).__name__
+            print(f"cookbot: note: {path}: the bag's definition of {connection.msgtype} on {connection.topic} "
+                  f"does not parse ({reason}); reading it with ROS 2 {distro}'s", file=sys.stderr)
+    return get_typestore(getattr(Stores, f"ROS2_{distro.upper()}"))
+
+
+def _topic_list(connections: list, most: int = 6) -> str:
+    """``/a (type), /b (type), ...`` for an error message, shortened past ``most``."""
+    listed = [f"{c.topic} ({c.msgtype})" for c in sorted(connections, key=lambda c: c.topic)]
+    if len(listed) > most:
+        listed = listed[:most] + [f"and {len(listed) - most} more"]
+    return ", ".join(listed) or "none"
+
+
+def _open_bag(path: Path, topic: str | None, distro: str) -> Recording:
+    """A rosbag2 of any format version and storage (sqlite3, mcap); only the camera topic's type is read."""
+    from rosbags.rosbag2 import Reader
+
+    if distro not in ros_distros():
+        raise CookbotError(f"{path}: unknown ROS 2 distribution '{distro}' (choose from {', '.join(ros_distros())})")
     bag = path if path.is_dir() else path.parent
     try:
-        with AnyReader([bag]) as reader:
-            images = {c.topic: c.msgtype for c in reader.connections if c.msgtype in IMAGE_TYPES}
-            counts = {c.topic: c.msgcount for c in reader.connections if c.msgtype in IMAGE_TYPES}
+        with Reader(bag) as reader:
+            connections = list(reader.connections)
     except Exception as err:  # rosbags raises its own error types for each storage backend
         reason = str(err).splitlines()[0] if str(err) else type(err).__name__  # a YAML error spans lines
         raise CookbotError(f"{path}: not a readable rosbag2 ({reason})") from None
+    images = sorted({c.topic for c in connections if c.msgtype in IMAGE_TYPES})
     if topic is None:
         if len(images) != 1:
-            found = ", ".join(sorted(images)) or "none"
-            raise CookbotError(f"{path}: choose the camera topic with --topic (image topics: {found})")
-        topic = next(iter(images))
+            problem = "holds no sensor_msgs Image or CompressedImage topic" if not images else (
+                "holds several image topics: choose the camera topic with --topic")
+            raise CookbotError(f"{path}: {problem} (topics: {_topic_list(connections)})")
+        topic = images[0]
     elif topic not in images:
         raise CookbotError(f"{path}: no sensor_msgs Image or CompressedImage topic '{topic}' "
-                           f"(image topics: {', '.join(sorted(images)) or 'none'})")
+                           f"(topics: {_topic_list(connections)})")
+    chosen = [c for c in connections if c.topic == topic and c.msgtype in IMAGE_TYPES]
+    typestores = {c.id: _bag_typestore(path, c, distro) for c in chosen}
 
     def frames() -> Iterator[RecordedFrame]:
-        with AnyReader([bag]) as reader:
-            connections = [c for c in reader.connections if c.topic == topic]
-            for index, (connection, bag_time, raw) in enumerate(reader.messages(connections=connections)):
-                message = reader.deserialize(raw, connection.msgtype)
+        with Reader(bag) as reader:
+            camera = [c for c in reader.connections if c.topic == topic and c.msgtype in IMAGE_TYPES]
+            for index, (connection, bag_time, raw) in enumerate(reader.messages(connections=camera)):
+                message = typestores[connection.id].deserialize_cdr(raw, connection.msgtype)
                 stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
                 if stamp == 0:
                     stamp = bag_time * 1e-9
                 yield RecordedFrame(index, stamp, content_key(bytes(raw)), lambda m=message: image_from_message(m))
 
-    return Recording(path, "rosbag2", frames, _read_meta(path).t_data, None, counts[topic])
+    return Recording(path, "rosbag2", frames, _read_meta(path).t_data, None, sum(c.msgcount for c in chosen))
 
 
-def open_recording(path: str | Path, fps: float | None = None, topic: str | None = None) -> Recording:
-    """Open an image folder, a video file or a rosbag2 (folder, ``.mcap`` or ``.db3``)."""
+def open_recording(path: str | Path, fps: float | None = None, topic: str | None = None,
+                   ros_distro: str = DEFAULT_ROS_DISTRO) -> Recording:
+    """Open an image folder, a video file or a rosbag2 (folder, ``.mcap`` or ``.db3``; ``ros_distro``
+    names the message definitions for a bag that stores none)."""
     path = Path(path)
     if not path.exists():
         raise CookbotError(f"{path}: no such recording")
     if fps is not None and not fps > 0:
         raise CookbotError(f"{path}: the frame rate must be positive, got {fps}")
     if path.is_dir() and (path / "metadata.yaml").is_file():
-        return _open_bag(path, topic)
+        return _open_bag(path, topic, ros_distro)
     if path.is_dir():
         return _open_folder(path, fps)
     if path.suffix.lower() in BAG_SUFFIXES:
-        return _open_bag(path, topic)
+        return _open_bag(path, topic, ros_distro)
     if path.suffix.lower() in VIDEO_SUFFIXES:
         return _open_video(path, fps)
     raise CookbotError(f"{path}: not a recording (an image folder, a video {'/'.join(VIDEO_SUFFIXES)}, "

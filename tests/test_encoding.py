@@ -138,3 +138,19 @@ def test_prompt_spec_errors_are_one_line(cookbot):
     result = cookbot("prompts", "generate", "--object", "water", "--changed", "", "--unchanged", "raw",
                      "--out", "p.yaml")
     assert result.returncode == 2 and "field 'changed'" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_encode_reads_a_bag_from_before_iron(cookbot, tmp_path, tiny_clip):
+    pytest.importorskip("rosbags")
+    from test_recordings import _make_pre_iron, _write_bag
+
+    _write_bag(tmp_path / "bag", cooking_frames(6), ("/cam/image",))
+    _make_pre_iron(tmp_path / "bag")
+    cookbot("prompts", "generate", "--object", "water", "--changed", "boiled", "--unchanged", "cold",
+            "--max", "4", "--out", "p.yaml")
+    encoded = cookbot("encode", "bag", "--prompts", "p.yaml", "--encoder", tiny_clip, "--out", "bag.npz",
+                      "--no-cache", "--ros-distro", "foxy")
+    assert encoded.returncode == 0, encoded.stderr
+    from cookbot.perception.similarity import load_similarities
+
+    assert load_similarities(tmp_path / "bag.npz").n_frames == 6

@@ -116,3 +116,116 @@ def test_rosbag2_raw_and_compressed_images(tmp_path, storage):
         read = list(checked_frames(open_recording(tmp_path / "bag", topic=topic)))
         assert [f.timestamp for f in read] == pytest.approx([t + 100.0 for _, t in frames])
         assert all(np.array_equal(f.image(), image) for f, (image, _) in zip(read, frames))
+
+
+def _make_pre_iron(bag):
+    """Turn a bag written as format 8 into the form ROS 2 Humble and older wrote (issue 19):
+    metadata format 5 and a sqlite3 schema 3, with no message type definitions stored."""
+    import sqlite3
+
+    import yaml
+
+    (db,) = bag.glob("*.db3")
+    with sqlite3.connect(db) as connection:
+        connection.execute("DROP TABLE message_definitions")
+        connection.execute("ALTER TABLE topics DROP COLUMN type_description_hash")
+        connection.execute("DROP TABLE metadata")
+        connection.execute("UPDATE schema SET schema_version = 3")
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())
+    info = meta["rosbag2_bagfile_information"]
+    info["version"] = 5
+    for key in ("custom_data", "ros_distro"):
+        info.pop(key)
+    for topic in info["topics_with_message_count"]:
+        topic["topic_metadata"].pop("type_description_hash")
+    (bag / "metadata.yaml").write_text(yaml.safe_dump(meta))
+
+
+def test_a_bag_from_before_iron_is_read_with_the_distributions_definitions(tmp_path):
+    pytest.importorskip("rosbags")
+    from rosbags.highlevel import AnyReader
+
+    frames = cooking_frames(4)
+    _write_bag(tmp_path / "bag", frames, ("/cam/image",))
+    _make_pre_iron(tmp_path / "bag")
+    with pytest.raises(Exception, match="no type definitions"), AnyReader([tmp_path / "bag"]):
+        pass  # what the plain high-level reader says of such a bag
+    for distro in ("humble", "foxy", "jazzy"):
+        read = list(checked_frames(open_recording(tmp_path / "bag", ros_distro=distro)))
+        assert all(np.array_equal(f.image(), image) for f, (image, _) in zip(read, frames)) and len(read) == 4
+    with pytest.raises(CookbotError, match="unknown ROS 2 distribution 'rolling2'"):
+        open_recording(tmp_path / "bag", ros_distro="rolling2")
+
+
+@pytest.mark.parametrize("storage", ["sqlite3", "mcap"])
+def test_a_topic_whose_type_does_not_parse_does_not_stop_the_camera_being_read(tmp_path, storage):
+    pytest.importorskip("rosbags")
+    from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    typestore = get_typestore(Stores.ROS2_JAZZY)
+    Image, Header = typestore.types["sensor_msgs/msg/Image"], typestore.types["std_msgs/msg/Header"]
+    Time = typestore.types["builtin_interfaces/msg/Time"]
+    plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
+    with Writer(tmp_path / "bag", version=8, storage_plugin=plugin) as writer:
+        # A Jazzy service-event topic whose type definition does not parse, beside the camera.
+        events = writer.add_connection("/x/_service_event", "odd_msgs/srv/Weird_Event",
+                                       msgdef="this is ;; not a message definition {", rihs01="RIHS01_" + "0" * 64)
+        writer.write(events, 1, b"\x00\x01\x00\x00")
+        camera = writer.add_connection("/cam", "sensor_msgs/msg/Image", typestore=typestore)
+        for k, (image, _) in enumerate(cooking_frames(3)):
+            message = Image(header=Header(stamp=Time(sec=k + 1, nanosec=0), frame_id="c"), height=image.shape[0],
+                            width=image.shape[1], encoding="rgb8", is_bigendian=0, step=image.shape[1] * 3,
+                            data=image.ravel())
+            writer.write(camera, (k + 1) * 10 ** 9, typestore.serialize_cdr(message, "sensor_msgs/msg/Image"))
+    with pytest.raises(Exception), AnyReader([tmp_path / "bag"]):
+        pass  # the plain high-level reader refuses the whole bag
+    read = list(checked_frames(open_recording(tmp_path / "bag")))
+    assert [f.timestamp for f in read] == [1.0, 2.0, 3.0] and read[2].image().shape == (48, 48, 3)
+    with pytest.raises(CookbotError, match=r"no sensor_msgs Image or CompressedImage topic '/nope' \(topics: "
+                                           r"/cam \(sensor_msgs/msg/Image\), /x/_service_event "
+                                           r"\(odd_msgs/srv/Weird_Event\)\)"):
+        open_recording(tmp_path / "bag", topic="/nope")
+
+
+def test_a_bag_without_images_names_the_topics_it_holds(tmp_path):
+    pytest.importorskip("rosbags")
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    typestore = get_typestore(Stores.ROS2_HUMBLE)
+    String = typestore.types["std_msgs/msg/String"]
+    with Writer(tmp_path / "bag", version=8) as writer:
+        for k in range(8):
+            connection = writer.add_connection(f"/chatter{k}", "std_msgs/msg/String", typestore=typestore)
+            writer.write(connection, k + 1, typestore.serialize_cdr(String(data="hi"), "std_msgs/msg/String"))
+    with pytest.raises(CookbotError, match=r"holds no sensor_msgs Image or CompressedImage topic \(topics: "
+                                           r"/chatter0 \(std_msgs/msg/String\), .* and 2 more\)$"):
+        open_recording(tmp_path / "bag")
+
+
+def test_an_image_with_rows_shorter_than_its_width_is_a_corrupt_frame(tmp_path):
+    pytest.importorskip("rosbags")
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    typestore = get_typestore(Stores.ROS2_HUMBLE)
+    Image, Header = typestore.types["sensor_msgs/msg/Image"], typestore.types["std_msgs/msg/Header"]
+    Time = typestore.types["builtin_interfaces/msg/Time"]
+    with Writer(tmp_path / "bag", version=8) as writer:
+        connection = writer.add_connection("/cam", "sensor_msgs/msg/Image", typestore=typestore)
+        for k, step in enumerate((30, 5)):  # a good 10 x 10 rgb8 frame, then one with step 5 < 30
+            message = Image(header=Header(stamp=Time(sec=k + 1, nanosec=0), frame_id="c"), height=10, width=10,
+                            encoding="rgb8", is_bigendian=0, step=step, data=np.zeros(10 * step, np.uint8))
+            writer.write(connection, (k + 1) * 10 ** 9, typestore.serialize_cdr(message, "sensor_msgs/msg/Image"))
+    good, bad = checked_frames(open_recording(tmp_path / "bag"))
+    assert good.image().shape == (10, 10, 3) and bad.image() is None
+
+
+def test_the_commands_default_distribution_is_the_readers():
+    from cookbot.cli import build_parser
+    from cookbot.media import DEFAULT_ROS_DISTRO
+
+    args = build_parser().parse_args(["encode", "r", "--prompts", "p.yaml", "--encoder", "e", "--out", "o.npz"])
+    assert args.ros_distro == DEFAULT_ROS_DISTRO

@@ -42,7 +42,7 @@ def _encode_recording(args: argparse.Namespace, prompts, roi):
     from cookbot.perception.encoding import EmbeddingCache, RegionOfInterest, default_cache_path, encode_recording
     from cookbot.media import open_recording
 
-    recording = open_recording(args.recording, fps=args.fps, topic=args.topic)
+    recording = open_recording(args.recording, fps=args.fps, topic=args.topic, ros_distro=args.ros_distro)
     if roi is None and getattr(args, "roi", None):
         roi = RegionOfInterest.parse(args.roi)
     encoder = load_encoder(args.encoder, batch_size=args.batch_size)
