@@ -91,6 +91,24 @@ def test_replay_runs_the_whole_recipe_in_recording_time(kitchen):
     assert "water_boiling fired at t =" in result.stdout
 
 
+def test_replay_reads_a_bag_from_before_iron(kitchen, tmp_path):
+    # Issue 19: the same run recording as a rosbag2 that stores no message definitions (Humble and before).
+    pytest.importorskip("rosbags")
+    from test_recordings import _make_pre_iron, _write_bag
+
+    root, spec = kitchen
+    _write_bag(tmp_path / "bag", cooking_frames(80, seed=10), ("/head_camera/image",))
+    _make_pre_iron(tmp_path / "bag")
+    recipe = write_recipe(root, BROCCOLI_STEPS[:2] + [{"stove": {"burner": "all", "power": "off"}}], encoder=spec,
+                          recognizers=("water_boiling",))
+    log = tmp_path / "run.jsonl"
+    result = run_cli("run", recipe, "--backend", "replay", "--frames", f"water_boiling={tmp_path / 'bag'}",
+                     "--log", log)
+    assert result.returncode == 0, result.stderr + result.stdout
+    fired = [e for e in journal(log) if e["event"] == "recognized"]
+    assert [e["recognizer"] for e in fired] == ["water_boiling"]
+
+
 @pytest.mark.parametrize("case", ["timeout_abort", "hardware_fault", "camera_ends", "camera_stalls",
                                   "timeout_continue"])
 def test_bad_endings_switch_every_burner_off(kitchen, case):
