@@ -28,6 +28,8 @@ from cookbot.limits import FrameRate, Strict
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
+#: The most pixels a frame may have (4096 x 4096): a small file that decodes to more is a bomb.
+MAX_PIXELS = 4096 * 4096
 VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm")
 BAG_SUFFIXES = (".mcap", ".db3")
 
@@ -81,10 +83,12 @@ def decode_image(data: bytes) -> np.ndarray | None:
     from PIL import Image, UnidentifiedImageError
 
     try:
-        with Image.open(io.BytesIO(data)) as image:
+        with Image.open(io.BytesIO(data)) as image:  # reads the header only
+            if image.width * image.height > MAX_PIXELS:
+                return None  # a decompression bomb, or no camera frame cookbot can use
             return np.asarray(image.convert("RGB"))
-    except (UnidentifiedImageError, OSError, SyntaxError, ValueError):  # not an image, or cut short
-        return None
+    except (UnidentifiedImageError, Image.DecompressionBombError, OSError, SyntaxError, ValueError):
+        return None  # not an image, cut short, or one Pillow itself calls a bomb
 
 
 def meta_path(path: Path) -> Path:

@@ -229,3 +229,32 @@ def test_the_commands_default_distribution_is_the_readers():
 
     args = build_parser().parse_args(["encode", "r", "--prompts", "p.yaml", "--encoder", "e", "--out", "o.npz"])
     assert args.ros_distro == DEFAULT_ROS_DISTRO
+
+
+def test_an_image_bomb_is_a_frame_that_does_not_decode(tmp_path):
+    # A 20000 x 20000 black PNG is 1 MB on disk and 1.2 GB decoded (F-25).
+    import zlib
+
+    from cookbot.media import MAX_PIXELS, decode_image
+
+    def chunk(kind: bytes, body: bytes) -> bytes:
+        return len(body).to_bytes(4, "big") + kind + body + zlib.crc32(kind + body).to_bytes(4, "big")
+
+    side = 20000
+    assert side * side > MAX_PIXELS
+    rows = zlib.compress(b"\x00" * (side + 1) * 1000)  # 1000 rows suffice: the header alone says 20000
+    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", side.to_bytes(4, "big") * 2 + bytes([8, 0, 0, 0, 0]))
+           + chunk(b"IDAT", rows) + chunk(b"IEND", b""))
+    assert decode_image(png) is None
+
+
+def test_a_frame_over_the_pixel_limit_but_under_pillows_is_refused_too():
+    import io
+
+    from PIL import Image
+
+    from cookbot.media import decode_image
+
+    buffer = io.BytesIO()
+    Image.new("L", (5000, 4000)).save(buffer, format="PNG")  # 20 M pixels: Pillow would decode it
+    assert decode_image(buffer.getvalue()) is None
