@@ -408,3 +408,16 @@ def test_values_and_averages_are_journalled_to_six_places_and_progress_never_goe
     assert [r["value"] for r in readings] == [round(v, 6) for v in values]
     assert [r["average"] for r in readings] == [round(a, 6) for a in averages]
     assert events(ctx, "recognized")[0]["average"] == round(7 / 9, 6)
+
+
+def test_a_burner_is_set_alone_whatever_its_name(ctx):
+    ctx.backend.stove = ReplayStove(burners=("aft", "bow"))  # "aft" sorts before "all"
+    drive(StoveAction("stove aft high", parsed("aft"), parsed("high")), ctx)
+    assert ctx.backend.stove.power == {"aft": "high", "bow": "off"}
+
+
+def test_a_wait_ticked_after_its_time_has_passed_ends(ctx):
+    wait = Wait("wait 3s", 3.0)
+    assert wait.run_tick(ctx) is None
+    ctx.backend.clock.sleep_until(4.5)  # ticked late: another step held the loop
+    assert wait.run_tick(ctx) is Outcome.SUCCEEDED
