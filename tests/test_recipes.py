@@ -209,3 +209,49 @@ def test_the_compiler_fixes_each_wait_until_s_threshold_and_what_it_looks_at(cor
     assert (first.watcher.threshold, first.look_at) == (0.6, "pan")
     assert (second.watcher.threshold, second.look_at) == (0.8, "pot")
     assert first.watcher is not second.watcher and shared.threshold == 0.8
+
+
+NAMES_RECIPE = """name: names
+steps:
+  - stove: {burner: back_middle, power: high}
+  - robot: {do: place, object: broccoli_sieve, into: wok}
+  - robot: {do: move, pose: dance}
+  - stove: {burner: all, power: off}
+"""
+
+
+def test_names_the_sim_does_not_have_are_refused_when_validated_for_it(tmp_path):
+    from cookbot.hal.sim.backend import VOCABULARY
+
+    path = tmp_path / "names.yaml"
+    path.write_text(NAMES_RECIPE)
+    load_recipe(path)  # without a backend, any name may be right for some robot
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, VOCABULARY, "sim")
+    assert str(err.value).splitlines() == [
+        f"{path}:3:13: the sim backend has no burner 'back_middle' (known: front_left, front_right, back_left, "
+        f"back_right)",
+        f"{path}:4:48: the sim backend has no object 'wok' (known: broccoli_sieve, spatula, pot, pan)",
+        f"{path}:5:23: the sim backend has no pose 'dance' (known: tuck, safe, home, ready)"]
+    load_recipe(Path(__file__).parents[1] / "recipes" / "broccoli.yaml", VOCABULARY, "sim")
+
+
+def test_run_on_the_sim_refuses_unknown_names_before_anything_moves(tmp_path):
+    (tmp_path / "names.yaml").write_text(NAMES_RECIPE)
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "run", "names.yaml", "--backend", "sim",
+                             "--log", "run.jsonl"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "no burner 'back_middle'" in result.stderr and "Traceback" not in result.stderr
+    assert not (tmp_path / "run.jsonl").exists()
+    checked = subprocess.run([sys.executable, "-m", "cookbot.cli", "validate", "names.yaml", "--backend", "sim"],
+                             cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert checked.returncode == 2 and len(checked.stderr.strip().splitlines()) == 3
+
+
+def test_two_wait_untils_may_not_share_the_camera_in_parallel(tmp_path):
+    # F-5: one head camera; two recognizers cannot both read its frames.
+    path = tmp_path / "two.yaml"
+    path.write_text("name: two\nsteps:\n  - parallel:\n    - - wait_until: {recognizer: a}\n"
+                    "    - - wait: 1s\n      - wait_until: {recognizer: b}\n")
+    with pytest.raises(SourceErrors, match=r"two.yaml:6:9: camera 'head' is also used by branch 1 of this parallel "
+                                           r"block; parallel branches may not share a camera"):
+        load_recipe(path)

@@ -12,6 +12,15 @@ from cookbot.cli.options import ENCODER_HELP, non_negative_int, positive
 from cookbot.errors import CookbotError
 
 
+def _vocabulary(backend: str | None):
+    """The names the backend knows, for the backends that declare them (the sim's kitchen)."""
+    if backend == "sim":
+        from cookbot.hal.sim.backend import VOCABULARY
+
+        return VOCABULARY
+    return None
+
+
 def _validate(args: argparse.Namespace) -> int:
     from cookbot.recipe.loader import load_recipe, walk_steps
     from cookbot.yamlsource import SourceErrors
@@ -19,7 +28,7 @@ def _validate(args: argparse.Namespace) -> int:
     failed = False
     for path in args.recipes:
         try:
-            loaded = load_recipe(path)
+            loaded = load_recipe(path, _vocabulary(args.backend), args.backend or "")
         except SourceErrors as err:
             print(err, file=sys.stderr)
             failed = True
@@ -107,7 +116,7 @@ def _run(args: argparse.Namespace) -> int:
     from cookbot.recipe.loader import load_recipe
     from cookbot.runner import RecipeRun, load_watchers
 
-    loaded = load_recipe(args.recipe)
+    loaded = load_recipe(args.recipe, _vocabulary(args.backend), args.backend)
     log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
     try:
         backend = _backend(args, loaded)
@@ -169,6 +178,9 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                               description="Check recipes without running them: every error is reported, "
                                           "each as file:line:column: message; exit 2 if any.")
     val.add_argument("recipes", nargs="+", type=Path, metavar="RECIPE.yaml")
+    val.add_argument("--backend", choices=("sim",),
+                     help="also check burner, object and pose names against this backend's (sim: its kitchen); "
+                          "'cookbot run --backend sim' checks them too, before anything moves")
     val.set_defaults(run=_validate)
 
     gr = commands.add_parser("graph", help="draw a recipe's compiled state machine",

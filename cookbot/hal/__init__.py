@@ -143,6 +143,17 @@ class Backend(Protocol):
     def __exit__(self, *exc: object) -> None: ...
 
 
+@dataclass(frozen=True)
+class Vocabulary:
+    """The names a backend knows, so `cookbot validate --backend NAME` can refuse a recipe that could
+    only fail when the step is reached: burners, objects (to pick, place into, pour into, stir) and
+    arm poses."""
+
+    burners: tuple[str, ...]
+    objects: tuple[str, ...]
+    poses: tuple[str, ...]
+
+
 @runtime_checkable
 class GroundTruth(Protocol):
     """A backend that knows what really happened (the sim): a run journals it as ``sim_truth``, every so

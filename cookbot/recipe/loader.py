@@ -22,6 +22,7 @@ from cookbot.recipe.schema import (
 from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems, read_document
 
 if TYPE_CHECKING:
+    from cookbot.hal import Vocabulary
     from cookbot.perception.recognizer import RecognizerSpec
 
 
@@ -89,12 +90,36 @@ def walk_steps(steps: list[Step], location: Location):
 
 
 def resources(step: Step) -> set[str]:
-    """The burners and arms a leaf step holds while it runs (``burner:all`` stands for every burner)."""
+    """The burners, arms and camera a leaf step holds while it runs (``burner:all`` stands for every
+    burner): a `wait_until` reads the one head camera, whose frames two of them cannot share."""
     if isinstance(step, StoveStep):
         return {f"burner:{step.stove.burner}"}
     if isinstance(step, RobotStep):
         return {f"arm:{step.robot.arm}"}
+    if isinstance(step, WaitUntilStep):
+        return {"camera:head"}
     return set()
+
+
+#: The robot fields that name an object, and the one that names a pose, in a backend's `Vocabulary`.
+_OBJECT_FIELDS = ("object", "into", "target")
+
+
+def _check_names(document: Document, step: Step, location: Location, vocabulary: Vocabulary, backend: str) -> None:
+    """Refuse a burner, object or pose the backend does not have, at validate time rather than when reached."""
+    named: list[tuple[Location, str, str, tuple[str, ...]]] = []
+    if isinstance(step, StoveStep) and step.stove.burner != "all":
+        named.append((("stove", "burner"), "burner", step.stove.burner, vocabulary.burners))
+    if isinstance(step, RobotStep):
+        for field in _OBJECT_FIELDS:
+            if getattr(step.robot, field) is not None:
+                named.append((("robot", field), "object", getattr(step.robot, field), vocabulary.objects))
+        if step.robot.pose is not None:
+            named.append((("robot", "pose"), "pose", step.robot.pose, vocabulary.poses))
+    for where, kind, name, known in named:
+        if name not in known:
+            document.problem(location + where, f"the {backend} backend has no {kind} '{name}' "
+                                               f"(known: {', '.join(known)})")
 
 
 def _conflict(a: str, b: str) -> bool:
@@ -146,8 +171,9 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
     return specs
 
 
-def load_recipe(path: str | Path) -> LoadedRecipe:
-    """Read and check a recipe; raise `SourceErrors` listing every problem found."""
+def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend: str = "") -> LoadedRecipe:
+    """Read and check a recipe; raise `SourceErrors` listing every problem found. With the
+    ``vocabulary`` of a ``backend``, its burner, object and pose names are checked too."""
     path = Path(path)
     document = read_document(path, "recipe")
     data = document.data
@@ -169,6 +195,8 @@ def load_recipe(path: str | Path) -> LoadedRecipe:
                              f"unknown recognizer '{step.wait_until.recognizer}' (declare it under 'recognizers')")
         if isinstance(step, ParallelStep):
             _check_parallel(document, step, location)
+        if vocabulary is not None:
+            _check_names(document, step, location, vocabulary, backend)
     if document.problems:
         raise SourceErrors(document.problems)
     return LoadedRecipe(path, recipe, specs, document.positions)

@@ -19,7 +19,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from cookbot.hal import ARM_JOINTS, POWERS, SLEEP_SLICE, Frame, HardwareFault, MotionStatus
+from cookbot.hal import ARM_JOINTS, POWERS, SLEEP_SLICE, Frame, HardwareFault, MotionStatus, Vocabulary
 from cookbot.hal.motions import Plan, PlannedMotion, together
 from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 
@@ -27,6 +27,8 @@ from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}
 #: Objects with a handle the gripper can close on.
 GRASPABLE = ("broccoli_sieve", "spatula")
+#: What a recipe may name in this kitchen (`cookbot validate --backend sim` checks it).
+VOCABULARY = Vocabulary(burners=tuple(BURNERS), objects=(*GRASPABLE, "pot", "pan"), poses=tuple(POSES))
 GRASP_REACH = 0.06  # m: an object's grasp point this close to the tool frame is grasped
 IK_TOLERANCE = 0.03  # m: a target the arm gets no closer to than this is unreachable
 TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
