@@ -255,3 +255,19 @@ def test_two_wait_untils_may_not_share_the_camera_in_parallel(tmp_path):
     with pytest.raises(SourceErrors, match=r"two.yaml:6:9: camera 'head' is also used by branch 1 of this parallel "
                                            r"block; parallel branches may not share a camera"):
         load_recipe(path)
+
+
+def test_graph_labels_are_escaped_so_a_name_cannot_inject_into_dot_or_mermaid(tmp_path):
+    # F-26: an object named with a quote, a line break and dot syntax.
+    path = tmp_path / "quotes.yaml"
+    path.write_text('name: quotes\nsteps:\n  - robot: {do: pick, object: "sie\\"ve\\n]; injected [shape=star"}\n'
+                    '  - stove: {burner: "a#b", power: off}\n')
+    machine = compile_recipe(load_recipe(path))
+    dot = graph(machine, "dot").splitlines()
+    boxes = [line for line in dot if "shape=box" in line]
+    assert len(boxes) == 2 and all(re.fullmatch(r'  s\d+ \[shape=box, label="(?:[^"\\]|\\.)*"\];', b) for b in boxes)
+    assert not any("shape=star" in line and "label=" not in line for line in dot)
+    mermaid = graph(machine, "mermaid").splitlines()
+    states = [line for line in mermaid if re.match(r"  state .* as s\d+$", line)]
+    assert len(states) == 2 and all(re.fullmatch(r'  state "[^"]*" as s\d+', s) for s in states)
+    assert "sie#quot;ve ]; injected" in states[0] and "a#35;b" in states[1]

@@ -14,6 +14,16 @@ def format_duration(seconds: float) -> str:
     return f"{seconds:g}s"
 
 
+def _dot_text(label: str) -> str:
+    """A label inside dot's double quotes: a quote, backslash or line break in a name stays text."""
+    return label.replace("\\", "\\\\").replace('"', '\\"').replace("\r", "").replace("\n", "\\n")
+
+
+def _mermaid_text(label: str) -> str:
+    """A label inside Mermaid's double quotes, with its entity codes for ``#`` and ``"``; one line."""
+    return " ".join(label.replace("#", "#35;").replace('"', "#quot;").split())
+
+
 def graph(root: Sequence, style: str = "mermaid") -> str:
     """The compiled state machine as Mermaid or Graphviz dot: each state, its success
     transition, and every other outcome leading to the safe stop."""
@@ -50,12 +60,12 @@ def graph(root: Sequence, style: str = "mermaid") -> str:
         lines = ["digraph recipe {", "  rankdir=TB;", '  start [shape=circle, label="start"];',
                  '  done [shape=doublecircle, label="succeeded"];',
                  '  safe_stop [shape=octagon, label="safe stop: burners off, arms safe"];']
-        lines += [f'  {n} [shape=box, label="{label}"];' for n, label in nodes]
+        lines += [f'  {n} [shape=box, label="{_dot_text(label)}"];' for n, label in nodes]
         lines += [f'  {a} -> {b}' + (f' [label="{t}", style=dashed]' if t.startswith("failed") else "") + ";"
                   for a, b, t in edges]
         return "\n".join(lines + ["}"])
     lines = ["stateDiagram-v2", "  state \"safe stop: burners off, arms safe\" as safe_stop"]
-    lines += [f'  state "{label}" as {n}' for n, label in nodes]
+    lines += [f'  state "{_mermaid_text(label)}" as {n}' for n, label in nodes]
     for a, b, t in edges:
         a = "[*]" if a == "start" else a
         b = "[*]" if b == "done" else b
