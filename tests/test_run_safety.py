@@ -427,3 +427,13 @@ def test_train_encoder_with_force_replaces_the_model_whole(tmp_path):
 
     state = torch.load(tmp_path / "cookbot-sim.pt", weights_only=True)
     assert state and sorted(p.name for p in tmp_path.iterdir()) == ["cookbot-sim.json", "cookbot-sim.pt"]
+
+
+def test_an_empty_recording_is_refused_before_the_stove_is_touched(tmp_path):
+    # F-28: found when the run is assembled, not when its wait_until starts with a burner on.
+    (tmp_path / "empty").mkdir()
+    recipe = Path(__file__).resolve().parents[1] / "recipes" / "broccoli.yaml"
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "run", str(recipe), "--frames", "empty",
+                             "--log", "run.jsonl"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and result.stderr.strip() == "cookbot: error: empty: the recording holds no frames"
+    assert not (tmp_path / "run.jsonl").exists() or '"action"' not in (tmp_path / "run.jsonl").read_text()

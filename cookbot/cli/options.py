@@ -86,14 +86,20 @@ ENCODER_HELP = ("openclip:ARCH/TAG (downloads once), openclip:ARCH/CHECKPOINT.pt
                 "openclip:CONFIG.json/CHECKPOINT.pt, or imagebind:huge")
 
 
-def add_encoding_options(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group("reading and encoding recordings")
-    group.add_argument("--fps", type=float, help="frame rate of an image folder without frames.csv")
+def add_recording_options(group: argparse._ActionsContainer) -> None:
+    """How to read a recording that does not say everything itself: a folder's rate, a bag's camera topic
+    and, for a bag that stores no message definitions, whose to use."""
+    group.add_argument("--fps", type=positive, help="frame rate of an image folder without frames.csv")
     group.add_argument("--topic", help="camera topic of a rosbag2 (needed when it has several)")
     group.add_argument("--ros-distro", default="humble", metavar="NAME",
                        help="ROS 2 distribution whose message definitions read a rosbag2 that stores none "
                             "(bags recorded before Iron); bags that store theirs are read with them "
                             "(default: humble)")
+
+
+def add_encoding_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("reading and encoding recordings")
+    add_recording_options(group)
     group.add_argument("--batch-size", type=positive_int, default=16, help="frames per model call (default: 16)")
     group.add_argument("--cache", type=Path, metavar="FILE",
                        help="embedding cache (default: $COOKBOT_CACHE/embeddings.sqlite or ~/.cache/cookbot)")

@@ -8,7 +8,7 @@ import os
 import sys
 from pathlib import Path
 
-from cookbot.cli.options import ENCODER_HELP, non_negative_int, positive
+from cookbot.cli.options import ENCODER_HELP, add_recording_options, non_negative_int, positive
 from cookbot.errors import CookbotError
 
 
@@ -62,16 +62,23 @@ def _replay_backend(args: argparse.Namespace, loaded):
     from cookbot.hal.replay import ReplayBackend
     from cookbot.media import open_recording
 
+    def opened(path: str):
+        """The recording, refused now if it holds no frames: not when its wait_until starts, with a burner on."""
+        recording = open_recording(path, fps=args.fps, topic=args.topic, ros_distro=args.ros_distro)
+        if recording.length == 0:
+            raise CookbotError(f"{path}: the recording holds no frames")
+        return recording
+
     default, recordings = None, {}
     for entry in args.frames or []:
         name, sep, path = entry.partition("=")
         if sep and name in loaded.recipe.recognizers:
-            recordings[name] = open_recording(path)
+            recordings[name] = opened(path)
         elif sep and not Path(entry).exists():
             raise CookbotError(f"--frames {entry}: '{name}' is not a recognizer of this recipe "
                                f"({', '.join(loaded.recipe.recognizers) or 'it has none'})")
         else:
-            default = open_recording(entry)
+            default = opened(entry)
     return ReplayBackend(recordings, default, speed=args.speed)
 
 
@@ -159,6 +166,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                       help="replay: recorded frames, nothing performed (default: replay)")
     run_.add_argument("--frames", action="append", metavar="[NAME=]PATH",
                       help="replay: a recording for every wait_until, or NAME=PATH for one recognizer; repeatable")
+    add_recording_options(run_.add_argument_group("replay: reading the --frames recordings"))
     run_.add_argument("--config", type=Path, metavar="ROBOT.yaml", help="ros2: the robot config (docs/ros2.md)")
     run_.add_argument("--seed", type=non_negative_int, default=0, help="sim: the kitchen's variation (default: 0)")
     run_.add_argument("--gui", action="store_true", help="sim: show PyBullet's window")
