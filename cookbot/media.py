@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import io
+import math
 import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -122,13 +123,21 @@ def _read_meta(recording_path: Path) -> Annotations:
 def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> list[float]:
     sidecar = folder / "frames.csv"
     if sidecar.is_file():
+        data = sidecar.read_bytes()
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as err:
+            line = data.count(b"\n", 0, err.start) + 1
+            raise CookbotError(f"{sidecar}:{line}: not UTF-8 text") from None
         stamps: dict[str, float] = {}
-        with open(sidecar, newline="") as handle:
-            for line, row in enumerate(csv.DictReader(handle), start=2):
-                try:
-                    stamps[row["file"]] = float(row["timestamp"])
-                except (KeyError, TypeError, ValueError):
-                    raise CookbotError(f"{sidecar}:{line}: needs columns 'file' and 'timestamp' (seconds)") from None
+        for line, row in enumerate(csv.DictReader(io.StringIO(text, newline="")), start=2):
+            try:
+                stamps[row["file"]] = float(row["timestamp"])
+            except (KeyError, TypeError, ValueError):
+                raise CookbotError(f"{sidecar}:{line}: needs columns 'file' and 'timestamp' (seconds)") from None
+            if not math.isfinite(stamps[row["file"]]):
+                raise CookbotError(f"{sidecar}:{line}: timestamp '{row['timestamp']}' is not a finite number "
+                                   f"of seconds")
         missing = [f.name for f in files if f.name not in stamps]
         if missing:
             raise CookbotError(f"{sidecar}: no timestamp for frame file '{missing[0]}'")

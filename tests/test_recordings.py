@@ -258,3 +258,15 @@ def test_a_frame_over_the_pixel_limit_but_under_pillows_is_refused_too():
     buffer = io.BytesIO()
     Image.new("L", (5000, 4000)).save(buffer, format="PNG")  # 20 M pixels: Pillow would decode it
     assert decode_image(buffer.getvalue()) is None
+
+
+@pytest.mark.parametrize("sidecar, message", [
+    (b"file,timestamp\nframe_000000.png,0.0\nframe_000001.png,\xff\xfe\n", "frames.csv:3: not UTF-8 text"),
+    (b"file,timestamp\nframe_000000.png,0.0\x00\n", "frames.csv:2: needs columns 'file' and 'timestamp'"),
+    (b"file,timestamp\nframe_000000.png,nan\n", "frames.csv:2: timestamp 'nan' is not a finite number"),
+])
+def test_a_broken_sidecar_is_one_error_naming_its_line(tmp_path, sidecar, message):
+    write_folder(cooking_frames(2), tmp_path / "rec", fps=10.0)
+    (tmp_path / "rec" / "frames.csv").write_bytes(sidecar)
+    with pytest.raises(CookbotError, match=message):
+        open_recording(tmp_path / "rec")
