@@ -217,3 +217,78 @@ def test_a_reading_is_frozen():
     reading = Recognizer(exact_spec()).update_similarities(np.array([0.5]), 0.0)
     with pytest.raises(AttributeError):
         reading.done = True
+
+
+def _late(n_frames=400, n_prompts=6, start=5.0, fps=10.0):
+    data = synthetic_similarities("late", n_frames=n_frames, n_prompts=n_prompts, seed=3)
+    return SimilarityData(data.similarities, data.polarity, start + np.arange(n_frames) / fps, fps)
+
+
+def test_the_fit_is_also_given_in_seconds():
+    data = _late(start=5.0, fps=10.0)
+    fit = calibrate(data, "all").fit
+    assert fit.alpha_per_second == pytest.approx(fit.alpha * 10.0, rel=1e-12)
+    assert fit.beta_seconds == pytest.approx(5.0 + (fit.beta - 1) / 10.0, rel=1e-12)  # frame 1 is at 5.0 s
+    # Irregular frames: the mean frame period, the duration over the gaps.
+    irregular = SimilarityData(data.similarities, data.polarity, 5.0 + np.cumsum(np.full(400, 0.25)) - 0.25)
+    fit = calibrate(irregular, "all").fit
+    assert fit.alpha_per_second == pytest.approx(fit.alpha / 0.25, rel=1e-9)
+    assert fit.beta_seconds == pytest.approx(5.0 + (fit.beta - 1) * 0.25, rel=1e-9)
+
+
+def parsed(text: str) -> str:
+    """``text`` as a new string object, as a command line's or a file's are (not the interned literal)."""
+    return "".join(list(text))
+
+
+def test_each_method_and_what_the_file_records_of_it():
+    data = _late()
+    ga = calibrate(data, parsed("ga"), settings=QUICK, seed=4)
+    one = calibrate(data, parsed("one"))
+    everything = calibrate(data, parsed("all"))
+    assert (ga.calibration.method, ga.calibration.seed, ga.calibration.settings) == ("ga", 4, QUICK.as_dict())
+    assert [p.weight for p in one.prompts].count(1.0) == 1 and sum(p.weight for p in one.prompts) == 1.0
+    assert [p.weight for p in everything.prompts] == pytest.approx([1 / 6] * 6)
+    for spec, method in ((one, "one"), (everything, "all")):
+        assert (spec.calibration.method, spec.calibration.seed, spec.calibration.settings) == (method, None, None)
+    for unknown in ("aaa", "zzz", "GA"):
+        with pytest.raises(CookbotError, match=f"unknown optimisation method '{unknown}'"):
+            calibrate(data, unknown)
+    with pytest.raises(TypeError):  # the options are keyword-only
+        calibrate(data, "all", "name")
+
+
+def test_calibrate_names_the_recording_when_no_source_is_given():
+    short = SimilarityData.at_fps(np.ones((10, 2)), np.array([1.0, -1.0]), fps=10.0)
+    with pytest.raises(CookbotError, match=r"^recording: recording of 10 frames"):
+        calibrate(short, "all")
+
+
+def test_evaluate_refuses_more_prompts_or_another_encoder(spec, boiling):
+    more = SimilarityData.at_fps(np.hstack([boiling.similarities, boiling.similarities[:, :1]]),
+                                 np.append(boiling.polarity, 1.0), 10.0)
+    with pytest.raises(CookbotError, match="has 25 prompts but recognizer 'water_boiling' has 24"):
+        evaluate(spec, more)
+    named = spec.model_copy(update={"encoder": "openclip:A/1"})
+    other = SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, encoder="openclip:B/2")
+    with pytest.raises(CookbotError, match=r"^similarities: encoded with 'openclip:B/2' but recognizer "):
+        evaluate(named, other)
+    same = SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, encoder=parsed("openclip:A/1"))
+    assert evaluate(named, same).t_detected is not None
+
+
+def test_the_caution_begins_exactly_at_the_edge_margin():
+    from cookbot.perception.calibration import EDGE_MARGIN, fit_caution
+
+    spec = exact_spec()
+    frames = 101  # margins in hundredths of the recording
+
+    def caution(beta):
+        fit = spec.fit.model_copy(update={"alpha": 1.0, "beta": beta})
+        calibration = spec.calibration.model_copy(update={"frames": frames})
+        return fit_caution(spec.model_copy(update={"fit": fit, "calibration": calibration}))
+
+    assert 5 / 100 == EDGE_MARGIN and caution(6.0) is None  # the centre 5 frames (5 %) from the first
+    assert "within 5% of the recording's ends" in caution(5.5)
+    assert "within 5% of the recording's ends" in caution(1.0)  # on the first frame: inside, just
+    assert "no change inside the recording" in caution(0.5)
