@@ -268,6 +268,9 @@ def _open_bag(path: Path, topic: str | None, distro: str) -> Recording:
     if distro not in ros_distros():
         raise CookbotError(f"{path}: unknown ROS 2 distribution '{distro}' (choose from {', '.join(ros_distros())})")
     bag = path if path.is_dir() else path.parent
+    if not (bag / "metadata.yaml").is_file():
+        raise CookbotError(f"{path}: not a readable rosbag2 (a {path.suffix} file is read from its bag folder, "
+                           f"which must hold the bag's metadata.yaml)")
     try:
         with Reader(bag) as reader:
             connections = list(reader.connections)

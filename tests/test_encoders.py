@@ -83,3 +83,26 @@ def test_imagebind_absent_says_how_to_install():
             load_encoder("imagebind:huge")
     else:
         pytest.skip("imagebind is installed here; its weights need a download")
+
+
+class _Marker:
+    """A pickled object whose loading would run code (F-30: the hint to re-run with weights_only=False)."""
+
+    def __reduce__(self):
+        return (os.system, ("true",))
+
+
+@pytest.mark.parametrize("content, reason", [
+    (b"", "an empty or truncated file?"),
+    ("pickle", "holds more than tensors (pickled objects), which cookbot does not load"),
+])
+def test_a_checkpoint_that_does_not_load_says_why_in_one_line(tiny_clip, tmp_path, content, reason):
+    config = tiny_clip.removeprefix("openclip:").split(".json/")[0] + ".json"
+    checkpoint = tmp_path / "bad.pt"
+    if content == "pickle":
+        torch.save({"state_dict": _Marker()}, checkpoint)
+    else:
+        checkpoint.write_bytes(content)
+    with pytest.raises(CookbotError) as err:
+        load_encoder(f"openclip:{config}/{checkpoint}")
+    assert reason in str(err.value) and "\n" not in str(err.value) and "weights_only=False" not in str(err.value)

@@ -270,3 +270,10 @@ def test_a_broken_sidecar_is_one_error_naming_its_line(tmp_path, sidecar, messag
     (tmp_path / "rec" / "frames.csv").write_bytes(sidecar)
     with pytest.raises(CookbotError, match=message):
         open_recording(tmp_path / "rec")
+
+
+def test_a_bag_file_without_its_folders_metadata_says_so(tmp_path):
+    (tmp_path / "fake.db3").write_bytes(b"not a database")
+    with pytest.raises(CookbotError, match=r"fake.db3: not a readable rosbag2 \(a .db3 file is read from its bag "
+                                           r"folder, which must hold the bag's metadata.yaml\)"):
+        open_recording(tmp_path / "fake.db3")

@@ -64,7 +64,7 @@ class OpenClipEncoder:
         except Exception as err:  # hub and network failures come in many types
             if pretrained is not None and not Path(pretrained).is_file():
                 raise CookbotError(_offline_help(arch, weights)) from None
-            raise CookbotError(f"cannot load OpenCLIP {arch} from {weights}: {err}") from None
+            raise CookbotError(f"cannot load OpenCLIP {arch} from {weights}: {_load_failure(err)}") from None
         model.eval()
         return cls(model, preprocess, open_clip.get_tokenizer(arch), encoder_id(f"openclip:{rest}", base), device,
                    batch_size)
@@ -95,3 +95,12 @@ class OpenClipEncoder:
     def embed_texts(self, texts: Sequence[str]) -> np.ndarray:
         batches = (self.tokenizer(list(texts[s:s + self.batch_size])) for s in range(0, len(texts), self.batch_size))
         return self._encode(batches, self.model.encode_text)
+
+
+def _load_failure(err: Exception) -> str:
+    """Why a checkpoint file did not load, in a line: PyTorch's advice to unpickle with
+    ``weights_only=False`` is dropped, as cookbot never runs code from a checkpoint."""
+    first = next((line.strip() for line in str(err).splitlines() if line.strip()), "")
+    if "weights_only" in str(err):
+        return "it holds more than tensors (pickled objects), which cookbot does not load"
+    return first or f"{type(err).__name__} (an empty or truncated file?)"
