@@ -1,3 +1,5 @@
+import time
+
 import numpy as np
 import pytest
 import yaml
@@ -267,12 +269,21 @@ def test_calibrate_names_the_recording_when_no_source_is_given():
 def test_evaluate_refuses_more_prompts_or_another_encoder(spec, boiling):
     more = SimilarityData.at_fps(np.hstack([boiling.similarities, boiling.similarities[:, :1]]),
                                  np.append(boiling.polarity, 1.0), 10.0)
-    with pytest.raises(CookbotError, match="has 25 prompts but recognizer 'water_boiling' has 24"):
+    with pytest.raises(CookbotError, match="^similarities: has 25 prompts but recognizer 'water_boiling' has 24"):
         evaluate(spec, more)
+    flipped = SimilarityData.at_fps(boiling.similarities, -boiling.polarity, 10.0)
+    with pytest.raises(CookbotError, match="^similarities: prompt polarities differ from recognizer 'water_boiling'"):
+        evaluate(spec, flipped)
     named = spec.model_copy(update={"encoder": "openclip:A/1"})
     other = SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, encoder="openclip:B/2")
     with pytest.raises(CookbotError, match=r"^similarities: encoded with 'openclip:B/2' but recognizer "):
         evaluate(named, other)
+    with pytest.raises(CookbotError, match=r"encoded with 'openclip:A/1' but recognizer 'water_boiling' was "
+                                           r"calibrated with 'openclip:B/2'"):
+        evaluate(spec.model_copy(update={"encoder": "openclip:B/2"}),
+                 SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, encoder="openclip:A/1"))
+    unnamed = SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0)  # either side may not know
+    assert evaluate(named, unnamed).t_detected is not None and evaluate(spec, other).t_detected is not None
     same = SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, encoder=parsed("openclip:A/1"))
     assert evaluate(named, same).t_detected is not None
 
@@ -292,3 +303,25 @@ def test_the_caution_begins_exactly_at_the_edge_margin():
     assert "within 5% of the recording's ends" in caution(5.5)
     assert "within 5% of the recording's ends" in caution(1.0)  # on the first frame: inside, just
     assert "no change inside the recording" in caution(0.5)
+
+
+def test_calibrate_refuses_a_flat_recording_and_records_its_seed_and_time():
+    flat = SimilarityData.at_fps(np.full((50, 2), 0.25), np.array([1.0, -1.0]), fps=10.0)
+    with pytest.raises(CookbotError, match="^recording: the weighted similarity is flat; nothing to calibrate on"):
+        calibrate(flat, "all")
+    data = _late()
+    started = time.perf_counter()
+    spec = calibrate(data, "ga", settings=QUICK)
+    took = time.perf_counter() - started
+    assert spec.calibration.seed == 0 and 0 <= spec.calibration.seconds <= took
+
+
+def test_a_recognizer_of_many_prompts_evaluates_data_of_as_many():
+    data = synthetic_similarities("late", n_frames=200, n_prompts=300, seed=0)
+    assert evaluate(calibrate(data, "all"), data).values.shape == (200,)
+
+
+def test_a_judgement_is_frozen(spec, boiling):
+    judgement = evaluate(spec, boiling)
+    with pytest.raises(AttributeError):
+        judgement.t_detected = 0.0
