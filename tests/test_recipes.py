@@ -19,7 +19,7 @@ from cookbot.perception.synthetic import synthetic_similarities
 from cookbot.recipe.compiler import compile_recipe
 from cookbot.recipe.loader import load_recipe
 from cookbot.yamlsource import SourceErrors
-from cookbot.recipe.schema import parse_duration, recipe_json_schema
+from cookbot.recipe.schema import Recipe, parse_duration, recipe_json_schema
 
 CORPUS = Path(__file__).parent / "bad_recipes"
 BAD = sorted(CORPUS.glob("*.yaml"))
@@ -271,3 +271,25 @@ def test_graph_labels_are_escaped_so_a_name_cannot_inject_into_dot_or_mermaid(tm
     states = [line for line in mermaid if re.match(r"  state .* as s\d+$", line)]
     assert len(states) == 2 and all(re.fullmatch(r'  state "[^"]*" as s\d+', s) for s in states)
     assert "sie#quot;ve ]; injected" in states[0] and "a#35;b" in states[1]
+
+
+def test_a_long_duration_is_read_to_its_end():
+    assert parse_duration("1s " * 300) == 300.0  # positions past 256, where `is` and `==` part for ints
+
+
+@pytest.mark.parametrize("steps, message", [
+    ([{"sequence": []}], "sequence"),
+    ([{"parallel": [[{"wait": 1}]]}], "parallel"),
+    ([{"wait_until": {"recognizer": ""}}], "recognizer"),
+    ([{"robot": {"do": "pick", "object": "a", "into": "b", "pose": "p"}}], "'pick' takes no field 'into'"),
+])
+def test_each_step_is_checked_for_its_smallest_form(steps, message):
+    with pytest.raises(ValueError, match=message):
+        Recipe.model_validate({"name": "r", "steps": steps})
+
+
+def test_the_smallest_forms_are_accepted():
+    recipe = Recipe.model_validate({"name": "r", "steps": [
+        {"sequence": [{"wait": 1}]}, {"parallel": [[{"wait": 1}], [{"wait": 2}]]},
+        {"wait_until": {"recognizer": "w"}}]})
+    assert len(recipe.steps) == 3
