@@ -90,3 +90,14 @@ def test_bad_option_values_are_one_line_before_any_work(cookbot, args, message):
 def test_help_explains_each_command(cookbot):
     result = cookbot("calibrate", "--help")
     assert result.returncode == 0 and "--generations" in result.stdout and "paper" in result.stdout
+
+
+def test_run_reads_its_recordings_with_the_same_options_as_encode():
+    # F-31: the replay error tells the user to pass --fps; run must take it (and --topic, --ros-distro).
+    from cookbot.cli import build_parser
+
+    args = build_parser().parse_args(["run", "r.yaml", "--frames", "rec", "--fps", "10", "--topic", "/cam",
+                                      "--ros-distro", "foxy"])
+    assert (args.fps, args.topic, args.ros_distro) == (10.0, "/cam", "foxy")
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["run", "r.yaml", "--fps", "-5"])
