@@ -282,14 +282,23 @@ def test_a_long_duration_is_read_to_its_end():
     ([{"parallel": [[{"wait": 1}]]}], "parallel"),
     ([{"wait_until": {"recognizer": ""}}], "recognizer"),
     ([{"robot": {"do": "pick", "object": "a", "into": "b", "pose": "p"}}], "'pick' takes no field 'into'"),
+    ([{"stove": {"burner": "", "power": "off"}}], "burner"),
+    ([{"wait_until": {"recognizer": "w", "look_at": ""}}], "look_at"),
+    ([{"wait_until": {"recognizer": "w", "timeout": 0}}], "timeout"),
+    ([], "steps"),
 ])
 def test_each_step_is_checked_for_its_smallest_form(steps, message):
     with pytest.raises(ValueError, match=message):
         Recipe.model_validate({"name": "r", "steps": steps})
+    with pytest.raises(ValueError, match="name"):
+        Recipe.model_validate({"name": "", "steps": [{"wait": 1}]})
 
 
 def test_the_smallest_forms_are_accepted():
     recipe = Recipe.model_validate({"name": "r", "steps": [
         {"sequence": [{"wait": 1}]}, {"parallel": [[{"wait": 1}], [{"wait": 2}]]},
-        {"wait_until": {"recognizer": "w"}}]})
-    assert len(recipe.steps) == 3
+        {"wait_until": {"recognizer": "w"}}, {"stove": {"burner": "a", "power": "off"}},
+        {"wait_until": {"recognizer": "w", "look_at": "a", "timeout": 0.5}}]})
+    assert len(recipe.steps) == 5 and recipe.steps[4].wait_until.timeout == 0.5
+    timeout = recipe_json_schema()["$defs"]["WaitUntilCommand"]["properties"]["timeout"]["anyOf"]
+    assert {"type": "number", "exclusiveMinimum": 0, "maximum": 86400} in timeout  # what editors see
