@@ -325,3 +325,10 @@ def test_a_judgement_is_frozen(spec, boiling):
     judgement = evaluate(spec, boiling)
     with pytest.raises(AttributeError):
         judgement.t_detected = 0.0
+
+
+def test_calibrate_records_what_the_camera_should_watch(boiling, tmp_path):
+    spec = calibrate(boiling, "all", name="water_boiling", look_at="pot")
+    spec.save(tmp_path / "r.yaml")
+    assert load_recognizer(tmp_path / "r.yaml").look_at == "pot"
+    assert calibrate(boiling, "all", name="water_boiling").look_at is None

@@ -70,7 +70,7 @@ def _calibrate(args: argparse.Namespace) -> int:
         gene_mutation_probability=args.gene_mutation_probability, tournament_size=args.tournament_size)
     spec = calibrate(
         data, args.method, name=args.name or Path(args.out).stem, source=source, window_seconds=args.window, threshold=args.threshold,
-        settings=settings, seed=args.seed)
+        settings=settings, seed=args.seed, look_at=args.look_at)
     spec.save(args.out)
     caution = fit_caution(spec)
     if caution:
@@ -190,6 +190,9 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                           "(default: ga)")
     cal.add_argument("--out", required=True, type=output_file, metavar="R.yaml", help="recognizer file to write")
     cal.add_argument("--name", help="recognizer name (default: the output file's stem)")
+    cal.add_argument("--look-at", metavar="OBJECT",
+                     help="what the camera watches for this recognizer, e.g. pot; a backend that can aim its "
+                          "camera aims it there (default: none, the camera stays as it is)")
     cal.add_argument("--window", type=non_negative, default=3.0, metavar="SECONDS",
                      help="trailing moving-average window; 0 averages nothing, as for one frame per stir "
                           "(default: 3)")

@@ -49,9 +49,10 @@ def calibrate(
     threshold: float = THRESHOLD,
     settings: GASettings = GASettings(),
     seed: int = 0,
+    look_at: str | None = None,
 ) -> RecognizerSpec:
     """Find prompt weights on ``data`` by ``method`` (``ga``, ``one`` or ``all``) and
-    return the recognizer file's contents."""
+    return the recognizer file's contents; ``look_at`` names what the camera should watch."""
     check_window(data, window_seconds, source or "recording")
     started = time.perf_counter()
     curves = SimilarityCurves(data, window_seconds, threshold)
@@ -71,6 +72,7 @@ def calibrate(
     return RecognizerSpec(
         name=name,
         encoder=data.encoder,
+        look_at=look_at,
         roi=data.roi,
         prompts=[WeightedPrompt(text=text, polarity=int(p), weight=float(w))
                  for text, p, w in zip(texts, data.polarity, weights)],
