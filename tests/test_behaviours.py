@@ -356,6 +356,7 @@ class SlowRobot:
 def test_a_running_motion_is_polled_until_it_ends(ctx):
     ctx.backend.robot = SlowRobot(steps=2)
     action = RobotAction("move", "move", "right", pose="home")
+    assert MOTION_POLL == 0.1  # a signal or a time limit cuts a motion within 0.1 s of clock time
     assert action.run_tick(ctx) is None and ctx.wake_times == [pytest.approx(MOTION_POLL)]
     motion = ctx.backend.robot.motions[0]
     motion.advance()

@@ -119,6 +119,7 @@ db.execute(\"DELETE FROM work_results WHERE test_outcome = 'SURVIVED'\"); db.com
   cosmic-ray exec "$config" "$session"
   cr-report --show-diff --surviving-only "$session" > "$out/$name.survivors.txt"
   python - "$session" "$module" "$(( $(date +%s) - started ))" >> "$out/summary.txt" <<'EOF'
+import re
 import sys
 from cosmic_ray.work_db import WorkDB, use_db
 from cosmic_ray.work_item import TestOutcome, WorkerOutcome
@@ -128,10 +129,11 @@ with use_db(session, WorkDB.Mode.open) as db:
     done = list(db.completed_work_items)
 run = [(item, result) for item, result in done if result.worker_outcome != WorkerOutcome.SKIPPED]
 survivors = [(item, result) for item, result in run if result.test_outcome == TestOutcome.SURVIVED]
-# `X | None` in a def line is an annotation, never evaluated under `from __future__ import annotations`:
-# its mutants are equivalent by construction, counted apart.
+# `X | None` in an annotation (a parameter's, a return's, an attribute's) is never evaluated under
+# `from __future__ import annotations`: its mutants are equivalent by construction, counted apart.
+annotation = re.compile(r"(:|->)\s*[\w.]+(\[[^\]]*\])?\s*\|\s*[\w.]+")
 annotations = [item for item, result in survivors if "BitOr" in item.mutations[0].operator_name
-               and any(line.startswith("-") and line[1:].lstrip().startswith("def ")
+               and any(line.startswith("-") and not line.startswith("---") and annotation.search(line)
                        for line in (result.diff or "").splitlines())]
 killed = len(run) - len(survivors)
 score = 100 * killed / len(run) if run else float("nan")
