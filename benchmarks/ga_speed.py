@@ -7,8 +7,9 @@ generations each; prints both sides' time per GA, the median ratio over
 the rounds with its spread, and both best E (judged by scipy's fit).
 Target (issue 2): at least 50x faster, best E no worse than 2 % below plain.
 
-    python benchmarks/ga_speed.py             # 5 rounds of 30 generations, about 2 minutes
-    python benchmarks/ga_speed.py --quick     # a smoke check
+    python benchmarks/ga_speed.py                   # the paper's 300 generations, 3 rounds: about 10 minutes
+    python benchmarks/ga_speed.py --generations 30  # the early, costlier generations only: about 2 minutes
+    python benchmarks/ga_speed.py --quick           # a smoke check
 """
 
 from __future__ import annotations
@@ -53,10 +54,10 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=3000)
     parser.add_argument("--prompts", type=int, default=50)
     parser.add_argument("--population", type=int, default=300)
-    parser.add_argument("--generations", type=int, default=30, help="generations per GA (default: 30)")
-    parser.add_argument("--repeat", type=int, default=8, help="cookbot GAs per round (default: 8)")
+    parser.add_argument("--generations", type=int, default=300, help="generations per GA (default: 300)")
+    parser.add_argument("--repeat", type=int, default=3, help="cookbot GAs per round (default: 3)")
     parser.add_argument("--seed", type=int, default=0)
-    add_round_options(parser, rounds=5)
+    add_round_options(parser, rounds=3)
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.generations, args.repeat = 2, 5, 2
