@@ -129,13 +129,19 @@ UNREADABLE = {
 @pytest.mark.parametrize("reader", READERS)
 def test_every_yaml_reader_refuses_the_same_way(tmp_path, reader, kind):
     content, expected = UNREADABLE[kind]
+    path, message = _refusal(tmp_path, reader, content)
+    assert message.startswith(f"{path}:{expected}") and "\n" not in message
+
+
+def _refusal(tmp_path, reader: str, content: bytes):
+    """Where ``reader`` of `READERS` read ``content`` from, and the `SourceErrors` it refused it with."""
     name, read = READERS[reader]
     path = tmp_path / name
     path.parent.mkdir(exist_ok=True)
     path.write_bytes(content)
     with pytest.raises(SourceErrors) as raised:
         read(path)
-    assert str(raised.value).startswith(f"{path}:{expected}") and "\n" not in str(raised.value)
+    return path, str(raised.value)
 
 
 def _recognizer(tmp_path: Path, old: str, new: str) -> Path:
@@ -266,13 +272,8 @@ def test_the_payloads_are_live(payload, hazard):
 @pytest.mark.parametrize("reader", READERS)
 def test_every_yaml_reader_refuses_every_tag_and_runs_nothing(tmp_path, payload, reader, hazard):
     content, expected = TAGGED[hazard]
-    name, read = READERS[reader]
-    path = tmp_path / name
-    path.parent.mkdir(exist_ok=True)
-    path.write_bytes(content)
-    with pytest.raises(SourceErrors) as raised:
-        read(path)
-    assert str(raised.value) == f"{path}:{expected} is not allowed"
+    path, message = _refusal(tmp_path, reader, content)
+    assert message == f"{path}:{expected} is not allowed"
     assert not payload.exists() and "cookbot_payload" not in sys.modules
 
 
