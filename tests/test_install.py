@@ -2,6 +2,7 @@
 and the example recipes (issue 13: `pip install .`, not only `-e`)."""
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -15,8 +16,13 @@ REPO = Path(__file__).resolve().parents[1]
 def installed(tmp_path_factory) -> Path:
     """The project built into a wheel and installed from it into a folder of its own."""
     work = tmp_path_factory.mktemp("wheel")
+    # Built from a copy, so that setuptools' build/ folder neither lands in the checkout nor carries
+    # modules from an earlier build into this wheel.
+    source = work / "source"
+    shutil.copytree(REPO, source, ignore=shutil.ignore_patterns(".git", ".venv", "build", "*.egg-info", "tests",
+                                                                 "__pycache__"))
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-                            "-w", str(work / "dist"), str(REPO)], capture_output=True, text=True, timeout=300)
+                            "-w", str(work / "dist"), str(source)], capture_output=True, text=True, timeout=300)
     assert build.returncode == 0, build.stderr
     (wheel,) = (work / "dist").glob("cookbot-*.whl")
     target = work / "site"

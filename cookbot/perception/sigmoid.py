@@ -321,34 +321,26 @@ def _trend_start(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndar
     return alpha, np.where(on_bound, 0.0, beta)
 
 
-#: Frames per sample of the coarse fits that find the full fit's starts.
+#: Frames per sample of the coarse fit that finds the full fit's start.
 _COARSE_POINTS = 300
 
 
 def _coarse_fit(curves: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """`initial_guess` refined on every k-th frame by `_coarse_refine`; curves too
-    short to sample start from the guess itself."""
-    alpha, beta = initial_guess(curves, t)
-    stride = curves.shape[1] // _COARSE_POINTS
-    if stride < 2:
-        return alpha, beta
-    alpha, beta, _ = _coarse_refine(curves, t, alpha, beta, stride)
-    return alpha, beta
-
-
-def _coarse_refine(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray, beta: np.ndarray,
-                   stride: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Fits from ``(alpha, beta)`` on every ``stride``-th frame, where each step costs
-    1/stride of a full one, and their squared errors there.
+    """`initial_guess` refined on every k-th frame, where each step costs 1/k of a full one.
 
     The full fit then starts close enough for a few quadratically converging
     steps. The sample is fitted in float32, whose error is far below what the
     full fit corrects anyway: it halves the memory traffic and makes tanh
     four times cheaper.
     """
-    sample = np.ascontiguousarray(curves[:, ::stride], dtype=np.float32)
-    return _levenberg_marquardt(sample, t[::stride], alpha, beta,
-                                max_iterations=20, tolerance=1e-5, step_tolerance=1e-4)
+    stride = curves.shape[1] // _COARSE_POINTS
+    if stride < 2:
+        return initial_guess(curves, t)
+    sample, times = np.ascontiguousarray(curves[:, ::stride], dtype=np.float32), t[::stride]
+    alpha, beta = initial_guess(sample, times)
+    alpha, beta, _ = _levenberg_marquardt(sample, times, alpha, beta,
+                                          max_iterations=20, tolerance=1e-5, step_tolerance=1e-4)
+    return alpha, beta
 
 
 #: The most a step may multiply alpha by (beyond a slope of one rise per recording).
