@@ -20,6 +20,9 @@ MAX_SECONDS = 24 * 3600.0
 MAX_FPS = 1000.0
 #: The most strokes one ``stir`` may take; a robot action cannot be interrupted midway.
 MAX_STROKES = 1000
+#: The most passes a ``repeat`` may make, and attempts a ``retry``: more is a typo, not a recipe.
+MAX_PASSES = 10000
+MAX_ATTEMPTS = 100
 
 
 class Strict(BaseModel):
@@ -38,6 +41,10 @@ Seconds = Annotated[float, Field(ge=0.0, le=MAX_SECONDS)]
 FrameRate = Annotated[float, Field(gt=0.0, le=MAX_FPS)]
 #: Strokes of a stir: 1 to MAX_STROKES.
 Strokes = Annotated[int, Field(ge=1, le=MAX_STROKES)]
+#: Passes of a repeat: 1 to MAX_PASSES.
+Passes = Annotated[int, Field(ge=1, le=MAX_PASSES)]
+#: Attempts of a retry, the first included: 1 to MAX_ATTEMPTS.
+Attempts = Annotated[int, Field(ge=1, le=MAX_ATTEMPTS)]
 
 
 def check_box(box: Sequence[float]) -> tuple[float, float, float, float]:

@@ -17,7 +17,7 @@ from cookbot.executive.behaviours import Watcher
 from cookbot.executive.journal import Journal, JournalFile, Listener
 from cookbot.executive.run import Ending, run
 from cookbot.executive.state import Context
-from cookbot.hal import Backend, GroundTruth
+from cookbot.hal import Backend, GroundTruth, Operator
 from cookbot.recipe.compiler import compile_recipe
 from cookbot.recipe.loader import LoadedRecipe
 
@@ -52,14 +52,15 @@ class RecipeRun:
         watchers: recognizer name -> watcher, for its ``wait_until`` steps.
         log: the journal file, opened (and so checked) beforehand; None for no file.
         camera_timeout: seconds without a frame that make the camera a fault.
+        operator: whom its ``confirm`` steps ask; None: no one (a confirm step fails).
     """
 
     def __init__(self, loaded: LoadedRecipe, backend: Backend, watchers: dict[str, Watcher] | None = None,
-                 log: JournalFile | None = None, camera_timeout: float = 5.0):
+                 log: JournalFile | None = None, camera_timeout: float = 5.0, operator: Operator | None = None):
         self.loaded, self.backend = loaded, backend
         self.root = compile_recipe(loaded, watchers)
         self.journal = Journal(backend.clock, log)
-        self.ctx = Context(backend, self.journal, camera_timeout=camera_timeout)
+        self.ctx = Context(backend, self.journal, camera_timeout=camera_timeout, operator=operator)
         self._stop = threading.Event()
 
     def watch(self, listener: Listener) -> None:
@@ -81,6 +82,7 @@ class RecipeRun:
             record_state = lambda: journal.emit("sim_truth", **backend.truth())  # noqa: E731
         try:
             with backend:
-                return run(self.root, self.ctx, str(self.loaded.path), record_state, self._stop.is_set)
+                return run(self.root, self.ctx, str(self.loaded.path), record_state, self._stop.is_set,
+                           self.loaded.params)
         finally:
             journal.close()

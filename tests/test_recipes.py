@@ -206,6 +206,7 @@ def test_the_compiler_fixes_each_wait_until_s_threshold_and_what_it_looks_at(cor
                       f"  - wait_until: {{recognizer: water_boiling}}\n")
     shared = Bound()
     first, second = compile_recipe(load_recipe(recipe), {"water_boiling": shared}).steps
+    first, second = first.looking, second.looking
     assert (first.watcher.threshold, first.look_at) == (0.6, "pan")
     assert (second.watcher.threshold, second.look_at) == (0.8, "pot")
     assert first.watcher is not second.watcher and shared.threshold == 0.8

@@ -1,11 +1,12 @@
-"""The leaf states a recipe's steps become: stove and robot actions, waits, and waiting on a recognizer."""
+"""The leaf states a recipe's steps become: stove and robot actions, waits, waiting on a recognizer, and
+asking the operator."""
 
 from __future__ import annotations
 
 from typing import Protocol
 
 from cookbot.executive.state import Context, Outcome, State
-from cookbot.hal import Frame, HardwareFault, Motion, MotionStatus
+from cookbot.hal import Frame, HardwareFault, Motion, MotionStatus, OperatorRequest
 from cookbot.hal.verbs import VERBS
 
 #: How often (clock seconds) a running motion is polled: a signal or a time limit cuts it within this.
@@ -116,6 +117,66 @@ class Reading(Protocol):
     done: bool
 
 
+class Looking:
+    """A watcher fed from the camera, for the states that wait on a recognizer (`WaitUntil`, and a
+    ``repeat`` until one): aimed once, every frame journalled as a ``reading``, ``recognized`` once it is
+    done, and no frame for ``ctx.camera_timeout`` seconds a camera fault."""
+
+    def __init__(self, name: str, watcher: Watcher | None, look_at: str | None = None):
+        self.name, self.watcher, self.look_at = name, watcher, look_at
+        self.last_frame_at = 0.0
+        self.reading: Reading | None = None
+
+    def begin(self, ctx: Context) -> None:
+        """Start afresh: the watcher reset, the camera aimed at what it watches, a frame due from now."""
+        self.watcher.reset()
+        ctx.journal.emit("watching", recognizer=self.name, threshold=self.watcher.threshold, look_at=self.look_at)
+        ctx.backend.camera.watch(self.name, self.look_at)
+        self.last_frame_at = ctx.now()
+        self.reading = None
+
+    @property
+    def done(self) -> bool:
+        return self.reading is not None and self.reading.done
+
+    def feed(self, ctx: Context, most: int | None = None) -> int:
+        """Feed the frames the camera has (at most ``most``) until the watcher is done; return how many."""
+        camera, fed = ctx.backend.camera, 0
+        while not self.done and (most is None or fed < most):
+            frame = camera.read()
+            if frame is None:
+                break
+            fed += 1
+            self.last_frame_at = ctx.now()
+            self.reading = self.watcher.update(frame)
+            eta = self.watcher.eta(self.reading.average)
+            ctx.journal.emit("reading", recognizer=self.name, frame_time=round(frame.timestamp, 6),
+                             value=round(self.reading.value, 6), average=round(self.reading.average, 6),
+                             eta=None if eta is None else round(eta, 3))
+            if self.reading.done:
+                ctx.journal.emit("recognized", recognizer=self.name, average=round(self.reading.average, 6),
+                                 threshold=self.watcher.threshold)
+        return fed
+
+    def expect_frame(self, ctx: Context) -> None:
+        """A frame is due from now (after a pass in which the camera was not read)."""
+        self.last_frame_at = ctx.now()
+
+    def wait_for_frame(self, ctx: Context) -> None:
+        """Ask to be woken for the next frame; raise `HardwareFault` if none came for ``ctx.camera_timeout``."""
+        deadline = self.last_frame_at + ctx.camera_timeout
+        if ctx.now() >= deadline:
+            raise HardwareFault(f"no camera frame for {ctx.camera_timeout:g} s while waiting for '{self.name}'")
+        next_time = ctx.backend.camera.next_frame_time()
+        ctx.wake_at(min(next_time if next_time is not None else ctx.now() + 0.05, deadline))
+
+    def progress(self, ctx: Context) -> dict:
+        if self.reading is None:
+            return {"fraction": 0.0}
+        return {"fraction": min(max(self.reading.average / self.watcher.threshold, 0.0), 1.0),
+                "value": self.reading.average, "eta": self.watcher.eta(self.reading.average)}
+
+
 class WaitUntil(State):
     """Feed camera frames to a watcher until its reading is done (its average reached its threshold).
 
@@ -129,40 +190,55 @@ class WaitUntil(State):
     def __init__(self, label: str, name: str, watcher: Watcher | None, look_at: str | None = None,
                  line: int | None = None):
         super().__init__(label, line)
-        self.name, self.watcher, self.look_at = name, watcher, look_at
-        self.last_frame_at = 0.0
-        self.reading: Reading | None = None
+        self.looking = Looking(name, watcher, look_at)
 
     def start(self, ctx: Context) -> None:
-        self.watcher.reset()
-        ctx.backend.camera.watch(self.name, self.look_at)
-        self.last_frame_at = ctx.now()
-        self.reading = None
+        self.looking.begin(ctx)
 
     def tick(self, ctx: Context) -> Outcome | None:
-        camera = ctx.backend.camera
-        frame = camera.read()
-        while frame is not None:
-            self.last_frame_at = ctx.now()
-            self.reading = self.watcher.update(frame)
-            eta = self.watcher.eta(self.reading.average)
-            ctx.journal.emit("reading", recognizer=self.name, frame_time=round(frame.timestamp, 6),
-                             value=round(self.reading.value, 6), average=round(self.reading.average, 6),
-                             eta=None if eta is None else round(eta, 3))
-            if self.reading.done:
-                ctx.journal.emit("recognized", recognizer=self.name, average=round(self.reading.average, 6),
-                                 threshold=self.watcher.threshold)
-                return Outcome.SUCCEEDED
-            frame = camera.read()
-        deadline = self.last_frame_at + ctx.camera_timeout
-        if ctx.now() >= deadline:
-            raise HardwareFault(f"no camera frame for {ctx.camera_timeout:g} s while waiting for '{self.name}'")
-        next_time = camera.next_frame_time()
-        ctx.wake_at(min(next_time if next_time is not None else ctx.now() + 0.05, deadline))
+        self.looking.feed(ctx)
+        if self.looking.done:
+            return Outcome.SUCCEEDED
+        self.looking.wait_for_frame(ctx)
         return None
 
     def progress(self, ctx: Context) -> dict:
-        if self.reading is None:
-            return {"fraction": 0.0}
-        return {"fraction": min(max(self.reading.average / self.watcher.threshold, 0.0), 1.0),
-                "value": self.reading.average, "eta": self.watcher.eta(self.reading.average)}
+        return self.looking.progress(ctx)
+
+
+#: How often (clock seconds) an unanswered question to the operator is polled.
+OPERATOR_POLL = 0.1
+
+
+class Confirm(State):
+    """Ask the operator to do something and wait for their answer (FlexBE's operator autonomy): yes
+    carries on, no fails the step. The question and the answer, with who gave it, are journalled."""
+
+    kind = "confirm"
+
+    def __init__(self, label: str, message: str, line: int | None = None):
+        super().__init__(label, line)
+        self.message = message
+        self.request: OperatorRequest | None = None
+        self.asked_at = 0.0
+
+    def start(self, ctx: Context) -> None:
+        if ctx.operator is None:
+            raise HardwareFault(f"no operator to ask '{self.message}'")
+        ctx.journal.emit("operator_asked", step=self.label, message=self.message)
+        self.asked_at = ctx.now()
+        self.request = ctx.operator.ask(self.message)
+
+    def tick(self, ctx: Context) -> Outcome | None:
+        answer = self.request.answer
+        if answer is None:
+            ctx.wake_at(ctx.now() + OPERATOR_POLL)
+            return None
+        ctx.journal.emit("operator_answered", step=self.label, answer="yes" if answer else "no",
+                         by=ctx.operator.name, after=round(ctx.now() - self.asked_at, 3))
+        if not answer:
+            raise HardwareFault(f"the operator answered no to '{self.message}'")
+        return Outcome.SUCCEEDED
+
+    def cancel(self, ctx: Context) -> None:
+        self.request.withdraw()

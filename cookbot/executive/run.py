@@ -122,13 +122,14 @@ def safe_stop(backend: Backend, journal: Journal) -> None:
 
 
 def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None] | None = None,
-        stop: Callable[[], bool] = lambda: False) -> Ending:
+        stop: Callable[[], bool] = lambda: False, params: dict | None = None) -> Ending:
     """Run a compiled recipe to its end. Whatever ends it other than success --
     a fault, an abort, a signal, ``stop()`` turning true, a journal that
     cannot be written, a bug -- the safe stop runs before this returns.
 
     ``record_state``, if given, journals the backend's final state (the
-    sim's ground truth) after any safe stop, before ``run_finished``. The
+    sim's ground truth) after any safe stop, before ``run_finished``;
+    ``params``, the recipe's parameter values, go into ``run_started``. The
     stop signals are caught until ``run_finished`` is written, so a second
     Ctrl-C cannot cut the safe stop short.
     """
@@ -136,7 +137,8 @@ def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None]
     received: list[int] = []
     outcome, reason = Outcome.FAILED, None
     with handling_stop_signals(lambda signum, frame: received.append(signum)):
-        journal.emit("run_started", recipe=recipe, backend=ctx.backend.name, cookbot=__version__)
+        journal.emit("run_started", recipe=recipe, backend=ctx.backend.name, cookbot=__version__,
+                     **({"params": params} if params else {}))
         try:
             outcome = execute(root, ctx, lambda: bool(received) or stop() or not journal.writable())
             if outcome is Outcome.PREEMPTED and received:

@@ -12,7 +12,7 @@ import enum
 from dataclasses import dataclass, field
 
 from cookbot.executive.journal import Journal
-from cookbot.hal import Backend, HardwareFault
+from cookbot.hal import Backend, HardwareFault, Operator
 
 
 class Outcome(str, enum.Enum):
@@ -21,14 +21,22 @@ class Outcome(str, enum.Enum):
     PREEMPTED = "preempted"  # cancelled from outside (Ctrl-C, SIGTERM)
     FAILED = "failed"  # a fault: an action or sensor failed
 
+    @property
+    def recoverable(self) -> bool:
+        """Whether a recipe's ``retry`` or ``on_failure`` may handle it: a failure or an abort, never a
+        preemption (a stop signal goes straight to the safe stop)."""
+        return self in (Outcome.FAILED, Outcome.ABORTED)
+
 
 @dataclass
 class Context:
-    """What every state may use: the backend, the journal, the camera's timeout, and wake-up requests."""
+    """What every state may use: the backend, the journal, the camera's timeout, the person a ``confirm``
+    asks (None: no one to ask), and wake-up requests."""
 
     backend: Backend
     journal: Journal
     camera_timeout: float = 5.0
+    operator: Operator | None = None
     wake_times: list[float] = field(default_factory=list)
 
     def now(self) -> float:

@@ -131,6 +131,36 @@ class Camera(Protocol):
         ...
 
 
+class OperatorRequest(Protocol):
+    """A question put to the operator, held like a `Motion`: polled through `answer`, which never blocks,
+    and taken back by `withdraw`."""
+
+    @property
+    def answer(self) -> bool | None:
+        """True once the operator has said it is done, False if they declined, None while unanswered.
+
+        Raises `HardwareFault` when no answer can come any more (the terminal's input closed, the
+        service went away).
+        """
+        ...
+
+    def withdraw(self) -> None:
+        """Take the question back (its step timed out or was cancelled); nothing once answered."""
+        ...
+
+
+class Operator(Protocol):
+    """A person a run may ask to do something and say when it is done, as FlexBE's operator autonomy
+    has it ("Put the egg in the pan", then Enter on the terminal, or an answer on a ROS 2 robot)."""
+
+    #: How the journal names who answered: ``terminal``, ``auto``, ``ros2``.
+    name: str
+
+    def ask(self, message: str) -> OperatorRequest:
+        """Put ``message`` to the operator and return at once."""
+        ...
+
+
 class Backend(Protocol):
     name: str
     robot: Robot
@@ -146,12 +176,13 @@ class Backend(Protocol):
 @dataclass(frozen=True)
 class Vocabulary:
     """The names a backend knows, so `cookbot validate --backend NAME` can refuse a recipe that could
-    only fail when the step is reached: burners, objects (to pick, place into, pour into, stir) and
-    arm poses."""
+    only fail when the step is reached: burners, objects (to pick, place into, pour into, stir), arm
+    poses, and the items it can set out in the kitchen (a recipe's ``needs:``)."""
 
     burners: tuple[str, ...]
     objects: tuple[str, ...]
     poses: tuple[str, ...]
+    items: tuple[str, ...] = ()
 
 
 @runtime_checkable

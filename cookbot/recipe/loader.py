@@ -1,14 +1,17 @@
 """Loading recipes: safe YAML, every error found at once, each as ``file:line:column: message``.
 
-The YAML is read by `cookbot.yamlsource` (safe, with positions), then
-checked step by step and as a whole: unknown step kinds, bad fields and
-numbers out of range (`cookbot.limits`), recognizers that are missing,
-unreadable, without the recipe's ``encoder:`` or calibrated with another
-encoder, and a burner or arm used by two parallel branches at once.
+The YAML is read by `cookbot.yamlsource` (safe, with positions), its
+``$name`` values replaced by the recipe's parameters (with ``--set``
+overrides), then checked step by step and as a whole: unknown step kinds,
+bad fields and numbers out of range (`cookbot.limits`), unknown parameters,
+recognizers that are missing, unreadable, without the recipe's ``encoder:``
+or calibrated with another encoder, and a burner, arm, the camera or the
+operator used by two parallel branches at once.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -17,7 +20,8 @@ from pydantic import ValidationError
 
 from cookbot.errors import CookbotError
 from cookbot.recipe.schema import (
-    STEP_KINDS, ParallelStep, Recipe, RobotStep, SequenceStep, Step, StoveStep, WaitUntilStep,
+    STEP_KINDS, ConfirmStep, ParallelStep, Param, Recipe, RepeatStep, RetryStep, RobotStep, SequenceStep, Step, StepBase,
+    StoveStep, WaitUntilStep, param_value,
 )
 from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems, read_document
 
@@ -35,9 +39,17 @@ class LoadedRecipe:
     recipe: Recipe
     recognizers: dict[str, RecognizerSpec]
     positions: dict[Location, tuple[int, int]] = field(repr=False)
+    #: Each parameter's value for this run: its default, or what ``--set`` gave.
+    params: dict[str, str | int | float] = field(default_factory=dict)
 
     def line_of(self, location: Location) -> int:
         return nearest(self.positions, location)[0]
+
+
+#: Steps standing in for a list read on its own, so that the model around it can be checked.
+_PLACEHOLDER = [{"wait": 0}]
+#: The keys a step may hold besides its kind.
+_BESIDE_KIND = ("on_failure",)
 
 
 def _steps(document: Document, items: object, location: Location) -> list[Step]:
@@ -52,15 +64,48 @@ def _steps(document: Document, items: object, location: Location) -> list[Step]:
     return steps
 
 
-def _step(document: Document, item: object, location: Location) -> Step | None:
-    if not isinstance(item, dict) or len(item) != 1:
-        document.problem(location, "a step is a mapping with one key, its kind: "
-                                   f"{', '.join(STEP_KINDS)} (e.g. 'wait: 3min')")
+def _with_steps(document: Document, model: type[StepBase], key: str, body: object, location: Location):
+    """``{key: body}`` as ``model``, the ``steps`` list inside ``body`` read step by step so that each keeps its
+    own position; None (with the problems noted) if anything is wrong."""
+    steps = None
+    if isinstance(body, dict) and "steps" in body:
+        steps = _steps(document, body["steps"], location + (key, "steps"))
+        body = {**body, "steps": _PLACEHOLDER}
+    try:
+        value = model.model_validate({key: body})
+    except ValidationError as err:
+        pydantic_problems(document, location, err)
         return None
-    (kind, body), = item.items()
+    if not steps:  # their problems are noted
+        return None
+    inner = getattr(value, key)
+    return value.model_copy(update={key: inner.model_copy(update={"steps": steps})})
+
+
+def _step(document: Document, item: object, location: Location) -> Step | None:
+    kinds = [key for key in item if key not in _BESIDE_KIND] if isinstance(item, dict) else []
+    if len(kinds) != 1:
+        document.problem(location, "a step is a mapping with one key, its kind: "
+                                   f"{', '.join(STEP_KINDS)} (e.g. 'wait: 3min'), and optionally 'on_failure'")
+        return None
+    kind, = kinds
+    body = item[kind]
     if kind not in STEP_KINDS:
         document.problem(location + (kind,), f"unknown step kind '{kind}' (expected one of: {', '.join(STEP_KINDS)})")
         return None
+    failure = None
+    if "on_failure" in item:
+        failure = _with_steps(document, StepBase, "on_failure", item["on_failure"], location)
+        if failure is None:
+            return None
+    step = _kind(document, kind, body, location)
+    if step is None or failure is None:
+        return step
+    return step.model_copy(update={"on_failure": failure.on_failure})
+
+
+def _kind(document: Document, kind: str, body: object, location: Location) -> Step | None:
+    """The step of ``kind`` written ``body``, without what it holds beside its kind."""
     if kind == "sequence":
         children = _steps(document, body, location + (kind,))
         return SequenceStep.model_construct(sequence=children) if children else None
@@ -70,11 +115,29 @@ def _step(document: Document, item: object, location: Location) -> Step | None:
             return None
         branches = [_steps(document, branch, location + (kind, i)) for i, branch in enumerate(body)]
         return ParallelStep.model_construct(parallel=branches) if all(branches) else None
+    if kind in ("repeat", "retry"):
+        return _with_steps(document, STEP_KINDS[kind], kind, body, location)
     try:
-        return STEP_KINDS[kind].model_validate(item)
+        return STEP_KINDS[kind].model_validate({kind: body})
     except ValidationError as err:
         pydantic_problems(document, location, err)
         return None
+
+
+def nested(step: Step) -> list[tuple[Location, list[Step]]]:
+    """The lists of steps ``step`` holds, each with where it stands inside the step."""
+    lists: list[tuple[Location, list[Step]]] = []
+    if isinstance(step, SequenceStep):
+        lists.append((("sequence",), step.sequence))
+    elif isinstance(step, ParallelStep):
+        lists += [(("parallel", index), branch) for index, branch in enumerate(step.parallel)]
+    elif isinstance(step, RepeatStep):
+        lists.append((("repeat", "steps"), step.repeat.steps))
+    elif isinstance(step, RetryStep):
+        lists.append((("retry", "steps"), step.retry.steps))
+    if step.on_failure is not None:
+        lists.append((("on_failure", "steps"), step.on_failure.steps))
+    return lists
 
 
 def walk_steps(steps: list[Step], location: Location):
@@ -82,22 +145,22 @@ def walk_steps(steps: list[Step], location: Location):
     for index, step in enumerate(steps):
         here = location + (index,)
         yield step, here
-        if isinstance(step, SequenceStep):
-            yield from walk_steps(step.sequence, here + ("sequence",))
-        elif isinstance(step, ParallelStep):
-            for branch_index, branch in enumerate(step.parallel):
-                yield from walk_steps(branch, here + ("parallel", branch_index))
+        for where, children in nested(step):
+            yield from walk_steps(children, here + where)
 
 
 def resources(step: Step) -> set[str]:
-    """The burners, arms and camera a leaf step holds while it runs (``burner:all`` stands for every
-    burner): a `wait_until` reads the one head camera, whose frames two of them cannot share."""
+    """The burners, arms, camera and operator a step holds while it runs itself, not through the steps it
+    holds (``burner:all`` stands for every burner): a `wait_until`, or a `repeat` until a recognizer, reads the
+    one head camera, whose frames two of them cannot share; one person answers one question at a time."""
     if isinstance(step, StoveStep):
         return {f"burner:{step.stove.burner}"}
     if isinstance(step, RobotStep):
         return {f"arm:{step.robot.arm}"}
-    if isinstance(step, WaitUntilStep):
+    if isinstance(step, WaitUntilStep) or isinstance(step, RepeatStep) and step.repeat.until is not None:
         return {"camera:head"}
+    if isinstance(step, ConfirmStep):
+        return {"operator:person"}
     return set()
 
 
@@ -130,16 +193,24 @@ def _check_parallel(document: Document, step: ParallelStep, location: Location) 
     held: dict[str, int] = {}  # resource -> the first branch using it
     for branch_index, branch in enumerate(step.parallel):
         for child, child_location in walk_steps(branch, location + ("parallel", branch_index)):
-            if isinstance(child, (SequenceStep, ParallelStep)):
-                continue
             for resource in resources(child):
                 other = next((b for r, b in held.items() if b != branch_index and _conflict(r, resource)), None)
                 if other is not None:
                     kind, name = resource.split(":")
                     document.problem(child_location, f"{kind} '{name}' is also used by branch {other + 1} of this "
                                                      f"parallel block; parallel branches may not share "
-                                                     f"{'an' if kind == 'arm' else 'a'} {kind}")
+                                                     f"{'an' if kind in ('arm', 'operator') else 'a'} {kind}")
                 held.setdefault(resource, branch_index)
+
+
+def _check_repeat(document: Document, step: RepeatStep, location: Location) -> None:
+    """A repeat until a recognizer holds the camera for all its passes: no step inside may read it too."""
+    if step.repeat.until is None:
+        return
+    for child, child_location in walk_steps(step.repeat.steps, location + ("repeat", "steps")):
+        if "camera:head" in resources(child):
+            document.problem(child_location, f"this repeat watches '{step.repeat.until}' with the head camera for "
+                                             f"all its passes; a step inside it may not read the camera too")
 
 
 def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[str, RecognizerSpec]:
@@ -171,32 +242,98 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
     return specs
 
 
-def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend: str = "") -> LoadedRecipe:
-    """Read and check a recipe; raise `SourceErrors` listing every problem found. With the
-    ``vocabulary`` of a ``backend``, its burner, object and pose names are checked too."""
+def _watched(step: Step) -> list[tuple[Location, str]]:
+    """The recognizer a step watches, with where it is named."""
+    if isinstance(step, WaitUntilStep):
+        return [(("wait_until", "recognizer"), step.wait_until.recognizer)]
+    if isinstance(step, RepeatStep) and step.repeat.until is not None:
+        return [(("repeat", "until"), step.repeat.until)]
+    return []
+
+
+#: A value that is a parameter: ``$name``, the whole value.
+_REFERENCE = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
+
+
+def _params(document: Document, declared: object, overrides: dict[str, str]) -> tuple[dict[str, Param], dict]:
+    """The parameters declared, and each one's value: its default, or its ``--set`` override read as its
+    type. A parameter whose declaration is wrong keeps the value written, so that its references are not
+    reported a second time."""
+    if not isinstance(declared, dict):
+        declared = {}
+    values: dict[str, object] = {name: spec.get("default") if isinstance(spec, dict) else None
+                                 for name, spec in declared.items()}
+    try:  # the params field alone, checked by the model that declares it
+        params = Recipe.model_validate({"name": "-", "steps": _PLACEHOLDER, "params": declared}).params
+    except ValidationError as err:
+        pydantic_problems(document, (), err)
+        params = {}
+    values.update({name: param.value for name, param in params.items()})
+    for name, text in overrides.items():
+        where = ("params", name) if name in declared else ("params",)
+        if name not in declared:
+            known = ", ".join(declared) or "it declares none"
+            document.problem(where, f"--set {name}={text}: this recipe has no parameter '{name}' ({known})")
+        elif name in params:
+            try:
+                values[name] = param_value(params[name].type, text)
+            except ValueError as err:
+                document.problem(where, f"--set {name}={text}: {err}")
+    return params, values
+
+
+def _substituted(document: Document, data: object, values: dict[str, object], location: Location) -> object:
+    """``data`` with every ``$name`` value replaced by parameter ``name``'s; an unknown name is a problem."""
+    if isinstance(data, dict):
+        return {key: _substituted(document, value, values, location + (key,)) for key, value in data.items()}
+    if isinstance(data, list):
+        return [_substituted(document, value, values, location + (index,)) for index, value in enumerate(data)]
+    match = _REFERENCE.match(data) if isinstance(data, str) else None
+    if match is None:
+        return data
+    if match.group(1) not in values:
+        known = f"declared: {', '.join(values)}" if values else "declare it under 'params'"
+        document.problem(location, f"unknown parameter '{data}' ({known})")
+        return data
+    return values[match.group(1)]
+
+
+def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend: str = "",
+                params: dict[str, str] | None = None) -> LoadedRecipe:
+    """Read and check a recipe; raise `SourceErrors` listing every problem found. ``params`` (name -> text,
+    from ``--set``) override the recipe's parameters. With the ``vocabulary`` of a ``backend``, its burner,
+    object, pose and kitchen item names are checked too."""
     path = Path(path)
     document = read_document(path, "recipe")
     data = document.data
     if not isinstance(data, dict):
         document.problem((), "a recipe is a mapping with 'name', 'recognizers' and 'steps'")
         raise SourceErrors(document.problems)
-    header = {key: value for key, value in data.items() if key != "steps"}
-    steps = _steps(document, data.get("steps"), ("steps",))
+    declared, values = _params(document, data.get("params", {}), params or {})
+    header = {key: value for key, value in data.items() if key not in ("steps", "params")}
+    steps = _steps(document, _substituted(document, data.get("steps"), values, ("steps",)), ("steps",))
     try:
-        recipe = Recipe.model_validate({**header, "steps": [{"wait": 0}]})
-        recipe = recipe.model_copy(update={"steps": steps})
+        recipe = Recipe.model_validate({**header, "steps": _PLACEHOLDER})
+        recipe = recipe.model_copy(update={"steps": steps, "params": declared})
     except ValidationError as err:
         pydantic_problems(document, (), err)
         raise SourceErrors(document.problems) from None
     specs = _check_recognizers(document, recipe, path.parent)
     for step, location in walk_steps(steps, ("steps",)):
-        if isinstance(step, WaitUntilStep) and step.wait_until.recognizer not in recipe.recognizers:
-            document.problem(location + ("wait_until", "recognizer"),
-                             f"unknown recognizer '{step.wait_until.recognizer}' (declare it under 'recognizers')")
+        for where, name in _watched(step):
+            if name not in recipe.recognizers:
+                document.problem(location + where, f"unknown recognizer '{name}' (declare it under 'recognizers')")
         if isinstance(step, ParallelStep):
             _check_parallel(document, step, location)
+        if isinstance(step, RepeatStep):
+            _check_repeat(document, step, location)
         if vocabulary is not None:
             _check_names(document, step, location, vocabulary, backend)
+    if vocabulary is not None:
+        for index, item in enumerate(recipe.needs):
+            if item not in vocabulary.items:
+                document.problem(("needs", index), f"the {backend} kitchen has no '{item}' to set out "
+                                                   f"(it has: {', '.join(vocabulary.items)})")
     if document.problems:
         raise SourceErrors(document.problems)
-    return LoadedRecipe(path, recipe, specs, document.positions)
+    return LoadedRecipe(path, recipe, specs, document.positions, {name: values[name] for name in recipe.params})

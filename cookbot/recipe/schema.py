@@ -8,6 +8,13 @@ a list of steps. Each step is a one-key mapping whose key is its kind::
     - robot: {do: place, object: broccoli_sieve, into: pot}
     - wait: 3min
     - parallel: [[...steps...], [...steps...]]
+    - repeat: {steps: [...], until: onion_cooked, max: 40, timeout: 15min}
+    - retry: {attempts: 3, steps: [...]}
+    - confirm: "Put the egg in the pan"
+
+Any step may also hold ``on_failure: {steps: [...], then: continue}``
+beside its kind. A value written ``$name`` is the recipe's parameter
+``name`` (declared under ``params:``, set with ``--set name=value``).
 """
 
 from __future__ import annotations
@@ -16,11 +23,11 @@ import math
 import re
 from typing import Annotated, Literal, Union
 
-from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, field_validator, model_validator
 
 from cookbot.hal import POWERS
 from cookbot.hal.verbs import VERB_FIELDS, VERBS
-from cookbot.limits import MAX_SECONDS, Probability, Seconds, Strict, Strokes
+from cookbot.limits import MAX_SECONDS, Attempts, Passes, Probability, Seconds, Strict, Strokes
 
 _UNITS = {"ms": 0.001, "s": 1.0, "sec": 1.0, "min": 60.0, "h": 3600.0}
 _DURATION_PART = re.compile(r"\s*(\d+(?:\.\d+)?)\s*(ms|sec|s|min|h)\s*")
@@ -109,33 +116,159 @@ class WaitUntilCommand(Strict):
     on_timeout: Literal["abort", "continue"] = "abort"
 
 
-class StoveStep(Strict):
+class RepeatCommand(Strict):
+    """Run steps pass after pass until a recognizer fires (read after each pass, or while the steps run),
+    at most ``max`` passes; without ``until``, exactly ``max`` passes."""
+
+    steps: list[Step] = Field(min_length=1)
+    until: str | None = Field(default=None, min_length=1, description="a name from the recipe's recognizers")
+    max: Passes | None = Field(default=None, description="the most passes; reaching it without 'until' firing "
+                                                         "is a timeout")
+    read: Literal["during", "after_each"] = Field(
+        default="during", description="during: every frame while the steps run; after_each: one frame after "
+                                      "each pass (the onion protocol)")
+    threshold: Probability | None = Field(default=None, description="default: the recognizer's (0.8)")
+    look_at: str | None = Field(default=None, min_length=1, description="default: the recognizer's look_at")
+    timeout: Timeout | None = None
+    on_timeout: Literal["abort", "continue"] = "abort"
+
+    @model_validator(mode="after")
+    def _bounded(self) -> RepeatCommand:
+        if self.until is None and self.max is None:
+            raise ValueError("a repeat needs 'until' (a recognizer), 'max' (passes), or both")
+        if self.until is None:
+            extra = [name for name in ("threshold", "look_at") if getattr(self, name) is not None]
+            extra += ["read"] if "read" in self.model_fields_set else []
+            if extra:
+                raise ValueError(f"'{extra[0]}' goes with 'until'")
+        return self
+
+
+class RetryCommand(Strict):
+    """Run steps; if they fail or abort, start them again, up to ``attempts`` times in all."""
+
+    attempts: Attempts = Field(description="tries in all, the first included")
+    steps: list[Step] = Field(min_length=1)
+
+
+class ConfirmCommand(Strict):
+    """Ask the operator to do something and wait until they say it is done (or decline)."""
+
+    message: str = Field(min_length=1, description="what the operator is asked to do")
+    timeout: Timeout | None = None
+    on_timeout: Literal["abort", "continue"] = "abort"
+
+
+class OnFailure(Strict):
+    """What to do when the step beside it fails or aborts (never when the run is stopped by a signal)."""
+
+    steps: list[Step] = Field(min_length=1)
+    then: Literal["continue", "fail"] = Field(
+        default="continue", description="continue: the run goes on after these steps; fail: it ends as the "
+                                        "step did, after them (and the safe stop)")
+
+
+class StepBase(Strict):
+    """What every step may hold beside its kind."""
+
+    on_failure: OnFailure | None = None
+
+
+class StoveStep(StepBase):
     stove: StoveCommand
 
 
-class RobotStep(Strict):
+class RobotStep(StepBase):
     robot: RobotCommand
 
 
-class WaitStep(Strict):
+class WaitStep(StepBase):
     wait: Duration
 
 
-class WaitUntilStep(Strict):
+class WaitUntilStep(StepBase):
     wait_until: WaitUntilCommand
 
 
-class SequenceStep(Strict):
+class SequenceStep(StepBase):
     sequence: list[Step] = Field(min_length=1)
 
 
-class ParallelStep(Strict):
+class ParallelStep(StepBase):
     parallel: list[list[Step]] = Field(min_length=2, description="branches run together; each a list of steps")
 
 
-Step = Union[StoveStep, RobotStep, WaitStep, WaitUntilStep, SequenceStep, ParallelStep]
+class RepeatStep(StepBase):
+    repeat: RepeatCommand
+
+
+class RetryStep(StepBase):
+    retry: RetryCommand
+
+
+class ConfirmStep(StepBase):
+    confirm: ConfirmCommand | Annotated[str, Field(min_length=1)] = Field(
+        description="the message, or a mapping with message, timeout and on_timeout")
+
+    @field_validator("confirm", mode="after")
+    @classmethod
+    def _as_command(cls, value: ConfirmCommand | str) -> ConfirmCommand:
+        return ConfirmCommand(message=value) if isinstance(value, str) else value
+
+
+Step = Union[StoveStep, RobotStep, WaitStep, WaitUntilStep, SequenceStep, ParallelStep, RepeatStep, RetryStep,
+             ConfirmStep]
 STEP_KINDS = {"stove": StoveStep, "robot": RobotStep, "wait": WaitStep, "wait_until": WaitUntilStep,
-              "sequence": SequenceStep, "parallel": ParallelStep}
+              "sequence": SequenceStep, "parallel": ParallelStep, "repeat": RepeatStep, "retry": RetryStep,
+              "confirm": ConfirmStep}
+
+#: The types a parameter may have.
+PARAM_TYPES = ("string", "integer", "number", "duration")
+#: A parameter's name, as steps write it after ``$``.
+PARAM_NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
+
+
+def param_value(kind: str, value: object) -> str | int | float:
+    """A parameter's ``value`` (from the recipe, or the text of ``--set``) as its ``kind``; ValueError if it
+    is not one. A duration becomes seconds, checked as a wait is."""
+    if isinstance(value, bool):
+        raise ValueError(f"a parameter of type {kind} cannot be {str(value).lower()}")
+    if kind == "string":
+        if not isinstance(value, str):
+            raise ValueError(f"a string parameter takes text (got {value!r})")
+        return value
+    if kind == "duration":
+        seconds = parse_duration(value)
+        if not 0 <= seconds <= MAX_SECONDS:
+            raise ValueError(f"a duration is 0 to 24 h (got {value!r})")
+        return seconds
+    try:
+        number = int(value) if kind == "integer" and isinstance(value, (int, str)) else float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{'an' if kind == 'integer' else 'a'} {kind} parameter takes "
+                         f"{'a whole number' if kind == 'integer' else 'a number'} (got {value!r})") from None
+    if kind == "integer" and not isinstance(number, int):
+        raise ValueError(f"an integer parameter takes a whole number (got {value!r})")
+    if not math.isfinite(number):
+        raise ValueError(f"a parameter of type {kind} must be finite (got {value!r})")
+    return number
+
+
+class Param(Strict):
+    """A value the recipe's steps refer to as ``$name``, overridden with ``--set name=value``."""
+
+    type: Literal[PARAM_TYPES]  # type: ignore[valid-type]
+    default: str | int | float = Field(description="the value when no --set gives one")
+    description: str | None = None
+
+    @model_validator(mode="after")
+    def _default_has_the_type(self) -> Param:
+        param_value(self.type, self.default)
+        return self
+
+    @property
+    def value(self) -> str | int | float:
+        return param_value(self.type, self.default)
 
 
 class Recipe(Strict):
@@ -145,6 +278,11 @@ class Recipe(Strict):
     description: str | None = None
     encoder: str | None = Field(default=None, description="the encoder spec the recognizers were calibrated with")
     recognizers: dict[str, str] = Field(default_factory=dict, description="name -> recognizer file, relative to the recipe")
+    params: dict[Annotated[str, Field(pattern=PARAM_NAME)], Param] = Field(
+        default_factory=dict, description="name -> parameter; steps write $name for its value")
+    needs: list[Annotated[str, Field(min_length=1)]] = Field(
+        default_factory=list, description="what the kitchen must hold (vessels, tools, food): the sim sets out "
+                                          "these; default: its broccoli kitchen")
     steps: list[Step] = Field(min_length=1)
 
 
