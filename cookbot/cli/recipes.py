@@ -1,4 +1,4 @@
-"""Commands on recipes: run, validate, graph, schema."""
+"""Commands on recipes: run, validate, graph, schema, report."""
 
 from __future__ import annotations
 
@@ -8,8 +8,20 @@ import os
 import sys
 from pathlib import Path
 
-from cookbot.cli.options import ENCODER_HELP, add_recording_options, non_negative_int, positive
+from cookbot.cli.options import ENCODER_HELP, add_recording_options, non_negative_int, output_file, positive
 from cookbot.errors import CookbotError
+
+
+def _assignment(text: str) -> tuple[str, str]:
+    """``NAME=VALUE`` for ``--set``; the value is read as the parameter's type when the recipe is loaded."""
+    name, sep, value = text.partition("=")
+    if not sep or not name:
+        raise argparse.ArgumentTypeError(f"'{text}' is not NAME=VALUE (e.g. --set burner=back_left)")
+    return name, value
+
+
+def _params(args: argparse.Namespace) -> dict[str, str]:
+    return dict(args.set or [])
 
 
 def _vocabulary(backend: str | None):
@@ -28,7 +40,7 @@ def _validate(args: argparse.Namespace) -> int:
     failed = False
     for path in args.recipes:
         try:
-            loaded = load_recipe(path, _vocabulary(args.backend), args.backend or "")
+            loaded = load_recipe(path, _vocabulary(args.backend), args.backend or "", _params(args))
         except SourceErrors as err:
             print(err, file=sys.stderr)
             failed = True
@@ -47,7 +59,17 @@ def _graph(args: argparse.Namespace) -> int:
     from cookbot.recipe.compiler import compile_recipe
     from cookbot.recipe.loader import load_recipe
 
-    print(graph(compile_recipe(load_recipe(args.recipe)), args.format))
+    print(graph(compile_recipe(load_recipe(args.recipe, params=_params(args))), args.format))
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from cookbot.executive.report import draw, read_journal, summarize
+
+    summary = summarize(read_journal(args.journal))
+    draw(summary, args.out)
+    print(f"wrote {args.out}: {summary.recipe or 'a run'} ({summary.outcome}), {len(summary.series)} recognizers, "
+          f"{len(summary.bars)} steps and burner settings on {len(summary.lanes)} lanes")
     return 0
 
 
@@ -101,7 +123,18 @@ def _backend(args: argparse.Namespace, loaded):
         return Ros2Backend(config)
     from cookbot.hal.sim.backend import SimBackend
 
-    return SimBackend(seed=args.seed, gui=args.gui)
+    needs = loaded.recipe.needs
+    return SimBackend(seed=args.seed, gui=args.gui, **({"items": frozenset(needs)} if needs else {}))
+
+
+def _operator(args: argparse.Namespace, backend):
+    """Whom a confirm step asks: no one with --yes (every answer yes), else the backend's own operator
+    (a robot's, over ROS 2) if it has one, else the person at this terminal."""
+    from cookbot.hal.operators import AutoOperator, TerminalOperator
+
+    if args.yes:
+        return AutoOperator()
+    return getattr(backend, "operator", None) or TerminalOperator()
 
 
 def _print_results(lines: list[str]) -> None:
@@ -123,12 +156,12 @@ def _run(args: argparse.Namespace) -> int:
     from cookbot.recipe.loader import load_recipe
     from cookbot.runner import RecipeRun, load_watchers
 
-    loaded = load_recipe(args.recipe, _vocabulary(args.backend), args.backend)
+    loaded = load_recipe(args.recipe, _vocabulary(args.backend), args.backend, _params(args))
     log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
     try:
         backend = _backend(args, loaded)
         recipe_run = RecipeRun(loaded, backend, load_watchers(loaded, args.encoder, args.cache), log,
-                               args.camera_timeout)
+                               args.camera_timeout, _operator(args, backend))
     except BaseException:
         if log:
             log.close()
@@ -180,6 +213,10 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                       help="a camera with no frame for this long is a fault (default: 5)")
     run_.add_argument("--cache", type=Path, metavar="FILE", help="embedding cache for prompt texts")
     run_.add_argument("--plain", action="store_true", help="one line per event even on a terminal")
+    run_.add_argument("--yes", action="store_true",
+                      help="answer yes to every confirm step at once (for the sim and CI); otherwise the "
+                           "operator confirms each with Enter on this terminal")
+    _add_set(run_)
     run_.set_defaults(run=_run)
 
     val = commands.add_parser("validate", help="check recipes and report every error as file:line:column",
@@ -189,13 +226,31 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     val.add_argument("--backend", choices=("sim",),
                      help="also check burner, object and pose names against this backend's (sim: its kitchen); "
                           "'cookbot run --backend sim' checks them too, before anything moves")
+    _add_set(val)
     val.set_defaults(run=_validate)
 
     gr = commands.add_parser("graph", help="draw a recipe's compiled state machine",
                              description="Print the compiled state machine as Mermaid or Graphviz dot.")
     gr.add_argument("recipe", type=Path, metavar="RECIPE.yaml")
     gr.add_argument("--format", choices=("mermaid", "dot"), default="mermaid", help="(default: mermaid)")
+    _add_set(gr)
     gr.set_defaults(run=_graph)
 
     sch = commands.add_parser("schema", help="print the recipe language as JSON Schema (for editors)")
     sch.set_defaults(run=_schema)
+
+    rep = commands.add_parser(
+        "report", help="draw a run from its journal: recognizers over time, and the steps on a timeline",
+        description="Draw the last run in a journal (run --log FILE): each recognizer's value and average "
+                    "over time with its threshold, the moment it fired and, in the sim, the ground truth's "
+                    "moments; below, a timeline of the steps on each arm and burner, the camera, the timer "
+                    "and the operator.")
+    rep.add_argument("journal", type=Path, metavar="RUN.jsonl")
+    rep.add_argument("--out", required=True, type=output_file, metavar="REPORT.png",
+                     help="the picture to write: .png, .svg or .pdf")
+    rep.set_defaults(run=_report)
+
+
+def _add_set(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--set", action="append", type=_assignment, metavar="NAME=VALUE",
+                        help="give the recipe's parameter NAME this value instead of its default; repeatable")

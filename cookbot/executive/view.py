@@ -17,7 +17,7 @@ def _running_leaves(state: State) -> list[State]:
 
 
 #: Steps that only group others: the view shows what they hold, not them.
-_GROUPS = ("sequence", "time_limit")
+_GROUPS = ("sequence", "time_limit", "on_failure")
 
 
 def _line(event: dict) -> str | None:
@@ -29,7 +29,10 @@ def _line(event: dict) -> str | None:
         return f"{event['outcome']:<10}{event['step']}{reason}"
     if name == "recognized":
         return f"{'fired':<10}{event['recognizer']} (average {event['average']:.2f})"
-    if name in ("timeout", "step_cancelled", "safe_stop", "run_finished", "run_started"):
+    if name == "operator_asked":
+        return f"{'ask':<10}{event['message']}"
+    if name in ("timeout", "step_cancelled", "safe_stop", "run_finished", "run_started", "retry", "on_failure",
+                "operator_answered"):
         details = ", ".join(f"{k}={v}" for k, v in event.items() if k not in ("t", "wall", "run", "event"))
         return f"{name}  {details}"
     return None

@@ -1,0 +1,224 @@
+"""A picture of a run, drawn from its journal (``cookbot report``): each recognizer's value and average over
+time against its threshold, the moment it fired and, in the sim, the ground truth's moments; below them, a
+timeline of the steps on each arm, burner, the camera, the timer and the operator.
+
+`summarize` reads the events into plain data (what the tests check), `draw` makes the figure with
+matplotlib; every artist carries a ``gid`` (``average:water_boiling``, ``lane:arm right``...), so an SVG
+can be read back element by element.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from cookbot.errors import CookbotError
+
+#: How a step's kind maps to its timeline lane: a robot step's is its arm's (named by its action), a step that
+#: watches a recognizer is on the camera's from its ``watching`` event (a repeat without one is on none).
+_LANES = {"robot": "arm right", "wait_until": "", "repeat": "", "wait": "timer", "confirm": "operator"}
+#: The colour of a step's bar by how it ended.
+_COLOURS = {"succeeded": "#4c9a5b", "failed": "#c0392b", "aborted": "#e67e22", "preempted": "#7f8c8d",
+            "cancelled": "#95a5a6", "running": "#95a5a6"}
+#: What `draw` writes, by the file's suffix.
+FORMATS = (".png", ".svg", ".pdf")
+#: Burner levels as shades of red on the timeline.
+_HEAT = {"low": "#f5b7b1", "medium": "#ec7063", "high": "#b03a2e"}
+
+
+@dataclass
+class Series:
+    """One recognizer's readings in a run."""
+
+    times: list[float] = field(default_factory=list)
+    values: list[float | None] = field(default_factory=list)
+    averages: list[float | None] = field(default_factory=list)
+    threshold: float | None = None
+    fired: list[float] = field(default_factory=list)
+
+
+@dataclass
+class Bar:
+    """Something on the timeline: a step on a lane, or a burner's setting, from ``start`` to ``end``."""
+
+    lane: str
+    start: float
+    end: float
+    label: str
+    outcome: str
+
+
+@dataclass
+class RunSummary:
+    """What `draw` shows of one run."""
+
+    recipe: str
+    outcome: str
+    end: float
+    series: dict[str, Series]
+    bars: list[Bar]
+    #: The ground truth's moments (sim only): ``boiling_since``, ``butter_melted_at``... -> clock time.
+    truth: dict[str, float]
+
+    @property
+    def lanes(self) -> list[str]:
+        """The lanes in the order drawn: arms, burners, then camera, timer, operator."""
+        order = {"arm": 0, "burner": 1, "camera": 2, "timer": 3, "operator": 4}
+        return sorted({bar.lane for bar in self.bars}, key=lambda lane: (order[lane.split()[0]], lane))
+
+
+def read_journal(path: str | Path) -> list[dict]:
+    """The events of the last run in a journal file (a file may hold several runs, appended)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise CookbotError(f"{path}: no such journal file") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise CookbotError(f"{path}: cannot read the journal ({getattr(err, 'strerror', None) or err})") from None
+    events = []
+    for number, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            event = json.loads(line)
+        except json.JSONDecodeError as err:
+            raise CookbotError(f"{path}:{number}:{err.colno}: not a journal line ({err.msg})") from None
+        if not isinstance(event, dict) or not isinstance(event.get("event"), str) \
+                or not isinstance(event.get("t"), (int, float)):
+            raise CookbotError(f"{path}:{number}:1: not a journal line (an object with 'event' and 't')")
+        events.append(event)
+    if not events:
+        raise CookbotError(f"{path}: the journal is empty")
+    last = events[-1].get("run")
+    return [event for event in events if event.get("run") == last]
+
+
+def summarize(events: list[dict]) -> RunSummary:
+    """A run's journal events as what its picture shows."""
+    series: dict[str, Series] = {}
+    bars: list[Bar] = []
+    open_steps: dict[str, Bar] = {}  # label -> its bar, while the step runs
+    burners: dict[str, tuple[float, str]] = {}  # burner -> (since, power), while on
+    known_burners: set[str] = set()
+    truth: dict[str, float] = {}
+    recipe, outcome, end = "", "running", 0.0
+
+    def burner_to(burner: str, power: str, t: float) -> None:
+        if burner in burners:
+            since, was = burners.pop(burner)
+            bars.append(Bar(f"burner {burner}", since, t, was, was))
+        if power != "off":
+            burners[burner] = (t, power)
+
+    for event in events:
+        kind, t = event["event"], float(event["t"])
+        end = max(end, t)
+        if kind == "run_started":
+            recipe = str(event.get("recipe", ""))
+        elif kind == "run_finished":
+            outcome = str(event.get("outcome", ""))
+        elif kind == "watching":
+            series.setdefault(event["recognizer"], Series()).threshold = event.get("threshold")
+            if open_steps:
+                list(open_steps.values())[-1].lane = "camera"
+        elif kind == "reading":
+            s = series.setdefault(event["recognizer"], Series())
+            s.times.append(t)
+            s.values.append(event.get("value"))
+            s.averages.append(event.get("average"))
+        elif kind == "recognized":
+            s = series.setdefault(event["recognizer"], Series())
+            s.fired.append(t)
+            s.threshold = event.get("threshold", s.threshold)
+        elif kind == "step_started" and event.get("kind") in _LANES:
+            open_steps[event["step"]] = Bar(_LANES[event["kind"]], t, t, event["step"], "running")
+        elif kind == "action" and event.get("device") == "robot" and open_steps:
+            last = list(open_steps.values())[-1]
+            if last.lane.startswith("arm"):
+                last.lane = f"arm {event.get('arm', 'right')}"
+        elif kind == "action" and event.get("device") == "stove":
+            burner, power = str(event.get("burner")), str(event.get("power"))
+            if burner != "all":
+                known_burners.add(burner)
+            for name in sorted(known_burners | set(burners)) if burner == "all" else [burner]:
+                burner_to(name, power, t)
+        elif kind == "safe_stop" and event.get("device") == "stove" and event.get("done"):
+            for name in list(burners):
+                burner_to(name, "off", t)
+        elif kind in ("step_finished", "step_cancelled") and event.get("step") in open_steps:
+            bar = open_steps.pop(event["step"])
+            bar.end, bar.outcome = t, event.get("outcome", "cancelled")
+            bars.append(bar)
+        elif kind == "sim_truth":
+            truth.update({key: float(value) for key, value in event.items()
+                          if key.endswith(("_at", "_since")) and isinstance(value, (int, float))})
+    bars += [Bar(bar.lane, bar.start, end, bar.label, "running") for bar in open_steps.values()]
+    bars = [bar for bar in bars if bar.lane]
+    for name in list(burners):
+        burner_to(name, "off", end)
+    return RunSummary(recipe, outcome, end, series, sorted(bars, key=lambda b: b.start), truth)
+
+
+def _watched_truth(summary: RunSummary, s: Series) -> dict[str, float]:
+    """The ground truth's moments while ``s``'s recognizer was watched (with a margin after): those it
+    should have fired near."""
+    if not s.times:
+        return {}
+    start, stop = s.times[0], s.times[-1]
+    margin = 0.1 * (stop - start) + 30.0
+    return {key: t for key, t in summary.truth.items() if start - margin <= t <= stop + margin}
+
+
+def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
+    """Draw ``summary`` into ``out`` (PNG, SVG or PDF, by its suffix) and return it."""
+    out = Path(out)
+    if out.suffix.lower() not in FORMATS:
+        raise CookbotError(f"{out}: a report is {', '.join(FORMATS)}; name the file with one of these")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    lanes = summary.lanes
+    heights = [2.2] * len(summary.series) + [max(0.45 * len(lanes), 1.0)]
+    figure, axes = plt.subplots(len(heights), 1, figsize=(12, sum(heights) + 0.8), sharex=True, squeeze=False,
+                                gridspec_kw={"height_ratios": heights})
+    axes = [row[0] for row in axes]
+    figure.suptitle(f"{summary.recipe}: {summary.outcome} at t = {summary.end:.1f} s", fontsize=11)
+    for ax, (name, s) in zip(axes, summary.series.items()):
+        nan = [math.nan if v is None else v for v in s.values]
+        ax.plot(s.times, nan, ".", markersize=2, color="#85c1e9", label="value", gid=f"value:{name}")
+        ax.plot(s.times, [math.nan if v is None else v for v in s.averages], "-", color="#1f618d", linewidth=1.4,
+                label="average", gid=f"average:{name}")
+        if s.threshold is not None:
+            ax.axhline(s.threshold, color="#7d3c98", linestyle="--", linewidth=1, label=f"threshold {s.threshold:g}",
+                       gid=f"threshold:{name}")
+        for t in s.fired:
+            ax.axvline(t, color="#1e8449", linewidth=1.6, label=f"fired {t:.1f} s", gid=f"fired:{name}")
+        for key, t in _watched_truth(summary, s).items():
+            ax.axvline(t, color="#d35400", linestyle=":", linewidth=1.6, label=f"sim {key} {t:.1f} s",
+                       gid=f"truth:{name}:{key}")
+        ax.set_ylabel(name, fontsize=9)
+        ax.legend(loc="upper left", fontsize=7, ncol=3, framealpha=0.8)
+        ax.grid(alpha=0.3)
+    timeline = axes[-1]
+    for row, lane in enumerate(lanes):
+        for bar in (b for b in summary.bars if b.lane == lane):
+            colour = _HEAT.get(bar.outcome) if lane.startswith("burner") else _COLOURS.get(bar.outcome, "#95a5a6")
+            timeline.barh(row, max(bar.end - bar.start, summary.end / 2000), left=bar.start, height=0.7,
+                          color=colour, edgecolor="white", linewidth=0.5, gid=f"lane:{lane}")
+    timeline.set_yticks(range(len(lanes)), lanes, fontsize=8)
+    timeline.set_ylim(len(lanes) - 0.5, -0.5)
+    timeline.set_xlabel("clock time (s)")
+    timeline.grid(axis="x", alpha=0.3)
+    figure.tight_layout()
+    try:
+        figure.savefig(out, dpi=dpi)
+    except (OSError, ValueError) as err:
+        raise CookbotError(f"{out}: cannot write the report ({getattr(err, 'strerror', None) or err})") from None
+    finally:
+        plt.close(figure)
+    return out
