@@ -10,7 +10,10 @@ setup(
     packages=find_packages(include=["cookbot", "cookbot.*"]) + list(SHIPPED),
     package_dir=SHIPPED,
     package_data={
-        "cookbot._shipped.sim": ["pr2.urdf"],
+        "cookbot._shipped.sim": ["pr2.urdf", "ros2_robot.yaml"],
+        # The upstream interface files `cookbot ros2 setup` builds.
+        "cookbot.hal.ros2": ["interfaces/README.md", "interfaces/*/LICENSE", "interfaces/*/*/*.msg",
+                             "interfaces/*/*/*.srv", "interfaces/*/*/*.action"],
         "cookbot._shipped.weights": ["*.yaml", "*.json", "*.pt", "prompts/*.yaml"],
         "cookbot._shipped.recipes": ["*.yaml"],
     },

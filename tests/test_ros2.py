@@ -93,7 +93,7 @@ def test_camera_messages_become_frames_with_their_stamps(typestore):
                                  data=np.zeros(40, np.uint8)))
 
 
-def test_ros2_backend_without_rclpy_is_one_clear_line(tmp_path):
+def test_ros2_backend_config_errors_and_missing_rclpy_are_one_clear_line(tmp_path):
     recipe = tmp_path / "r.yaml"
     recipe.write_text("name: r\nsteps:\n  - stove: {burner: front_left, power: high}\n")
     run = [sys.executable, "-m", "cookbot.cli", "run", str(recipe), "--backend", "ros2"]
@@ -103,12 +103,12 @@ def test_ros2_backend_without_rclpy_is_one_clear_line(tmp_path):
     bad.write_text("cookbot_robot: 1\nstove: {a: {interface: pigeon, name: /x}}\n")
     invalid = subprocess.run(run + ["--config", str(bad)], capture_output=True, text=True, timeout=120)
     assert invalid.returncode == 2 and f"{bad}:2:" in invalid.stderr and "Traceback" not in invalid.stderr
-    result = subprocess.run(run + ["--config", str(EXAMPLE)], capture_output=True, text=True, timeout=120)
+    # As on a machine without ROS 2: rclpy cannot be found.
+    without_ros = [sys.executable, "-c", "import sys; sys.modules['rclpy'] = None; from cookbot.cli import main; "
+                   "sys.exit(main(sys.argv[1:]))", *run[3:], "--config", str(EXAMPLE)]
+    result = subprocess.run(without_ros, capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and "Traceback" not in result.stderr
-    try:
-        import rclpy  # noqa: F401
-    except ImportError:
-        assert "needs rclpy from ROS 2 Jazzy" in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert "needs rclpy from ROS 2 Jazzy" in result.stderr and len(result.stderr.strip().splitlines()) == 1
 
 
 def test_the_node_beats_and_turns_camera_messages_into_frames():

@@ -148,11 +148,12 @@ def test_robot_actions_and_their_failures():
         motion = robot.pick("broccoli_sieve", "right")
         assert motion.status is MotionStatus.RUNNING and backend.clock.now() == start  # started, not waited for
         settle(backend, motion, 60)
-        assert robot.held["right"] == "broccoli_sieve" and backend.clock.now() > start  # motions take time
+        assert robot.hands.held["right"] == "broccoli_sieve" and backend.clock.now() > start  # motions take time
         tool = kitchen.link_pose("r_gripper_tool_frame")[0]
         assert np.linalg.norm(kitchen.position("broccoli_sieve") - tool) < 0.1  # carried
         settle(backend, robot.place("broccoli_sieve", "pot", "right"), 60)
-        assert kitchen.contents.broccoli.in_water and robot.held["right"] is None
+        assert kitchen.contents.broccoli.in_water and robot.hands.held["right"] is None
+        assert kitchen.florets_in is None  # put in, not poured out
         with pytest.raises(HardwareFault, match="does not hold"):
             settle(backend, robot.place("broccoli_sieve", "pan", "right"), 60)
         with pytest.raises(HardwareFault, match="no 'wok'"):
@@ -165,6 +166,29 @@ def test_robot_actions_and_their_failures():
         assert np.allclose(kitchen.arm("r"), (-0.023593, 1.10728, -1.5566882, -2.124408, -1.4175, -1.8417, 0.21436))
         with pytest.raises(HardwareFault, match="unknown pose"):
             settle(backend, robot.move_to("dance", "right"), 60)
+    finally:
+        backend.kitchen.close()
+
+
+def test_the_grippers_pour_and_stir_by_what_the_arm_does():
+    """Pouring is a wrist roll over a vessel with the sieve held; a stir is a full turn of the held spatula."""
+    backend = SimBackend(seed=2)
+    try:
+        robot, kitchen = backend.robot, backend.kitchen
+        stirs = []
+        stir = kitchen.stir
+        kitchen.stir = lambda: (stirs.append(kitchen.now), stir())
+        settle(backend, robot.stir("pan", 2, "left"), 60)
+        assert stirs == []  # nothing held: the empty gripper turns in the air
+        settle(backend, robot.pick("broccoli_sieve", "right"), 60)
+        settle(backend, robot.place("broccoli_sieve", "pot", "right"), 60)
+        settle(backend, robot.pick("broccoli_sieve", "right"), 60)
+        assert kitchen.florets_in is None and not kitchen.contents.broccoli.in_water
+        settle(backend, robot.pour("broccoli_sieve", "pan", "right"), 60)
+        assert kitchen.florets_in == "pan"
+        settle(backend, robot.pick("spatula", "left"), 60)
+        settle(backend, robot.stir("pan", 3, "left"), 60)
+        assert len(stirs) == 3
     finally:
         backend.kitchen.close()
 
@@ -214,7 +238,7 @@ def test_nothing_grasped_when_the_gripper_closes_on_nothing():
     try:
         with pytest.raises(HardwareFault, match="nothing grasped: the right gripper closed on nothing at 'pot'"):
             settle(backend, backend.robot.pick("pot", "right"), 60)  # reachable, but it has no handle to close on
-        assert backend.robot.held["right"] is None
+        assert backend.robot.hands.held["right"] is None
     finally:
         backend.kitchen.close()
 

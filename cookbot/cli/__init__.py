@@ -2,7 +2,7 @@
 
 Each subcommand is a small function taking parsed arguments, registered
 with its parser in the module of its group (`perception`, `recipes`,
-`sim`); heavy modules are imported inside them so ``cookbot --help``
+`sim`, `ros2`); heavy modules are imported inside them so ``cookbot --help``
 answers at once. Bad input raises `CookbotError`, which `main` prints as
 one line with exit status 2.
 """
@@ -14,7 +14,7 @@ import os
 import sys
 
 from cookbot import __version__
-from cookbot.cli import perception, recipes, sim
+from cookbot.cli import perception, recipes, ros2, sim
 from cookbot.errors import CookbotError
 
 
@@ -32,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "recognizers their wait_until steps use.")
     parser.add_argument("--version", action="version", version=f"cookbot {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for group in (perception, recipes, sim):
+    for group in (perception, recipes, sim, ros2):
         group.add_commands(commands)
     return parser
 

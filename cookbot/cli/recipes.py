@@ -116,8 +116,11 @@ def _backend(args: argparse.Namespace, loaded):
             raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
         config = load_robot_config(args.config)
         if importlib.util.find_spec("rclpy") is None:
-            raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: install ROS 2 Jazzy and "
-                               "'source /opt/ros/jazzy/setup.bash' before running cookbot")
+            raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: pip install -e '.[ros2]' and run "
+                               "'cookbot ros2 setup', or 'source /opt/ros/jazzy/setup.bash' (docs/ros2.md)")
+        if importlib.util.find_spec("control_msgs") is None:
+            raise CookbotError("--backend ros2 needs the control_msgs interfaces: run 'cookbot ros2 setup' "
+                               "(docs/ros2.md)")
         from cookbot.hal.ros2.backend import Ros2Backend
 
         return Ros2Backend(config)

@@ -1,4 +1,4 @@
-"""Commands on the simulated PR2 kitchen: sim record, train-encoder."""
+"""Commands on the simulated PR2 kitchen: sim record, sim serve, train-encoder."""
 
 from __future__ import annotations
 
@@ -60,6 +60,50 @@ def _sim_record(args: argparse.Namespace) -> int:
     return 0
 
 
+def _fault(text: str):
+    """``reject-arm-goals``, ``abort-arm-goals-after=SECONDS`` or ``camera-silent-after=SECONDS``."""
+    name, _, value = text.partition("=")
+    if name == "reject-arm-goals" and not value:
+        return "reject_arm_goals", True
+    if name in ("abort-arm-goals-after", "camera-silent-after") and value:
+        return name.replace("-", "_"), positive(value)
+    raise argparse.ArgumentTypeError(f"'{text}' is not reject-arm-goals, abort-arm-goals-after=SECONDS or "
+                                     f"camera-silent-after=SECONDS")
+
+
+def _sim_serve(args: argparse.Namespace) -> int:
+    import importlib.util
+    import signal
+
+    from cookbot.executive.run import handling_stop_signals, signal_exit_status
+
+    missing = [m for m in ("rclpy", "control_msgs", "moveit_msgs") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise CookbotError(f"sim serve needs ROS 2 Jazzy with {', '.join(missing)}: pip install -e '.[ros2]' "
+                           f"and run 'cookbot ros2 setup' (docs/ros2.md)")
+    from cookbot.lab.kitchen_server import Faults, KitchenServer
+
+    server = KitchenServer(seed=args.seed, rate=args.rate, camera_size=args.camera_size,
+                           faults=Faults(**dict(args.fault)), dead_man=args.dead_man)
+    stopped_by: list[int] = []
+
+    def stop(signum: int, frame: object) -> None:
+        stopped_by.append(signum)
+        server.stop()
+
+    print(f"cookbot sim serve: the PR2 kitchen (seed {args.seed}) at {args.rate:g}x real time; "
+          f"Ctrl-C stops it", flush=True)
+    try:
+        with handling_stop_signals(stop):
+            server.run(until=args.duration)
+    finally:
+        server.close()
+    if stopped_by:
+        print(f"cookbot sim serve: stopped by {signal.Signals(stopped_by[0]).name}; every burner off", file=sys.stderr)
+        return signal_exit_status(stopped_by[0])
+    return 0
+
+
 def _train_encoder(args: argparse.Namespace) -> int:
     from cookbot.lab.encoder_training import train
 
@@ -73,7 +117,7 @@ def _train_encoder(args: argparse.Namespace) -> int:
 
 
 def add_commands(commands: argparse._SubParsersAction) -> None:
-    """Register sim (record) and train-encoder."""
+    """Register sim (record, serve) and train-encoder."""
     sim = commands.add_parser("sim", help="the PyBullet PR2 kitchen: record the paper's state changes",
                               description="The simulated PR2 kitchen.")
     sim_commands = sim.add_subparsers(dest="sim_command", required=True, metavar="COMMAND")
@@ -89,6 +133,29 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     rec.add_argument("--fps", type=positive, default=10.0, help="frames per simulated second (default: 10)")
     rec.add_argument("--size", type=positive_int, default=224, help="image width and height (default: 224)")
     rec.set_defaults(run=_sim_record)
+
+    serve = sim_commands.add_parser(
+        "serve", help="serve the kitchen over ROS 2, as the controllers and drivers of a PR2 would",
+        description="Run the PyBullet kitchen as ROS 2 nodes: FollowJointTrajectory servers for both arms and "
+                    "the head, GripperCommand servers, /compute_ik (moveit_msgs GetPositionIK), /joint_states, "
+                    "/clock, the head camera on /head_camera/image_raw and camera_info at 10 Hz of simulated "
+                    "time, a stove driver on /stove/<burner>/power with the dead man's switch on "
+                    "/cookbot/heartbeat, and the ground truth on /kitchen/truth. Then run a recipe against it: "
+                    "cookbot run recipes/broccoli.yaml --backend ros2 --config sim/ros2_robot.yaml "
+                    "(docs/ros2.md). Needs 'cookbot ros2 setup' once.")
+    serve.add_argument("--seed", type=non_negative_int, default=0, help="the kitchen's variation (default: 0)")
+    serve.add_argument("--rate", type=positive, default=1.0,
+                       help="simulated seconds per wall second; clients follow /clock (default: 1)")
+    serve.add_argument("--camera-size", type=positive_int, default=224, help="image width and height (default: 224)")
+    serve.add_argument("--dead-man", type=positive, default=2.0,
+                       help="wall seconds without a heartbeat after which every burner goes off (default: 2)")
+    serve.add_argument("--duration", type=positive, metavar="SECONDS",
+                       help="stop after this much simulated time (default: run until stopped)")
+    serve.add_argument("--fault", type=_fault, action="append", default=[], metavar="FAULT",
+                       help="show a fault, for testing an executive: reject-arm-goals, "
+                            "abort-arm-goals-after=SECONDS (of each goal), camera-silent-after=SECONDS "
+                            "(of simulated time); may be repeated")
+    serve.set_defaults(run=_sim_serve)
 
     tr = commands.add_parser(
         "train-encoder", help="train the small sim image-text model (openclip:cookbot-sim) on the CPU",

@@ -21,6 +21,7 @@ import json
 import math
 import os
 import sys
+import threading
 import uuid
 from collections.abc import Callable
 from datetime import datetime, timezone
@@ -123,9 +124,14 @@ class Journal:
         self.events: list[dict] = []
         #: Why the file could not be written, once that has happened; None while all is well.
         self.failure: str | None = None
+        self._emitting = threading.RLock()  # a backend may report (ground truth) from its own thread
 
     def emit(self, event: str, *, t: float | None = None, **fields: object) -> dict:
         """Record ``event`` at clock time ``t`` (default: now). Never raises for a failing file or listener."""
+        with self._emitting:
+            return self._emit(event, t, fields)
+
+    def _emit(self, event: str, t: float | None, fields: dict) -> dict:
         record = {"t": round(self.clock.now() if t is None else t, 6),
                   "wall": datetime.now(timezone.utc).isoformat(timespec="milliseconds").replace("+00:00", "Z"),
                   "run": self.run_id, "event": event, **fields}

@@ -33,11 +33,12 @@ def _wait(future, seconds: float, what: str):
 
 
 class RosClock:
-    """ROS time (simulated time under ``use_sim_time``), in seconds since the run began."""
+    """ROS time in seconds since the run began; under ``use_sim_time``, the simulator's own time, so the
+    journal's times and its ground truth's agree."""
 
-    def __init__(self, node):
+    def __init__(self, node, use_sim_time: bool):
         self.node = node
-        self._origin = self._ros_seconds()
+        self._origin = 0.0 if use_sim_time else self._ros_seconds()
 
     def _ros_seconds(self) -> float:
         return self.node.get_clock().now().nanoseconds * 1e-9
@@ -55,13 +56,15 @@ class RosClock:
 
 
 class RosCamera:
-    """The newest image on the configured topic, with sensor-data QoS, stamped by the message."""
+    """The newest image on the configured topic, with sensor-data QoS, stamped by the message; the head
+    aimed through its trajectory controller where the config has one."""
 
-    def __init__(self, node, config: RobotConfig, clock: RosClock):
+    def __init__(self, node, config: RobotConfig, clock: RosClock, robot: RosRobot):
         from rclpy.qos import qos_profile_sensor_data
         from sensor_msgs.msg import CompressedImage, Image
 
         self.clock, self._lock, self._latest, self._seen = clock, threading.Lock(), None, None
+        self.config, self.robot = config, robot
         kind = CompressedImage if config.camera.compressed else Image
         node.create_subscription(kind, config.camera.topic, self._receive, qos_profile_sensor_data)
 
@@ -70,7 +73,15 @@ class RosCamera:
             self._latest = message
 
     def watch(self, recognizer: str, look_at: str | None) -> None:
-        """One head camera, aimed by whoever drives the head: the robot's frames are taken as they come."""
+        """Turn the head towards ``look_at`` (a motion of its own, not waited for: the frames taken while it
+        turns count like any other); with no head in the config, the camera stays as it is aimed."""
+        head = self.config.head
+        if look_at is None or head is None:
+            return
+        if look_at not in self.config.objects:
+            raise HardwareFault(f"'{recognizer}' looks at '{look_at}', which the robot config's objects lack")
+        d = np.array(self.config.objects[look_at], float) - head.pivot
+        self.robot.aim(head.joints, [math.atan2(d[1], d[0]), math.atan2(-d[2], math.hypot(d[0], d[1]))])
 
     def read(self) -> Frame | None:
         with self._lock:
@@ -185,10 +196,20 @@ class RosRobot:
         self._Follow, self._Grip = FollowJointTrajectory, GripperCommand
         self._arms = {arm: ActionClient(node, FollowJointTrajectory, c.trajectory_action)
                       for arm, c in config.arms.items()}
+        self._head = None if config.head is None else ActionClient(node, FollowJointTrajectory,
+                                                                   config.head.trajectory_action)
         self._grippers = {arm: ActionClient(node, GripperCommand, c.gripper_action) for arm, c in config.arms.items()}
         self._joints: dict[str, float] = {}
         self._motions: list[RosMotion] = []
+        self._seen: dict[str, list[float]] = {}
         node.create_subscription(JointState, "/joint_states", self._receive_joints, 10)
+        if config.objects_topics is not None:
+            from geometry_msgs.msg import PointStamped
+
+            for name in config.objects:
+                node.create_subscription(PointStamped, f"{config.objects_topics}/{name}",
+                                         lambda m, n=name: self._seen.__setitem__(n, [m.point.x, m.point.y,
+                                                                                      m.point.z]), 10)
 
     def _receive_joints(self, message) -> None:
         self._joints.update(zip(message.name, message.position))
@@ -206,17 +227,23 @@ class RosRobot:
             raise HardwareFault(f"this robot has no {arm} arm")
         return self.config.arms[arm]
 
-    def _move_joints(self, arm: str, target) -> Plan:
-        config = self._arm(arm)
-        missing = [j for j in config.joints if j not in self._joints]
+    def _follow(self, client, action: str, joints: list[str], target) -> Plan:
+        missing = [j for j in joints if j not in self._joints]
         if missing:
             raise HardwareFault(f"no joint state for {missing[0]} on /joint_states")
-        start = [self._joints[j] for j in config.joints]
-        request = self._Follow.Goal(trajectory=joint_trajectory(self._types, config.joints, waypoints(start, target)))
-        result = (yield from self._goal(self._arms[arm], config.trajectory_action, request)).result
+        start = [self._joints[j] for j in joints]
+        request = self._Follow.Goal(trajectory=joint_trajectory(self._types, joints, waypoints(start, target)))
+        result = (yield from self._goal(client, action, request)).result
         if result.error_code != 0:
-            raise HardwareFault(f"{config.trajectory_action} aborted the motion (error {result.error_code}: "
-                                f"{result.error_string})")
+            raise HardwareFault(f"{action} aborted the motion (error {result.error_code}: {result.error_string})")
+
+    def _move_joints(self, arm: str, target) -> Plan:
+        config = self._arm(arm)
+        yield from self._follow(self._arms[arm], config.trajectory_action, config.joints, target)
+
+    def aim(self, joints: list[str], angles: list[float]) -> RosMotion:
+        """Turn the head to ``angles`` (pan, tilt), alongside whatever else moves."""
+        return self._start(self._follow(self._head, self.config.head.trajectory_action, joints, angles))
 
     def _gripper(self, arm: str, position: float) -> Plan:
         config = self._arm(arm)
@@ -249,7 +276,7 @@ class RosRobot:
     def _where(self, obj: str) -> np.ndarray:
         if obj not in self.config.objects:
             raise HardwareFault(f"the robot config gives no position for '{obj}' (add it under 'objects')")
-        return np.array(self.config.objects[obj], float)
+        return np.array(self._seen.get(obj, self.config.objects[obj]), float)
 
     def _reach(self, arm: str, xyz) -> Plan:
         yield from self._move_joints(arm, (yield from self._solve(arm, xyz)))
@@ -265,6 +292,8 @@ class RosRobot:
         if (yield from self._gripper(arm, self._arm(arm).gripper_closed)) <= self._arm(arm).gripper_closed + 0.003:
             raise HardwareFault(f"nothing grasped: the {arm} gripper closed on nothing at '{obj}'")
         yield from self._reach(arm, spot + [0, 0, 0.15])
+        if arm in self.config.poses.get("carry", {}):  # out of the camera's way
+            yield from self._pose("carry", arm)
 
     def place(self, obj: str, into: str, arm: str) -> RosMotion:
         return self._start(self._place(into, arm))
@@ -272,6 +301,8 @@ class RosRobot:
     def _place(self, into: str, arm: str) -> Plan:
         yield from self._reach(arm, self._where(into) + [0, 0, 0.25])
         yield from self._gripper(arm, self._arm(arm).gripper_open)
+        if arm in self.config.poses.get("tuck", {}):
+            yield from self._pose("tuck", arm)
 
     def pour(self, obj: str, into: str, arm: str) -> RosMotion:
         return self._start(self._pour(into, arm))
@@ -287,9 +318,11 @@ class RosRobot:
 
     def _stir(self, target: str, times: int, arm: str) -> Plan:
         centre = self._where(target) + [0, 0, 0.15]
-        for _ in range(times):
-            for a in np.linspace(0, 2 * math.pi, 5)[:-1]:
-                yield from self._reach(arm, centre + 0.05 * np.array([math.cos(a), math.sin(a), 0]))
+        ring = [centre + 0.05 * np.array([math.cos(a), math.sin(a), 0.0]) for a in np.linspace(0, 2 * math.pi, 5)]
+        yield from self._reach(arm, ring[0])
+        for _ in range(times):  # a stir is a full turn around the vessel
+            for point in ring[1:]:
+                yield from self._reach(arm, point)
 
     def move_to(self, pose: str, arm: str) -> RosMotion:
         return self._start(self._pose(pose, arm))
@@ -315,9 +348,10 @@ class Ros2Backend:
 
     def __init__(self, config: RobotConfig):
         import rclpy
+        from rclpy.clock import Clock, ClockType
         from rclpy.executors import MultiThreadedExecutor
         from rclpy.parameter import Parameter
-        from std_msgs.msg import Empty
+        from std_msgs.msg import Empty, String
 
         rclpy.init()
         self.node = rclpy.create_node("cookbot", parameter_overrides=[
@@ -326,12 +360,29 @@ class Ros2Backend:
         self._executor.add_node(self.node)
         self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
         self._spinner.start()
-        self.clock = RosClock(self.node)
-        self.camera = RosCamera(self.node, config, self.clock)
+        self.clock = RosClock(self.node, config.use_sim_time)
         self.stove = RosStove(self.node, config)
         self.robot = RosRobot(self.node, config)
+        self.camera = RosCamera(self.node, config, self.clock, self.robot)
         beat = self.node.create_publisher(Empty, config.heartbeat.topic, 10)
-        self.node.create_timer(config.heartbeat.period, lambda: beat.publish(Empty()))
+        # On the wall clock: the beat must not stop when simulated time does (or stop when it runs fast).
+        self.node.create_timer(config.heartbeat.period, lambda: beat.publish(Empty()),
+                               clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._report: Callable[[dict], None] | None = None
+        if config.ground_truth_topic is not None:
+            self.node.create_subscription(String, config.ground_truth_topic, self._truth, 10)
+
+    def _truth(self, message) -> None:
+        import json
+
+        report = self._report
+        if report is not None:
+            truth = json.loads(message.data)
+            report({**truth, "t": self.clock.to_clock(truth["t"])})
+
+    def report_truth_to(self, report: Callable[[dict], None]) -> None:
+        """`cookbot.hal.GroundTruth`: a simulator's truth from ``ground_truth_topic``, where the config has one."""
+        self._report = report
 
     def __enter__(self) -> Ros2Backend:
         return self

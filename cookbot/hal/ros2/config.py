@@ -25,6 +25,16 @@ class Camera(Strict):
     compressed: bool = False
 
 
+class Head(Strict):
+    """The head's FollowJointTrajectory controller (pan, tilt), to aim the camera at what a step looks at."""
+
+    trajectory_action: str = "/head_traj_controller/follow_joint_trajectory"
+    joints: list[str] = Field(default_factory=lambda: ["head_pan_joint", "head_tilt_joint"], min_length=2,
+                              max_length=2)
+    pivot: list[float] = Field(min_length=3, max_length=3,
+                               description="[x, y, z] the head pans and tilts about, in the base frame")
+
+
 class Arm(Strict):
     """One arm's controllers: control_msgs FollowJointTrajectory and GripperCommand actions."""
 
@@ -73,15 +83,21 @@ class RobotConfig(Strict):
 
     cookbot_robot: Literal[1] = 1
     camera: Camera = Camera()
+    head: Head | None = Field(default=None, description="aims the camera at a recognizer's look_at object")
     arms: dict[Literal["left", "right"], Arm] = Field(default_factory=lambda: {"left": _pr2_arm("l"),
                                                                                 "right": _pr2_arm("r")})
     poses: dict[str, dict[Literal["left", "right"], list[float]]] = Field(default_factory=dict)
     ik_service: str | None = Field(default=None, description="moveit_msgs GetPositionIK service for Cartesian targets")
     objects: dict[str, list[float]] = Field(default_factory=dict,
                                             description="name -> [x, y, z] in the base frame, for pick and place")
+    objects_topics: str | None = Field(
+        default=None, description="prefix of geometry_msgs/PointStamped topics (PREFIX/NAME) where perception "
+                                  "says where each object is now; 'objects' holds until one arrives")
     stove: dict[str, Burner] = Field(min_length=1)
     heartbeat: Heartbeat = Heartbeat()
     use_sim_time: bool = False
+    ground_truth_topic: str | None = Field(
+        default=None, description="std_msgs/String JSON of a simulator's truth, journalled as sim_truth")
     server_timeout: float = Field(default=5.0, gt=0, description="s to wait for each action server")
     goal_timeout: float = Field(default=60.0, gt=0, description="s for a goal to finish")
 

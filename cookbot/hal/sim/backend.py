@@ -21,15 +21,13 @@ import numpy as np
 
 from cookbot.hal import ARM_JOINTS, POWERS, SLEEP_SLICE, Frame, HardwareFault, MotionStatus, Vocabulary
 from cookbot.hal.motions import Plan, PlannedMotion, together
+from cookbot.hal.sim.hands import GRASPABLE, OPEN, VESSELS, Hands, grasp_point
 from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 
 #: Named arm poses (right arm; the left mirrors).
 POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}
-#: Objects with a handle the gripper can close on.
-GRASPABLE = ("broccoli_sieve", "spatula")
 #: What a recipe may name in this kitchen (`cookbot validate --backend sim` checks it).
-VOCABULARY = Vocabulary(burners=tuple(BURNERS), objects=(*GRASPABLE, "pot", "pan"), poses=tuple(POSES))
-GRASP_REACH = 0.06  # m: an object's grasp point this close to the tool frame is grasped
+VOCABULARY = Vocabulary(burners=tuple(BURNERS), objects=(*GRASPABLE, *VESSELS), poses=tuple(POSES))
 IK_TOLERANCE = 0.03  # m: a target the arm gets no closer to than this is unreachable
 TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
 STEP = 0.1  # s: the longest step of simulated time
@@ -102,7 +100,7 @@ class SimCamera:
 
 
 class SimRobot:
-    """Arm actions by inverse kinematics, smooth joint-space motion and kinematic grasping.
+    """Arm actions by inverse kinematics and smooth joint-space motion; the grippers' effects are `Hands`'.
 
     Each verb returns a `PlannedMotion` at once; `step` (called by the sim
     clock) moves every running motion on, so two arms move at the same time.
@@ -111,8 +109,7 @@ class SimRobot:
     def __init__(self, kitchen: Kitchen):
         self.kitchen = kitchen
         self._motions: list[PlannedMotion] = []
-        self.held: dict[str, str | None] = {"left": None, "right": None}
-        self._grip_offset: dict[str, np.ndarray] = {}
+        self.hands = Hands(kitchen)
         p, k = kitchen.p, kitchen
         self._movable = [i for i in range(p.getNumJoints(k.robot, physicsClientId=k.client))
                          if p.getJointInfo(k.robot, i, physicsClientId=k.client)[2] != p.JOINT_FIXED]
@@ -121,17 +118,13 @@ class SimRobot:
         self._upper = [j[9] if j[8] < j[9] else math.pi for j in info]
         self._names = [j[1].decode() for j in info]
 
-    @staticmethod
-    def _side(arm: str) -> str:
-        return "l" if arm == "left" else "r"
-
-    def _solve(self, arm: str, target, down: bool = True) -> tuple[float, ...]:
+    def solve(self, arm: str, target, down: bool = True) -> tuple[float, ...]:
         """Joint angles putting the tool frame at ``target``, the gripper pointing down where it can; or a fault.
 
         Damped least squares on this arm's seven joints (PyBullet's Jacobian),
         within the joint limits; the result is checked by forward kinematics.
         """
-        k, p, side = self.kitchen, self.kitchen.p, self._side(arm)
+        k, p, side = self.kitchen, self.kitchen.p, Hands.side(arm)
         link = k.links[f"{side}_gripper_tool_frame"]
         mine = [self._names.index(f"{side}_{n}_joint") for n in ARM_JOINTS]
         lower, upper = np.array(self._lower)[mine], np.array(self._upper)[mine]
@@ -186,7 +179,7 @@ class SimRobot:
 
     def _move(self, arm: str, q, speed: float = 0.8) -> Plan:
         """Interpolate the arm to ``q`` in joint space as time is sent in; what it holds moves with it."""
-        k, side = self.kitchen, self._side(arm)
+        k, side = self.kitchen, Hands.side(arm)
         start = np.array(k.arm(side))
         goal = np.array(q)
         duration = max(float(np.max(np.abs(goal - start))) / speed, 0.3)
@@ -196,44 +189,26 @@ class SimRobot:
             elapsed += dt
             s = 0.5 - 0.5 * math.cos(math.pi * min(elapsed / duration, 1.0))  # smooth start and stop
             k.set_arm(side, start + s * (goal - start))
-            self._carry(arm)
-
-    def _carry(self, arm: str) -> None:
-        held = self.held[arm]
-        if held is not None:
-            tool = self.kitchen.link_pose(f"{self._side(arm)}_gripper_tool_frame")[0]
-            self.kitchen.place(held, tool + self._grip_offset[arm])
-
-    def _grasp_point(self, obj: str) -> np.ndarray:
-        if obj not in self.kitchen.bodies:
-            raise HardwareFault(f"there is no '{obj}' in this kitchen")
-        return self.kitchen.position(obj) + np.array([0.0, 0.0, 0.05])
-
-    def _fingers(self, arm: str, opening: float) -> None:
-        side = self._side(arm)
-        for finger in ("l", "r"):
-            self.kitchen.set_joint(f"{side}_gripper_{finger}_finger_joint", opening)
-            self.kitchen.set_joint(f"{side}_gripper_{finger}_finger_tip_joint", opening)
+            self.hands.follow(arm)
 
     def pick(self, obj: str, arm: str) -> PlannedMotion:
         return self._start(self._pick(obj, arm))
 
     def _pick(self, obj: str, arm: str) -> Plan:
-        if self.held[arm] is not None:
-            raise HardwareFault(f"the {arm} gripper already holds '{self.held[arm]}'")
-        grasp = self._grasp_point(obj)
-        self._fingers(arm, 0.5)
-        yield from self._move(arm, self._solve(arm, grasp + [0, 0, 0.12]))
-        yield from self._move(arm, self._solve(arm, grasp))
-        tool = self.kitchen.link_pose(f"{self._side(arm)}_gripper_tool_frame")[0]
-        handle = self.kitchen.position(obj) + [0.0, 0.0, 0.05]
-        if obj not in GRASPABLE or np.linalg.norm(tool - handle) > GRASP_REACH:
-            self._fingers(arm, 0.0)
+        if self.hands.held[arm] is not None:
+            raise HardwareFault(f"the {arm} gripper already holds '{self.hands.held[arm]}'")
+        if obj not in self.kitchen.bodies:
+            raise HardwareFault(f"there is no '{obj}' in this kitchen")
+        grasp = grasp_point(self.kitchen, obj)
+        self.hands.fingers(arm, OPEN)
+        yield from self._move(arm, self.solve(arm, grasp + [0, 0, 0.12]))
+        yield from self._move(arm, self.solve(arm, grasp))
+        if self.hands.close(arm) != obj:
+            self.hands.open(arm)  # what it closed on instead, if anything, is let go where it is
+            self.hands.fingers(arm, 0.0)
             raise HardwareFault(f"nothing grasped: the {arm} gripper closed on nothing at '{obj}'")
-        self._fingers(arm, 0.1)
-        self.held[arm], self._grip_offset[arm] = obj, self.kitchen.position(obj) - tool
-        yield from self._move(arm, self._solve(arm, grasp + [0, 0, 0.15]))
-        yield from self._move(arm, self._solve(arm, self._carry_point(arm)))
+        yield from self._move(arm, self.solve(arm, grasp + [0, 0, 0.15]))
+        yield from self._move(arm, self.solve(arm, self._carry_point(arm)))
 
     @staticmethod
     def _carry_point(arm: str) -> np.ndarray:
@@ -249,32 +224,21 @@ class SimRobot:
         return self._start(self._place(obj, into, arm))
 
     def _place(self, obj: str, into: str, arm: str) -> Plan:
-        if self.held[arm] != obj:
+        if self.hands.held[arm] != obj:
             raise HardwareFault(f"the {arm} gripper does not hold '{obj}'")
-        yield from self._move(arm, self._solve(arm, self._over(into)))
-        self._fingers(arm, 0.5)
-        self.held[arm] = None
-        base = self.kitchen.position(into)
-        self.kitchen.place(obj, (base[0], base[1], base[2] + 0.04))
-        broccoli = self.kitchen.contents.broccoli
-        if obj == "broccoli_sieve" and broccoli is not None:
-            broccoli.in_water = into == "pot"
+        yield from self._move(arm, self.solve(arm, self._over(into)))
+        self.hands.open(arm)
         yield from self._pose("tuck", arm)
 
     def pour(self, obj: str, into: str, arm: str) -> PlannedMotion:
         return self._start(self._pour(obj, into, arm))
 
     def _pour(self, obj: str, into: str, arm: str) -> Plan:
-        if self.held[arm] != obj:
+        if self.hands.held[arm] != obj:
             raise HardwareFault(f"the {arm} gripper does not hold '{obj}'")
-        q = self._solve(arm, self._over(into))
+        q = self.solve(arm, self._over(into))
         yield from self._move(arm, q)
-        tilted = (*q[:6], q[6] + 1.8)
-        yield from self._move(arm, tilted)
-        broccoli = self.kitchen.contents.broccoli
-        if obj == "broccoli_sieve" and broccoli is not None:
-            broccoli.in_water = False
-            self.kitchen.florets_in = into
+        yield from self._move(arm, (*q[:6], q[6] + 1.8))  # the wrist roll tips the florets out
         yield from self._move(arm, q)
 
     def stir(self, target: str, times: int, arm: str) -> PlannedMotion:
@@ -282,11 +246,11 @@ class SimRobot:
 
     def _stir(self, target: str, times: int, arm: str) -> Plan:
         centre = self._over(target) - [0, 0, 0.1]  # the spatula reaches the rest of the way down
-        for _ in range(times):
-            for a in np.linspace(0, 2 * math.pi, 5)[:-1]:
-                point = centre + 0.05 * np.array([math.cos(a), math.sin(a), 0.0])
-                yield from self._move(arm, self._solve(arm, point), speed=2.0)
-            self.kitchen.stir()
+        ring = [centre + 0.05 * np.array([math.cos(a), math.sin(a), 0.0]) for a in np.linspace(0, 2 * math.pi, 5)]
+        yield from self._move(arm, self.solve(arm, ring[0]), speed=2.0)
+        for _ in range(times):  # each full turn around the pan is a stir (`Hands`)
+            for point in ring[1:]:
+                yield from self._move(arm, self.solve(arm, point), speed=2.0)
 
     def move_to(self, pose: str, arm: str) -> PlannedMotion:
         return self._start(self._pose(pose, arm))
