@@ -1,4 +1,5 @@
-"""The leaf states: stove and robot actions, fixed waits, and waiting on a recognizer fed by a camera.
+"""The leaf states: stove and robot actions, fixed waits, waiting on a recognizer fed by a camera, and asking
+the operator.
 
 Each state is driven tick by tick here, as the executive's loop drives it
 (sleep until the earliest wake-up asked for), but with a bound on the ticks,
@@ -11,7 +12,8 @@ import numpy as np
 import pytest
 
 from conftest import AT_THRESHOLD, exact_spec
-from cookbot.executive.behaviours import MOTION_POLL, RobotAction, StoveAction, Wait, WaitUntil
+from cookbot.executive.behaviours import MOTION_POLL, Confirm, RobotAction, StoveAction, Wait, WaitUntil
+from cookbot.executive.composites import TimeLimit
 from cookbot.hal.clocks import VirtualClock
 from cookbot.executive.journal import Journal
 from cookbot.executive.state import Context, Outcome
@@ -422,3 +424,55 @@ def test_a_wait_ticked_after_its_time_has_passed_ends(ctx):
     assert wait.run_tick(ctx) is None
     ctx.backend.clock.sleep_until(4.5)  # ticked late: another step held the loop
     assert wait.run_tick(ctx) is Outcome.SUCCEEDED
+
+
+class Says:
+    """An operator who gives ``answer`` to every question at once, and remembers what was asked."""
+
+    name = "test"
+
+    def __init__(self, answer):
+        self.answer, self.asked = answer, []
+
+    def ask(self, message):
+        from cookbot.hal.operators import Answered
+
+        self.asked.append(message)
+        return Answered(self.answer)
+
+
+def test_confirm_asks_the_operator_and_journals_the_answer(ctx):
+    ctx.operator = Says(True)
+    assert drive(Confirm("confirm egg", "Put the egg in the pan"), ctx)[0] is Outcome.SUCCEEDED
+    assert ctx.operator.asked == ["Put the egg in the pan"]
+    assert [e["message"] for e in events(ctx, "operator_asked")] == ["Put the egg in the pan"]
+    assert [(e["answer"], e["by"]) for e in events(ctx, "operator_answered")] == [("yes", "test")]
+
+
+def test_confirm_answered_no_fails_the_step_and_with_no_operator_it_cannot_run(ctx):
+    ctx.operator = Says(False)
+    state = Confirm("confirm egg", "Put the egg in the pan")
+    assert drive(state, ctx)[0] is Outcome.FAILED
+    assert events(ctx, "step_finished")[-1]["reason"] == "the operator answered no to 'Put the egg in the pan'"
+    ctx.operator = None
+    assert drive(state, ctx)[0] is Outcome.FAILED
+    assert events(ctx, "step_finished")[-1]["reason"] == "no operator to ask 'Put the egg in the pan'"
+
+
+@pytest.mark.parametrize("policy, expected", [("abort", Outcome.ABORTED), ("continue", Outcome.SUCCEEDED)])
+def test_a_confirm_no_one_answers_times_out_and_is_withdrawn(ctx, policy, expected):
+    import os
+
+    from cookbot.hal.operators import TerminalOperator
+
+    read, write = os.pipe()
+    try:
+        ctx.operator = TerminalOperator(os.fdopen(read, closefd=False), prompt=open(os.devnull, "w"))
+        confirm = Confirm("confirm egg", "Put the egg in the pan")
+        outcome, times = drive(TimeLimit("limited", confirm, 2.0, policy), ctx)
+        assert outcome is expected and times[-1] == 2.0
+        os.write(write, b"\n")  # an answer after the time limit is nobody's
+        assert confirm.request.answer is None and not events(ctx, "operator_answered")
+    finally:
+        os.close(read)
+        os.close(write)

@@ -1,12 +1,14 @@
-"""The state machine runtime in process: composition, time limits, cancellation, journal, safe stop."""
+"""The state machine runtime in process: composition, time limits, repeats, retries and fallbacks, cancellation,
+journal, safe stop."""
 
 import json
 
 import pytest
 
-from cookbot.executive.behaviours import StoveAction, Wait
+from test_behaviours import camera_ctx, drive, events
+from cookbot.executive.behaviours import MOTION_POLL, StoveAction, Wait
 from cookbot.hal.clocks import VirtualClock, WallClock
-from cookbot.executive.composites import Parallel, Sequence, TimeLimit
+from cookbot.executive.composites import Fallback, Parallel, Repeat, Retry, Sequence, TimeLimit
 from cookbot.executive.journal import Journal
 from cookbot.executive.run import execute, run, safe_stop
 from cookbot.executive.state import Context, Outcome, State
@@ -139,3 +141,132 @@ def test_journal_lines_are_on_disk_as_soon_as_they_are_emitted(ctx):
         line = json.loads(handle.readline())
     assert line == {"t": 0.0, "wall": line["wall"], "run": ctx.journal.run_id, "event": "action",
                     "device": "stove", "burner": "front_left", "power": "high"}
+
+
+# ----- repeat, retry, on_failure -----
+
+#: Scaled values rising to the exact threshold (0.75) of `exact_spec`'s 3-frame window at the 5th frame.
+RISING = [0.5, 0.5, 0.5, 0.75, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+
+
+def test_repeat_reads_one_frame_after_each_pass_and_ends_the_pass_it_fired(tmp_path):
+    """The onion protocol: a stir, then one frame; the recognizer's average reaches 0.75 at its 5th frame."""
+    ctx, watcher = camera_ctx(tmp_path / "f", RISING)
+    calls = []
+    repeat = Repeat("stir until done", Sequence("pass", [Probe("stir", 3, calls=calls)]), "water_boiling", watcher,
+                    most=40, during=False)
+    assert drive(repeat, ctx)[0] is Outcome.SUCCEEDED
+    assert repeat.passes == 5 and calls.count(("start", "stir")) == 5
+    assert len(events(ctx, "reading")) == 5 and len(events(ctx, "recognized")) == 1
+
+
+def test_repeat_during_its_passes_reads_every_frame_and_still_finishes_the_pass(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "f", RISING)
+    repeat = Repeat("stir until done", Sequence("pass", [Wait("stir", 3.0)]), "water_boiling", watcher, during=True)
+    assert drive(repeat, ctx)[0] is Outcome.SUCCEEDED
+    fired = events(ctx, "recognized")[0]["t"]
+    assert fired == 4.0 and ctx.now() == 6.0 and repeat.passes == 2  # fired in the 2nd pass, which ran to its end
+    assert [r["frame_time"] for r in events(ctx, "reading")] == [0.0, 1.0, 2.0, 3.0, 4.0]
+
+
+@pytest.mark.parametrize("policy, expected", [("abort", Outcome.ABORTED), ("continue", Outcome.SUCCEEDED)])
+def test_repeat_at_its_most_passes_without_firing_applies_the_policy(tmp_path, policy, expected):
+    ctx, watcher = camera_ctx(tmp_path / "f", [0.5] * 10)
+    repeat = Repeat("r", Sequence("pass", [Wait("stir", 1.0)]), "water_boiling", watcher, most=3, during=False,
+                    on_timeout=policy)
+    assert drive(repeat, ctx)[0] is expected
+    assert [(e["passes"], e["policy"]) for e in events(ctx, "timeout")] == [(3, policy)]
+
+
+def test_repeat_without_a_recognizer_makes_exactly_its_passes(ctx):
+    calls = []
+    repeat = Repeat("three times", Sequence("pass", [Probe("stir", 1, calls=calls)]), most=3)
+    assert execute(repeat, ctx, lambda: False) is Outcome.SUCCEEDED
+    assert calls.count(("start", "stir")) == 3 and not [e for e in ctx.journal.events if e["event"] == "timeout"]
+
+
+def test_a_repeat_of_instant_steps_lets_the_clock_run_so_its_time_limit_ends_it(ctx):
+    repeat = Repeat("spin", Sequence("pass", [StoveAction("on", "front_left", "high")]), most=10_000)
+    outcome = execute(TimeLimit("limited", repeat, 2.0, "abort"), ctx, lambda: False)
+    assert outcome is Outcome.ABORTED and ctx.now() == 2.0 and repeat.passes == pytest.approx(2.0 / MOTION_POLL, abs=1)
+
+
+def test_repeat_stops_at_a_failing_pass(ctx):
+    calls = []
+    repeat = Repeat("r", Sequence("pass", [Probe("ok", 1, calls=calls), Probe("bad", 1, Outcome.FAILED, calls=calls)]),
+                    most=5)
+    assert execute(repeat, ctx, lambda: False) is Outcome.FAILED and calls.count(("start", "ok")) == 1
+
+
+class Flaky(State):
+    """Fails (a `HardwareFault`, as a robot's grasp does) its first ``failures`` times, then succeeds."""
+
+    def __init__(self, label, failures):
+        super().__init__(label)
+        self.failures, self.tries = failures, 0
+
+    def tick(self, ctx):
+        self.tries += 1
+        if self.tries <= self.failures:
+            raise HardwareFault(f"nothing grasped (try {self.tries})")
+        return Outcome.SUCCEEDED
+
+
+@pytest.mark.parametrize("failures, outcome", [(2, Outcome.SUCCEEDED), (3, Outcome.FAILED)])
+def test_retry_starts_again_until_its_attempts_are_spent(ctx, failures, outcome):
+    grasp = Flaky("grasp", failures)
+    assert execute(Retry("retry", Sequence("attempt", [grasp]), 3), ctx, lambda: False) is outcome
+    assert grasp.tries == min(failures + 1, 3)
+    retries = [(e["attempt"], e["of"], e["after"]) for e in ctx.journal.events if e["event"] == "retry"]
+    assert retries == [(2, 3, "failed"), (3, 3, "failed")][:grasp.tries - 1]
+
+
+def test_retry_does_not_retry_a_stop_signal(ctx):
+    calls = []
+    retry = Retry("retry", Sequence("attempt", [Probe("long", 100, calls=calls)]), 3)
+    ticks = iter(range(100))
+    assert execute(retry, ctx, lambda: next(ticks) == 3) is Outcome.PREEMPTED
+    assert calls == [("start", "long"), ("cancel", "long")]
+
+
+@pytest.mark.parametrize("body_outcome", [Outcome.FAILED, Outcome.ABORTED])
+def test_on_failure_runs_the_recovery_then_carries_on(ctx, body_outcome):
+    calls = []
+    fallback = Fallback("pick [on failure]", Probe("pick", 1, body_outcome, calls=calls),
+                        Sequence("on failure", [Probe("move away", 1, calls=calls)]))
+    root = Sequence("root", [fallback, Probe("next", 1, calls=calls)])
+    assert execute(root, ctx, lambda: False) is Outcome.SUCCEEDED
+    assert [label for call, label in calls if call == "start"] == ["pick", "move away", "next"]
+    assert [(e["step"], e["outcome"], e["then"]) for e in ctx.journal.events if e["event"] == "on_failure"] == [
+        ("pick", body_outcome.value, "continue")]
+
+
+def test_on_failure_then_fail_ends_the_run_as_the_step_did_and_the_safe_stop_still_runs(ctx):
+    calls = []
+    fallback = Fallback("pick", Flaky("pick", 1), Sequence("on failure", [Probe("move away", 1, calls=calls)]),
+                        then="fail")
+    root = Sequence("root", [StoveAction("on", "front_left", "high"), fallback, Probe("never", 1, calls=calls)])
+    outcome, reason, _ = run(root, ctx, "recipe.yaml")
+    assert outcome is Outcome.FAILED and reason == "nothing grasped (try 1)"
+    assert ("start", "move away") in calls and ("start", "never") not in calls
+    assert ctx.backend.stove.power["front_left"] == "off"
+    assert [e["event"] for e in ctx.journal.events][-4:] == ["safe_stop_started", "safe_stop", "safe_stop",
+                                                             "run_finished"]
+
+
+def test_a_recovery_that_fails_ends_the_block_and_a_stop_signal_skips_it(ctx):
+    fallback = Fallback("pick", Flaky("pick", 1), Sequence("on failure", [Flaky("move away", 1)]))
+    assert execute(fallback, ctx, lambda: False) is Outcome.FAILED
+    calls = []
+    fallback = Fallback("long", Probe("long", 100, calls=calls), Sequence("on failure", [Probe("r", 1, calls=calls)]))
+    ticks = iter(range(100))
+    assert execute(fallback, ctx, lambda: next(ticks) == 3) is Outcome.PREEMPTED
+    assert ("start", "r") not in calls and ("cancel", "long") in calls
+
+
+def test_a_cancel_during_the_recovery_reaches_the_recovery(ctx):
+    calls = []
+    fallback = Fallback("pick", Flaky("pick", 1), Sequence("on failure", [Probe("slow recovery", 100, calls=calls)]))
+    ticks = iter(range(100))
+    assert execute(fallback, ctx, lambda: next(ticks) == 3) is Outcome.PREEMPTED
+    assert calls == [("start", "slow recovery"), ("cancel", "slow recovery")]

@@ -303,3 +303,114 @@ def test_the_smallest_forms_are_accepted():
     assert len(recipe.steps) == 5 and recipe.steps[4].wait_until.timeout == 0.5
     timeout = recipe_json_schema()["$defs"]["WaitUntilCommand"]["properties"]["timeout"]["anyOf"]
     assert {"type": "number", "exclusiveMinimum": 0, "maximum": 86400} in timeout  # what editors see
+
+
+PARAMS_RECIPE = """name: blanched, with parameters
+params:
+  burner: {type: string, default: front_left}
+  blanch: {type: duration, default: 3min, description: how long the broccoli stays in}
+  strokes: {type: integer, default: 8}
+steps:
+  - stove: {burner: $burner, power: high}
+  - wait: $blanch
+  - robot: {do: stir, target: pan, times: $strokes}
+  - stove: {burner: all, power: off}
+"""
+
+
+def test_steps_take_their_parameters_defaults_or_what_set_gives(tmp_path):
+    path = tmp_path / "params.yaml"
+    path.write_text(PARAMS_RECIPE)
+    loaded = load_recipe(path)
+    assert loaded.params == {"burner": "front_left", "blanch": 180.0, "strokes": 8}
+    assert [s.label for s in compile_recipe(loaded).steps][:3] == [
+        "1. stove front_left high", "2. wait 3min", "3. robot stir pan x8"]
+    loaded = load_recipe(path, params={"burner": "back_left", "blanch": "2min", "strokes": "3"})
+    assert loaded.params == {"burner": "back_left", "blanch": 120.0, "strokes": 3}
+    assert [s.label for s in compile_recipe(loaded).steps][:3] == [
+        "1. stove back_left high", "2. wait 2min", "3. robot stir pan x3"]
+
+
+def test_a_set_that_names_no_parameter_or_gives_the_wrong_type_is_one_line_at_the_declaration(tmp_path):
+    path = tmp_path / "params.yaml"
+    path.write_text(PARAMS_RECIPE)
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, params={"burnr": "back_left", "blanch": "soon", "strokes": "2.5"})
+    assert str(err.value).splitlines() == [
+        f"{path}:2:1: --set burnr=back_left: this recipe has no parameter 'burnr' (burner, blanch, strokes)",
+        f"{path}:4:3: --set blanch=soon: bad duration 'soon': use a number and a unit (ms, s, min, h), e.g. 90s, "
+        f"3min, 1h 5min",
+        f"{path}:5:3: --set strokes=2.5: an integer parameter takes a whole number (got '2.5')"]
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, params={"strokes": "0"})  # a value of the right type is still checked where it goes
+    assert str(err.value) == f"{path}:9:36: robot.times: Input should be greater than or equal to 1 (got '$strokes')"
+
+
+def test_validate_run_and_graph_take_set_from_the_command_line(tmp_path, cookbot):
+    (tmp_path / "params.yaml").write_text(PARAMS_RECIPE)
+    checked = cookbot("validate", "params.yaml", "--set", "blanch=forever")
+    assert checked.returncode == 2 and checked.stderr.strip() == (
+        "params.yaml:4:3: --set blanch=forever: bad duration 'forever': use a number and a unit (ms, s, min, h), "
+        "e.g. 90s, 3min, 1h 5min")
+    malformed = cookbot("validate", "params.yaml", "--set", "blanch")
+    assert malformed.returncode == 2 and "'blanch' is not NAME=VALUE" in malformed.stderr
+    drawn = cookbot("graph", "params.yaml", "--set", "burner=back_right", "--set", "blanch=90s")
+    assert drawn.returncode == 0 and '"1. stove back_right high"' in drawn.stdout and '"2. wait 90s"' in drawn.stdout
+
+
+LOOPS_RECIPE = """name: loops
+encoder: openclip:ViT-B-32/openai
+recognizers: {{onion_cooked: {ok}}}
+steps:
+  - retry:
+      attempts: 3
+      steps: [{{robot: {{do: pick, object: spatula, arm: left}}}}]
+  - repeat: {{steps: [{{robot: {{do: stir, target: pan, arm: left}}}}], until: onion_cooked, max: 40,
+             timeout: 15min, read: after_each}}
+  - robot: {{do: pick, object: pan}}
+    on_failure: {{steps: [{{robot: {{do: move, pose: safe}}}}], then: fail}}
+  - confirm: {{message: Serve it, timeout: 5min, on_timeout: continue}}
+"""
+
+
+def test_the_compiler_and_graph_draw_repeat_retry_on_failure_and_confirm(corpus, tmp_path):
+    path = tmp_path / "loops.yaml"
+    path.write_text(LOOPS_RECIPE.format(ok=corpus / "ok.yaml"))
+    root = compile_recipe(load_recipe(path))
+    retry, limit, fallback, confirm = root.steps
+    assert (retry.label, retry.attempts) == ("1. retry (3 attempts)", 3)
+    repeat = limit.child
+    assert (repeat.label, repeat.most, repeat.during, limit.seconds) == (
+        "2. repeat until onion_cooked (max 40)", 40, False, 900.0)
+    assert (fallback.body.label, fallback.then, fallback.recovery.steps[0].label) == (
+        "3. robot pick pan", "fail", "3.on_failure.1. robot move to safe")
+    assert confirm.child.message == "Serve it" and confirm.on_timeout == "continue"
+    mermaid = graph(root, "mermaid").splitlines()
+    names = {label: name for name, label in
+             (re.fullmatch(r'  state "(.*)" as (s\d+)', line).groups()[::-1] for line in mermaid[2:]
+              if line.startswith("  state "))}
+    retry_node, stir = names["1. retry (3 attempts)"], names["1.1. robot pick spatula (left arm)"]
+    assert f"  {stir} --> {retry_node}: failed / aborted: try again" in mermaid
+    assert f"  {retry_node} --> safe_stop: failed 3 times" in mermaid
+    loop, check = names["2. repeat until onion_cooked (max 40)"], names["onion_cooked fired? [timeout 15min: abort]"]
+    assert f"  {check} --> {loop}: not yet" in mermaid and f"  {check} --> safe_stop: max passes / timeout: abort" in mermaid
+    pick, recovering = names["3. robot pick pan"], names["3. robot pick pan: on failure"]
+    assert f"  {pick} --> {recovering}: failed / aborted" in mermaid
+    assert f"  {names['3.on_failure.1. robot move to safe']} --> safe_stop: recovered, then: fail" in mermaid
+    assert mermaid[-1] == f"  {names['4. confirm: Serve it [timeout 5min: continue]']} --> [*]: succeeded"
+    assert "hexagon" in graph(root, "dot") and "diamond" in graph(root, "dot")
+
+
+def test_the_schema_covers_the_new_steps_and_their_short_forms():
+    schema = recipe_json_schema()
+    defs = schema["$defs"]
+    assert set(schema["properties"]) >= {"params", "needs"}
+    assert {"repeat", "retry", "confirm"} <= {kind for d in defs.values() for kind in d.get("properties", {})}
+    assert defs["RepeatCommand"]["properties"]["read"]["enum"] == ["during", "after_each"]
+    assert {"type": "string", "minLength": 1} in defs["ConfirmStep"]["properties"]["confirm"]["anyOf"]
+    on_failure = defs["RobotStep"]["properties"]["on_failure"]["anyOf"]
+    assert on_failure[0]["type"] == "array" and {"$ref": "#/$defs/OnFailure"} in on_failure
+    assert defs["OnFailure"]["properties"]["then"]["enum"] == ["continue", "fail"]
+    assert defs["Param"]["properties"]["type"]["enum"] == ["string", "integer", "number", "duration"]
+    recipe = Recipe.model_validate({"name": "r", "steps": [{"confirm": "Put the egg in", "on_failure": [{"wait": 1}]}]})
+    assert recipe.steps[0].confirm.message == "Put the egg in" and recipe.steps[0].on_failure.then == "continue"

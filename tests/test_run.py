@@ -170,3 +170,61 @@ def test_signals_preempt_every_running_state_and_stop_safely(kitchen, signum):
     assert {"2.1.1. wait 1h", "2.2.2. wait 2h"} <= cancelled
     assert events[-1]["outcome"] == "preempted" and signal.Signals(signum).name in events[-1]["reason"]
     assert [e["device"] for e in events if e["event"] == "safe_stop"] == ["stove", "robot"]
+
+
+def test_repeat_until_a_real_recognizer_reads_one_frame_after_each_pass(kitchen):
+    """The onion protocol on the replay backend: a stir, then one frame, until the recognizer fires."""
+    root, spec = kitchen
+    steps = [{"stove": {"burner": "front_right", "power": "high"}},
+             {"repeat": {"steps": [{"robot": {"do": "stir", "target": "pan", "times": 2}}],
+                         "until": "water_boiling", "max": 200, "read": "after_each"}},
+             {"stove": {"burner": "all", "power": "off"}}]
+    log = root / "repeat.jsonl"
+    result = run_cli("run", write_recipe(root, steps, encoder=spec), "--frames", root / "water_boiling_run",
+                     "--log", log)
+    assert result.returncode == 0, result.stderr + result.stdout
+    events = journal(log)
+    stirs = [e for e in events if e["event"] == "action" and e.get("do") == "stir"]
+    readings = [e for e in events if e["event"] == "reading"]
+    assert len(readings) == len(stirs) > 10  # exactly one frame per pass, frame after frame of the recording
+    assert [r["frame_time"] for r in readings] == sorted({r["frame_time"] for r in readings})
+    assert sum(e["event"] == "recognized" for e in events) == 1 and events[-1]["outcome"] == "succeeded"
+
+
+def test_a_repeat_that_never_fires_aborts_at_its_max_and_the_safe_stop_runs(kitchen):
+    root, spec = kitchen
+    steps = [{"stove": {"burner": "front_right", "power": "high"}},
+             {"repeat": {"steps": [{"robot": {"do": "stir", "target": "pan"}}], "until": "water_boiling", "max": 3,
+                         "read": "after_each"}}]
+    log = root / "never.jsonl"
+    result = run_cli("run", write_recipe(root, steps, encoder=spec), "--frames", root / "water_boiling_run",
+                     "--log", log)
+    assert result.returncode == 1
+    events = journal(log)
+    assert [(e["passes"], e["policy"]) for e in events if e["event"] == "timeout"] == [(3, "abort")]
+    assert events[-1]["outcome"] == "aborted" and any(e["event"] == "safe_stop" and e["device"] == "stove"
+                                                      for e in events)
+
+
+@pytest.mark.parametrize("then, status, outcome", [("continue", 0, "succeeded"), ("fail", 1, "failed")])
+def test_retry_then_on_failure_then_the_run_goes_on_or_ends_safely(kitchen, then, status, outcome):
+    """A burner the stove does not have fails every attempt; the recovery runs, then the recipe's choice."""
+    root, spec = kitchen
+    steps = [{"stove": {"burner": "front_left", "power": "high"}},
+             {"retry": {"attempts": 3, "steps": [{"stove": {"burner": "middle", "power": "high"}}]},
+              "on_failure": {"steps": [{"stove": {"burner": "front_left", "power": "low"}}], "then": then}},
+             {"wait": "1min"}]
+    log = root / f"retry_{then}.jsonl"
+    result = run_cli("run", write_recipe(root, steps, encoder=spec, recognizers=()), "--frames",
+                     root / "water_boiling_run", "--log", log)
+    assert result.returncode == status, result.stderr + result.stdout
+    events = journal(log)
+    assert [e["attempt"] for e in events if e["event"] == "retry"] == [2, 3]
+    assert [(e["outcome"], e["then"]) for e in events if e["event"] == "on_failure"] == [("failed", then)]
+    assert [e["power"] for e in events if e["event"] == "action" and e["burner"] == "front_left"] == ["high", "low"]
+    assert events[-1]["outcome"] == outcome
+    stops = [e for e in events if e["event"] == "safe_stop"]
+    assert [s["device"] for s in stops] == (["stove", "robot"] if status else [])
+    if status:
+        assert events[-1]["reason"] == "this stove has no burner 'middle' (it has front_left, front_right, " \
+                                       "back_left, back_right)"

@@ -162,7 +162,7 @@ def summarize(events: list[dict]) -> RunSummary:
     return RunSummary(recipe, outcome, end, series, sorted(bars, key=lambda b: b.start), truth)
 
 
-def _watched_truth(summary: RunSummary, s: Series) -> dict[str, float]:
+def truth_while_watched(summary: RunSummary, s: Series) -> dict[str, float]:
     """The ground truth's moments while ``s``'s recognizer was watched (with a margin after): those it
     should have fired near."""
     if not s.times:
@@ -198,7 +198,7 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
                        gid=f"threshold:{name}")
         for t in s.fired:
             ax.axvline(t, color="#1e8449", linewidth=1.6, label=f"fired {t:.1f} s", gid=f"fired:{name}")
-        for key, t in _watched_truth(summary, s).items():
+        for key, t in truth_while_watched(summary, s).items():
             ax.axvline(t, color="#d35400", linestyle=":", linewidth=1.6, label=f"sim {key} {t:.1f} s",
                        gid=f"truth:{name}:{key}")
         ax.set_ylabel(name, fontsize=9)

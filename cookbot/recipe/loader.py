@@ -21,7 +21,7 @@ from pydantic import ValidationError
 from cookbot.errors import CookbotError
 from cookbot.recipe.schema import (
     STEP_KINDS, ConfirmStep, ParallelStep, Param, Recipe, RepeatStep, RetryStep, RobotStep, SequenceStep, Step, StepBase,
-    StoveStep, WaitUntilStep, param_value,
+    PARAM_NAME, StoveStep, WaitUntilStep, param_value,
 )
 from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems, read_document
 
@@ -44,6 +44,19 @@ class LoadedRecipe:
 
     def line_of(self, location: Location) -> int:
         return nearest(self.positions, location)[0]
+
+
+#: What a reference to a parameter whose declaration is wrong reads as: the step holding it is not checked
+#: further, its parameter's problem being reported already.
+_BROKEN = object()
+
+
+def _holds_broken(value: object) -> bool:
+    if isinstance(value, dict):
+        return any(_holds_broken(item) for item in value.values())
+    if isinstance(value, list):
+        return any(_holds_broken(item) for item in value)
+    return value is _BROKEN
 
 
 #: Steps standing in for a list read on its own, so that the model around it can be checked.
@@ -71,6 +84,8 @@ def _with_steps(document: Document, model: type[StepBase], key: str, body: objec
     if isinstance(body, dict) and "steps" in body:
         steps = _steps(document, body["steps"], location + (key, "steps"))
         body = {**body, "steps": _PLACEHOLDER}
+    if _holds_broken(body):
+        return None
     try:
         value = model.model_validate({key: body})
     except ValidationError as err:
@@ -80,6 +95,14 @@ def _with_steps(document: Document, model: type[StepBase], key: str, body: objec
         return None
     inner = getattr(value, key)
     return value.model_copy(update={key: inner.model_copy(update={"steps": steps})})
+
+
+def _alias(document: Document, written: Location, read: Location) -> None:
+    """Know every position under ``written`` under ``read`` too: a short form, read as its long form, keeps
+    the lines it was written on."""
+    for where, position in list(document.positions.items()):
+        if where[:len(written)] == written:
+            document.positions[read + where[len(written):]] = position
 
 
 def _step(document: Document, item: object, location: Location) -> Step | None:
@@ -95,7 +118,11 @@ def _step(document: Document, item: object, location: Location) -> Step | None:
         return None
     failure = None
     if "on_failure" in item:
-        failure = _with_steps(document, StepBase, "on_failure", item["on_failure"], location)
+        recovery = item["on_failure"]
+        if isinstance(recovery, list):  # the short form: its steps alone
+            _alias(document, location + ("on_failure",), location + ("on_failure", "steps"))
+            recovery = {"steps": recovery}
+        failure = _with_steps(document, StepBase, "on_failure", recovery, location)
         if failure is None:
             return None
     step = _kind(document, kind, body, location)
@@ -117,6 +144,8 @@ def _kind(document: Document, kind: str, body: object, location: Location) -> St
         return ParallelStep.model_construct(parallel=branches) if all(branches) else None
     if kind in ("repeat", "retry"):
         return _with_steps(document, STEP_KINDS[kind], kind, body, location)
+    if _holds_broken(body):
+        return None
     try:
         return STEP_KINDS[kind].model_validate({kind: body})
     except ValidationError as err:
@@ -257,12 +286,14 @@ _REFERENCE = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
 
 def _params(document: Document, declared: object, overrides: dict[str, str]) -> tuple[dict[str, Param], dict]:
     """The parameters declared, and each one's value: its default, or its ``--set`` override read as its
-    type. A parameter whose declaration is wrong keeps the value written, so that its references are not
-    reported a second time."""
+    type; `_BROKEN` for one whose declaration is wrong."""
     if not isinstance(declared, dict):
         declared = {}
-    values: dict[str, object] = {name: spec.get("default") if isinstance(spec, dict) else None
-                                 for name, spec in declared.items()}
+    for name in [name for name in declared if not re.match(PARAM_NAME, str(name))]:
+        document.problem(("params", name), f"params: '{name}' cannot be a parameter's name (a letter or _, then "
+                                           f"letters, digits or _)")
+        declared = {key: value for key, value in declared.items() if key != name}
+    values: dict[str, object] = dict.fromkeys(declared, _BROKEN)
     try:  # the params field alone, checked by the model that declares it
         params = Recipe.model_validate({"name": "-", "steps": _PLACEHOLDER, "params": declared}).params
     except ValidationError as err:

@@ -171,7 +171,13 @@ class OnFailure(Strict):
 class StepBase(Strict):
     """What every step may hold beside its kind."""
 
-    on_failure: OnFailure | None = None
+    on_failure: OnFailure | None = Field(default=None, description="steps to run if this one fails or aborts: "
+                                                                   "a list, or a mapping with steps and then")
+
+    @field_validator("on_failure", mode="before")
+    @classmethod
+    def _list_is_steps(cls, value: object) -> object:
+        return {"steps": value} if isinstance(value, list) else value
 
 
 class StoveStep(StepBase):
@@ -207,13 +213,12 @@ class RetryStep(StepBase):
 
 
 class ConfirmStep(StepBase):
-    confirm: ConfirmCommand | Annotated[str, Field(min_length=1)] = Field(
-        description="the message, or a mapping with message, timeout and on_timeout")
+    confirm: ConfirmCommand = Field(description="the message, or a mapping with message, timeout and on_timeout")
 
-    @field_validator("confirm", mode="after")
+    @field_validator("confirm", mode="before")
     @classmethod
-    def _as_command(cls, value: ConfirmCommand | str) -> ConfirmCommand:
-        return ConfirmCommand(message=value) if isinstance(value, str) else value
+    def _text_is_message(cls, value: object) -> object:
+        return {"message": value} if isinstance(value, str) else value
 
 
 Step = Union[StoveStep, RobotStep, WaitStep, WaitUntilStep, SequenceStep, ParallelStep, RepeatStep, RetryStep,
@@ -289,6 +294,13 @@ class Recipe(Strict):
 def recipe_json_schema() -> dict:
     """The recipe language as JSON Schema, for editors to complete and check recipes."""
     schema = Recipe.model_json_schema()
+    defs = schema["$defs"]
+    # The short forms the models turn into mappings before they validate: a confirm's message alone, and
+    # an on_failure's steps alone.
+    confirm = defs["ConfirmStep"]["properties"]["confirm"]
+    confirm["anyOf"] = [{"type": "string", "minLength": 1}, {"$ref": confirm.pop("$ref")}]
+    for step in STEP_KINDS.values():
+        defs[step.__name__]["properties"]["on_failure"]["anyOf"].insert(0, defs["OnFailure"]["properties"]["steps"])
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "cookbot recipe"
     return schema

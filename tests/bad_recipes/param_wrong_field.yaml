@@ -1,0 +1,6 @@
+# expect: 6:33: stove.power: Input should be 'off', 'low', 'medium' or 'high' (got '$strokes')
+name: a parameter where its type does not go
+params:
+  strokes: {type: integer, default: 8}
+steps:
+  - stove: {burner: front_left, power: $strokes}

@@ -1,0 +1,4 @@
+# expect: 4:5: retry.steps: Field required
+name: retry nothing
+steps:
+  - retry: {attempts: 3}
