@@ -26,8 +26,10 @@ from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 
 #: Named arm poses (right arm; the left mirrors).
 POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}
+#: What the kitchen can set out (`Kitchen`'s items; a recipe's ``needs:`` picks some).
+ITEMS = ("pot", "pan", "butter", "egg", "onion", "broccoli", "spatula")
 #: What a recipe may name in this kitchen (`cookbot validate --backend sim` checks it).
-VOCABULARY = Vocabulary(burners=tuple(BURNERS), objects=(*GRASPABLE, *VESSELS), poses=tuple(POSES))
+VOCABULARY = Vocabulary(burners=tuple(BURNERS), objects=(*GRASPABLE, *VESSELS), poses=tuple(POSES), items=ITEMS)
 IK_TOLERANCE = 0.03  # m: a target the arm gets no closer to than this is unreachable
 TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
 STEP = 0.1  # s: the longest step of simulated time
@@ -295,6 +297,10 @@ class SimBackend:
             truth["pan_temperature"] = round(c.pan.temperature, 2)
         if c.butter is not None:
             truth.update(butter_melted=round(c.butter.melted, 4), butter_melted_at=c.butter.melted_at)
+        if c.egg is not None:
+            truth.update(egg_white_opacity=round(c.egg.opacity, 4), egg_set_at=c.egg.set_at)
+        if c.onion is not None:
+            truth.update(onion_browning=round(c.onion.browning, 4), onion_cooked_at=c.onion.cooked_at)
         if c.broccoli is not None:
             truth["broccoli_brightness"] = round(c.broccoli.brightness, 3)
         return truth
