@@ -167,6 +167,8 @@ class TrajectoryController:
                 feedback.error.positions = list(goal.desired - goal.actual)
             handle.publish_feedback(feedback)
         how, code, why = goal.outcome
+        if how != "succeed":
+            self.server.node.get_logger().info(f"{self.action}: goal {how}{': ' + why if why else ''}")
         getattr(handle, how)()
         return self._type.Result(error_code=code, error_string=why)
 
@@ -270,7 +272,7 @@ class StoveDriver:
         from std_msgs.msg import Empty, String
 
         self.node, self.sim, self.lock, self.dead_man = node, sim, lock, dead_man
-        self._last_beat: float | None = None
+        self._alive_at: float | None = None  # the last heartbeat or command: the executive was alive then
         self.all_off("the driver started")
         for burner in BURNERS:
             node.create_subscription(String, f"/stove/{burner}/power",
@@ -279,7 +281,7 @@ class StoveDriver:
         node.create_timer(0.05, self._watch, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def _beat(self) -> None:
-        self._last_beat = time.monotonic()
+        self._alive_at = time.monotonic()
 
     def _command(self, burner: str, power: str) -> None:
         if power not in POWERS:
@@ -287,10 +289,11 @@ class StoveDriver:
             return
         with self.lock:
             self.sim.stove.set_power(burner, power)
+        self._alive_at = time.monotonic()  # its heartbeats may not have reached us yet: give them dead_man s
         self.node.get_logger().info(f"stove: {burner} {power}")
 
     def _watch(self) -> None:
-        silent = self._last_beat is None or time.monotonic() - self._last_beat > self.dead_man
+        silent = self._alive_at is None or time.monotonic() - self._alive_at > self.dead_man
         if silent and any(p != "off" for p in self.sim.kitchen.power.values()):
             self.all_off(f"no heartbeat for {self.dead_man:g} s")
 

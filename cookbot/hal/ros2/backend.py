@@ -36,9 +36,11 @@ class RosClock:
     """ROS time in seconds since the run began; under ``use_sim_time``, the simulator's own time, so the
     journal's times and its ground truth's agree."""
 
-    def __init__(self, node, use_sim_time: bool):
-        self.node = node
+    def __init__(self, node, use_sim_time: bool, stall_seconds: float):
+        self.node, self.stall_seconds = node, stall_seconds
         self._origin = 0.0 if use_sim_time else self._ros_seconds()
+        self._watching = use_sim_time
+        self._last, self._moved_at = self._ros_seconds(), time.monotonic()
 
     def _ros_seconds(self) -> float:
         return self.node.get_clock().now().nanoseconds * 1e-9
@@ -50,9 +52,18 @@ class RosClock:
         return stamp_seconds - self._origin
 
     def sleep_until(self, t: float) -> None:
+        """Sleep a slice towards ``t``; under ``use_sim_time``, a fault once the simulated time has stood
+        still for ``stall_seconds`` of wall time (the simulator stopped: nothing would ever end)."""
         remaining = t - self.now()
         if remaining > 0:
             time.sleep(min(remaining, 0.05))
+        if self._watching:
+            now = self._ros_seconds()
+            if now != self._last:
+                self._last, self._moved_at = now, time.monotonic()
+            elif time.monotonic() - self._moved_at > self.stall_seconds:
+                raise HardwareFault(f"simulated time (/clock) has not moved for {self.stall_seconds:g} s: "
+                                    f"the simulator is not running")
 
 
 class RosCamera:
@@ -110,21 +121,44 @@ class RosStove:
         self._services = {n: node.create_client(SetBool, b.name)
                           for n, b in config.stove.items() if b.interface == "service"}
 
-    def set_power(self, burner: str, power: str) -> None:
+    def set_power(self, burner: str, power: str, deadline: float | None = None) -> None:
+        """Command one burner, waiting at most ``server_timeout`` (or until the wall-clock ``deadline``)."""
+        deadline = time.monotonic() + self.config.server_timeout if deadline is None else deadline
         if burner in self._topics:
-            self._topics[burner].publish(self._String(data=power))
+            self._publish(burner, power, deadline)
             return
         client = self._services[burner]
-        if not client.wait_for_service(timeout_sec=self.config.server_timeout):
+        if not client.wait_for_service(timeout_sec=max(deadline - time.monotonic(), 0.0)):
             raise HardwareFault(f"stove service {self.config.stove[burner].name} is not available")
         answer = _wait(client.call_async(self._SetBool.Request(data=power != "off")), self.config.server_timeout,
                        f"stove service {self.config.stove[burner].name}")
         if not answer.success:
             raise HardwareFault(f"stove refused {burner} {power}: {answer.message}")
 
+    def _publish(self, burner: str, power: str, deadline: float) -> None:
+        """Publish once a driver listens, and wait (bounded) until it has the message: a command lost to
+        discovery, or to the process ending right after, would leave a burner as it was."""
+        from rclpy.duration import Duration
+
+        publisher, topic = self._topics[burner], self.config.stove[burner].name
+        while publisher.get_subscription_count() == 0:
+            if time.monotonic() > deadline:
+                raise HardwareFault(f"no stove driver listens on {topic}")
+            time.sleep(0.01)
+        publisher.publish(self._String(data=power))
+        if not publisher.wait_for_all_acked(Duration(seconds=max(deadline - time.monotonic(), 0.1))):
+            raise HardwareFault(f"the stove driver on {topic} did not acknowledge '{power}'")
+
     def all_off(self) -> None:
+        """Every burner off, each tried whatever the others do; then the first failure, if any."""
+        failures, deadline = [], time.monotonic() + self.config.server_timeout
         for burner in self.burners:
-            self.set_power(burner, "off")
+            try:
+                self.set_power(burner, "off", deadline)
+            except HardwareFault as err:
+                failures.append(err)
+        if failures:
+            raise failures[0]
 
 
 class RosMotion(PlannedMotion):
@@ -228,9 +262,12 @@ class RosRobot:
         return self.config.arms[arm]
 
     def _follow(self, client, action: str, joints: list[str], target) -> Plan:
-        missing = [j for j in joints if j not in self._joints]
-        if missing:
-            raise HardwareFault(f"no joint state for {missing[0]} on /joint_states")
+        deadline = time.monotonic() + self.config.server_timeout
+        while missing := [j for j in joints if j not in self._joints]:  # the first states may be on their way
+            if time.monotonic() > deadline:
+                raise HardwareFault(f"no joint state for {missing[0]} on /joint_states within "
+                                    f"{self.config.server_timeout:g} s")
+            yield
         start = [self._joints[j] for j in joints]
         request = self._Follow.Goal(trajectory=joint_trajectory(self._types, joints, waypoints(start, target)))
         result = (yield from self._goal(client, action, request)).result
@@ -360,7 +397,7 @@ class Ros2Backend:
         self._executor.add_node(self.node)
         self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
         self._spinner.start()
-        self.clock = RosClock(self.node, config.use_sim_time)
+        self.clock = RosClock(self.node, config.use_sim_time, config.server_timeout)
         self.stove = RosStove(self.node, config)
         self.robot = RosRobot(self.node, config)
         self.camera = RosCamera(self.node, config, self.clock, self.robot)

@@ -1,0 +1,187 @@
+"""The ros2 backend against the kitchen served over real DDS (`cookbot sim serve`), each in its own process.
+
+Traffic stays on this machine (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``)
+in a domain of this test run's own; every wait is bounded and every process
+started is stopped. Needs the ``ros2`` extra and ``cookbot ros2 setup``.
+"""
+
+import json
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+
+for module in ("rclpy", "control_msgs.action", "moveit_msgs.srv", "pybullet"):
+    pytest.importorskip(module, reason="needs pip install -e '.[ros2,sim]' and 'cookbot ros2 setup'")
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "sim" / "ros2_robot.yaml"
+COOKBOT = [sys.executable, "-m", "cookbot.cli"]
+ENV = {**os.environ, "ROS_DOMAIN_ID": str(random.randrange(1, 101)), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
+       "RCUTILS_LOGGING_BUFFERED_STREAM": "0"}
+
+
+@contextmanager
+def kitchen(tmp_path: Path, *options: str):
+    """`cookbot sim serve` in the background; its log (stderr and stdout) read back on demand."""
+    log = tmp_path / "kitchen.log"
+    with open(log, "w") as out:
+        server = subprocess.Popen([*COOKBOT, "sim", "serve", *options], stdout=out, stderr=subprocess.STDOUT,
+                                  env=ENV)
+    try:
+        wait_for(lambda: "Ctrl-C stops it" in log.read_text(), 60, "the kitchen to start")
+        yield server, log
+    finally:
+        if server.poll() is None:
+            server.send_signal(signal.SIGINT)
+            try:
+                server.wait(15)
+            except subprocess.TimeoutExpired:
+                server.kill()
+                server.wait()
+
+
+def wait_for(condition, seconds: float, what: str) -> None:
+    deadline = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < deadline, f"timed out waiting for {what}"
+        time.sleep(0.05)
+
+
+def run_recipe(tmp_path: Path, recipe: Path, *options: str, timeout: float = 120):
+    log = tmp_path / "run.jsonl"
+    done = subprocess.run([*COOKBOT, "run", str(recipe), "--backend", "ros2", "--config", str(CONFIG), "--log",
+                           str(log), *options], capture_output=True, text=True, timeout=timeout, env=ENV)
+    return done, [json.loads(line) for line in log.read_text().splitlines()]
+
+
+def start_recipe(tmp_path: Path, recipe: Path):
+    log = tmp_path / "run.jsonl"
+    process = subprocess.Popen([*COOKBOT, "run", str(recipe), "--backend", "ros2", "--config", str(CONFIG),
+                                "--log", str(log)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               env=ENV)
+    return process, log
+
+
+def journal(log: Path) -> list[dict]:
+    return [json.loads(line) for line in log.read_text().splitlines()] if log.exists() else []
+
+
+def recipe_file(tmp_path: Path, *steps: str) -> Path:
+    path = tmp_path / "recipe.yaml"
+    path.write_text("name: test\nsteps:\n" + "".join(f"  - {s}\n" for s in steps))
+    return path
+
+
+def safe_stop_done(events: list[dict]) -> bool:
+    stops = {e["device"]: e["done"] for e in events if e["event"] == "safe_stop"}
+    return stops.get("stove") is True
+
+
+def test_the_main_job_over_ros2_fires_when_the_sim_says_so(tmp_path):
+    with kitchen(tmp_path, "--rate", "5") as (_, log):
+        done, events = run_recipe(tmp_path, ROOT / "recipes" / "broccoli.yaml", timeout=900)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    assert events[-1]["event"] == "run_finished" and events[-1]["outcome"] == "succeeded"
+    fired = {e["recognizer"]: e["t"] for e in events if e["event"] == "recognized"}
+    truth = [e for e in events if e["event"] == "sim_truth"][-1]
+    assert 0 <= fired["water_boiling"] - truth["boiling_since"] <= 5.0
+    assert abs(fired["butter_melted"] - truth["butter_melted_at"]) <= 5.0
+    assert truth["burners"]["front_left"] == "off"
+    assert "stove: front_left high" in log.read_text()  # the driver was commanded over DDS
+
+
+def test_a_rejected_goal_fails_the_run_with_the_safe_stop(tmp_path):
+    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "robot: {do: move, pose: ready}")
+    with kitchen(tmp_path, "--fault", "reject-arm-goals") as (_, log):
+        done, events = run_recipe(tmp_path, recipe)
+        wait_for(lambda: "stove: front_left off" in log.read_text(), 10, "the burner to go off")
+    assert done.returncode == 1 and events[-1]["outcome"] == "failed"
+    assert "rejected the goal" in events[-1]["reason"] and safe_stop_done(events)
+    assert "goal rejected: the controller is told to reject arm goals" in log.read_text()
+
+
+def test_a_goal_aborted_mid_motion_fails_the_run_with_the_safe_stop(tmp_path):
+    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "robot: {do: move, pose: ready}")
+    with kitchen(tmp_path, "--fault", "abort-arm-goals-after=0.5") as (_, log):
+        done, events = run_recipe(tmp_path, recipe)
+        wait_for(lambda: "stove: front_left off" in log.read_text(), 10, "the burner to go off")
+    assert done.returncode == 1 and "aborted the motion" in events[-1]["reason"] and safe_stop_done(events)
+    assert re.search(r"goal abort: aborted 0\.\d s into the motion", log.read_text())
+
+
+def test_a_silent_camera_fails_the_wait_with_the_safe_stop(tmp_path):
+    recipe = tmp_path / "silent.yaml"
+    recipe.write_text("name: silent\nencoder: openclip:cookbot-sim\n"
+                      f"recognizers: {{water_boiling: {ROOT / 'weights' / 'water_boiling.yaml'}}}\n"
+                      "steps:\n  - stove: {burner: front_left, power: high}\n"
+                      "  - wait_until: {recognizer: water_boiling, timeout: 20min}\n")
+    with kitchen(tmp_path, "--fault", "camera-silent-after=1") as (_, log):
+        done, events = run_recipe(tmp_path, recipe, "--camera-timeout", "2")
+        wait_for(lambda: "stove: front_left off" in log.read_text(), 10, "the burner to go off")
+    assert done.returncode == 1 and events[-1]["outcome"] == "failed" and safe_stop_done(events)
+    assert "camera" in events[-1]["reason"]
+
+
+def test_ctrl_c_during_a_motion_cancels_its_goal_and_runs_the_safe_stop(tmp_path):
+    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "robot: {do: move, pose: ready}")
+    with kitchen(tmp_path) as (_, log):
+        process, journal_path = start_recipe(tmp_path, recipe)
+        try:
+            wait_for(lambda: any(e["event"] == "step_started" and "robot" in e.get("step", "")
+                                 for e in journal(journal_path)), 60, "the arm motion to start")
+            time.sleep(0.5)
+            process.send_signal(signal.SIGINT)
+            process.wait(60)
+        finally:
+            if process.poll() is None:
+                process.kill()
+        wait_for(lambda: "goal canceled" in log.read_text(), 10, "the server to see the cancel")
+        wait_for(lambda: "stove: front_left off" in log.read_text(), 10, "the burner to go off")
+    events = journal(journal_path)
+    assert process.returncode == 130 and events[-1]["reason"] == "stopped by SIGINT" and safe_stop_done(events)
+
+
+def test_a_killed_executive_leaves_the_burner_on_for_at_most_dead_man_seconds(tmp_path):
+    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "wait: 10min")
+    with kitchen(tmp_path, "--dead-man", "2") as (_, log):
+        process, journal_path = start_recipe(tmp_path, recipe)
+        try:
+            wait_for(lambda: "stove: front_left high" in log.read_text(), 60, "the burner to go on")
+            time.sleep(1.0)
+            killed = time.time()
+            process.kill()
+            process.wait(10)
+        finally:
+            if process.poll() is None:
+                process.kill()
+        wait_for(lambda: "no heartbeat for 2 s" in log.read_text(), 10, "the dead man's switch")
+    line = next(x for x in log.read_text().splitlines() if "no heartbeat for 2 s" in x)
+    switched_off = float(re.search(r"\[(\d+\.\d+)\]", line).group(1))
+    assert 1.4 <= switched_off - killed <= 2.3  # the last beat came up to one period (0.5 s) before the kill
+
+
+def test_a_killed_kitchen_fails_the_run_within_the_server_timeout(tmp_path):
+    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "wait: 10min")
+    with kitchen(tmp_path) as (server, log):
+        process, journal_path = start_recipe(tmp_path, recipe)
+        try:
+            wait_for(lambda: "stove: front_left high" in log.read_text(), 60, "the burner to go on")
+            server.kill()
+            killed = time.monotonic()
+            process.wait(30)
+            ended = time.monotonic()
+        finally:
+            if process.poll() is None:
+                process.kill()
+    events = journal(journal_path)
+    assert process.returncode == 1 and events[-1]["outcome"] == "failed"
+    # server_timeout (5 s) for the stalled clock, then at most that for the stove and for the arms
+    assert "/clock" in events[-1]["reason"] and ended - killed <= 3 * 5.0 + 3.0
