@@ -143,7 +143,8 @@ def test_ctrl_c_during_a_motion_cancels_its_goal_and_runs_the_safe_stop(tmp_path
         finally:
             if process.poll() is None:
                 process.kill()
-        wait_for(lambda: "goal canceled" in log.read_text(), 10, "the server to see the cancel")
+        wait_for(lambda: "follow_joint_trajectory: cancel requested" in log.read_text(), 10,
+                 "the server to see the cancel")
         wait_for(lambda: "stove: front_left off" in log.read_text(), 10, "the burner to go off")
     events = journal(journal_path)
     assert process.returncode == 130 and events[-1]["reason"] == "stopped by SIGINT" and safe_stop_done(events)

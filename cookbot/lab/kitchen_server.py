@@ -105,8 +105,7 @@ class TrajectoryController:
         self.speed = np.array([i[11] if i[11] > 0 else 1.0 for i in info])
         self.offsets = np.zeros(len(joints)) if offsets is None else np.array(offsets)
         ActionServer(server.node, FollowJointTrajectory, action, execute_callback=self._execute,
-                     goal_callback=self._judge, cancel_callback=lambda handle: CancelResponse.ACCEPT,
-                     callback_group=server.group)
+                     goal_callback=self._judge, cancel_callback=self._cancel, callback_group=server.group)
 
     def positions(self) -> np.ndarray:
         kitchen = self.server.sim.kitchen
@@ -143,6 +142,10 @@ class TrajectoryController:
             return self._Accept.REJECT
         return self._Accept.ACCEPT
 
+    def _cancel(self, handle):
+        self.server.node.get_logger().info(f"{self.action}: cancel requested")
+        return self._Cancel.ACCEPT
+
     def _execute(self, handle):
         trajectory, request = handle.request.trajectory, handle.request
         order = [list(trajectory.joint_names).index(j) for j in self.joints]
@@ -155,7 +158,9 @@ class TrajectoryController:
         time_tolerance = _seconds(request.goal_time_tolerance) or GOAL_TIME_TOLERANCE
         with self.server.lock:
             goal = _Goal(handle, order, times, points, self.positions(), tolerance, time_tolerance)
-            if self._goal is not None:
+            if self._goal is not None and self._goal.handle.is_cancel_requested:
+                self._goal.end("canceled", 0, "cancelled")
+            elif self._goal is not None:
                 self._goal.end("abort", self._type.Result.INVALID_GOAL, "preempted by a newer goal")
             self._goal = goal
         feedback = self._type.Feedback()

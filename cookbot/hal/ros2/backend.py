@@ -23,6 +23,10 @@ from cookbot.hal.ros2.config import RobotConfig
 from cookbot.hal.ros2.messages import TrajectoryTypes, frame_from_message, joint_trajectory, waypoints
 
 
+#: s the node stays up after a run, so that what it published last reaches the drivers.
+LINGER = 0.5
+
+
 def _wait(future, seconds: float, what: str):
     deadline = time.monotonic() + seconds
     while not future.done():
@@ -136,18 +140,14 @@ class RosStove:
             raise HardwareFault(f"stove refused {burner} {power}: {answer.message}")
 
     def _publish(self, burner: str, power: str, deadline: float) -> None:
-        """Publish once a driver listens, and wait (bounded) until it has the message: a command lost to
-        discovery, or to the process ending right after, would leave a burner as it was."""
-        from rclpy.duration import Duration
-
+        """Publish (reliable QoS) once a driver listens: a command published before discovery matched
+        the driver would be lost, leaving the burner as it was."""
         publisher, topic = self._topics[burner], self.config.stove[burner].name
         while publisher.get_subscription_count() == 0:
             if time.monotonic() > deadline:
                 raise HardwareFault(f"no stove driver listens on {topic}")
             time.sleep(0.01)
         publisher.publish(self._String(data=power))
-        if not publisher.wait_for_all_acked(Duration(seconds=max(deadline - time.monotonic(), 0.1))):
-            raise HardwareFault(f"the stove driver on {topic} did not acknowledge '{power}'")
 
     def all_off(self) -> None:
         """Every burner off, each tried whatever the others do; then the first failure, if any."""
@@ -427,6 +427,7 @@ class Ros2Backend:
     def __exit__(self, *exc: object) -> None:
         import rclpy
 
+        time.sleep(LINGER)  # the last commands (the safe stop's) leave before the node goes
         self._executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown()
