@@ -79,7 +79,11 @@ class RecipeRun:
         record_state = None
         if isinstance(backend, GroundTruth):
             backend.report_truth_to(lambda truth: journal.emit("sim_truth", **truth))
-            record_state = lambda: journal.emit("sim_truth", **backend.truth())  # noqa: E731
+
+            def record_state() -> None:
+                truth = backend.truth()
+                if truth:  # a robot's backend with no simulator behind it knows none
+                    journal.emit("sim_truth", **truth)
         try:
             with backend:
                 return run(self.root, self.ctx, str(self.loaded.path), record_state, self._stop.is_set,

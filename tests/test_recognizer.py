@@ -215,6 +215,14 @@ def test_a_frame_exactly_one_window_old_leaves_the_window_online_as_offline():
     assert online == Recognizer(spec).replay(data)[1].tolist() == [1.0, 0.5, 0.0]
 
 
+def test_frames_dropped_online_do_not_stretch_the_window_past_its_seconds():
+    """Calibrated at 1 fps (a 3-frame window): frames 2 s apart (a busy machine keeps half) average the
+    last 3 s, not the last 3 frames (6 s), so the reading does not lag."""
+    recognizer = Recognizer(exact_spec(fps=1.0))
+    readings = [recognizer.update_similarities(np.array([v]), t) for t, v in ((0.0, 0.0), (2.0, 0.0), (4.0, 1.0))]
+    assert readings[-1].average == 0.5  # frames at 2 s and 4 s; the one at 0 s is out of (1, 4]
+
+
 def test_a_reading_is_frozen():
     reading = Recognizer(exact_spec()).update_similarities(np.array([0.5]), 0.0)
     with pytest.raises(AttributeError):

@@ -162,9 +162,10 @@ class Recognizer:
     def update_similarities(self, row: np.ndarray, timestamp: float) -> Reading:
         """Feed one frame's similarities to the N prompts (N,) taken at ``timestamp`` seconds."""
         value = float(self.scaled(row))
-        if self._window_frames is None:
-            while self._window and self._window[0][0] <= timestamp - self.spec.window_seconds + EDGE_TOLERANCE:
-                self._window.popleft()
+        # The calibration's frames (at most its fps x window) and, where frames were dropped (a camera
+        # slower than the recording, a busy machine), only those of the last window_seconds.
+        while self._window and self._window[0][0] <= timestamp - self.spec.window_seconds + EDGE_TOLERANCE:
+            self._window.popleft()
         self._window.append((timestamp, value))
         average = float(np.mean([v for _, v in self._window]))
         self._done = self._done or average >= self.threshold

@@ -406,19 +406,24 @@ class Ros2Backend:
         self.node.create_timer(config.heartbeat.period, lambda: beat.publish(Empty()),
                                clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._report: Callable[[dict], None] | None = None
+        self._latest: dict = {}
         if config.ground_truth_topic is not None:
             self.node.create_subscription(String, config.ground_truth_topic, self._truth, 10)
 
     def _truth(self, message) -> None:
         import json
 
-        report = self._report
-        if report is not None:
-            truth = json.loads(message.data)
-            report({**truth, "t": self.clock.to_clock(truth["t"])})
+        truth = json.loads(message.data)
+        self._latest = {**truth, "t": self.clock.to_clock(truth["t"])}
+        if self._report is not None:
+            self._report(self._latest)
+
+    def truth(self) -> dict:
+        """`cookbot.hal.GroundTruth`: the latest truth from ``ground_truth_topic`` (empty without one)."""
+        return {key: value for key, value in self._latest.items() if key != "t"}
 
     def report_truth_to(self, report: Callable[[dict], None]) -> None:
-        """`cookbot.hal.GroundTruth`: a simulator's truth from ``ground_truth_topic``, where the config has one."""
+        """`cookbot.hal.GroundTruth`: a simulator's truth as it arrives on ``ground_truth_topic``, if any."""
         self._report = report
 
     def __enter__(self) -> Ros2Backend:
@@ -427,6 +432,7 @@ class Ros2Backend:
     def __exit__(self, *exc: object) -> None:
         import rclpy
 
+        self._report = None  # the run has ended: what comes now belongs to no run
         time.sleep(LINGER)  # the last commands (the safe stop's) leave before the node goes
         self._executor.shutdown()
         self.node.destroy_node()
