@@ -17,7 +17,7 @@ from cookbot.executive.behaviours import Watcher
 from cookbot.executive.journal import Journal, JournalFile, Listener
 from cookbot.executive.run import Ending, run
 from cookbot.executive.state import Context
-from cookbot.hal import Backend, GroundTruth, Operator
+from cookbot.hal import Backend, GroundTruth, Operator, RunObserver
 from cookbot.recipe.compiler import compile_recipe
 from cookbot.recipe.loader import LoadedRecipe
 
@@ -62,6 +62,8 @@ class RecipeRun:
         self.journal = Journal(backend.clock, log)
         self.ctx = Context(backend, self.journal, camera_timeout=camera_timeout, operator=operator)
         self._stop = threading.Event()
+        if isinstance(backend, RunObserver):
+            self.watch(backend.observe)
 
     def watch(self, listener: Listener) -> None:
         """Pass every journal event to ``listener`` as it happens (a view, a test)."""

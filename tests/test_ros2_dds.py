@@ -186,3 +186,69 @@ def test_a_killed_kitchen_fails_the_run_within_the_server_timeout(tmp_path):
     assert process.returncode == 1 and events[-1]["outcome"] == "failed"
     # server_timeout (5 s) for the stalled clock, then at most that for the stove and for the arms
     assert "/clock" in events[-1]["reason"] and ended - killed <= 3 * 5.0 + 3.0
+
+
+def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
+    import threading
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import DurabilityPolicy, QoSProfile
+    from std_msgs.msg import Float64, String
+
+    recipe = tmp_path / "shown.yaml"
+    recipe.write_text("name: shown\nencoder: openclip:cookbot-sim\n"
+                      f"recognizers: {{water_boiling: {ROOT / 'weights' / 'water_boiling.yaml'}}}\n"
+                      "steps:\n  - stove: {burner: front_left, power: high}\n"
+                      "  - wait_until: {recognizer: water_boiling, timeout: 4s, on_timeout: continue}\n"
+                      "  - stove: {burner: front_left, power: 'off'}\n")
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=int(ENV["ROS_DOMAIN_ID"]))
+    seen: dict[str, list] = {"running": [], "outcome": [], "average": [], "events": []}
+    try:
+        node = rclpy.create_node("introspection_test", context=context)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        node.create_subscription(String, "/cookbot/running", lambda m: seen["running"].append(json.loads(m.data)),
+                                 latched)
+        node.create_subscription(String, "/cookbot/outcome", lambda m: seen["outcome"].append(m.data), latched)
+        node.create_subscription(String, "/cookbot/events", lambda m: seen["events"].append(json.loads(m.data)), 100)
+        node.create_subscription(Float64, "/cookbot/recognizers/water_boiling/average",
+                                 lambda m: seen["average"].append(m.data), 10)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        spinner = threading.Thread(target=executor.spin, daemon=True)
+        spinner.start()
+        with kitchen(tmp_path, "--rate", "2"):
+            done, events = run_recipe(tmp_path, recipe)
+            wait_for(lambda: seen["outcome"], 10, "the outcome on /cookbot/outcome")
+    finally:
+        rclpy.shutdown(context=context)
+    assert done.returncode == 0 and seen["outcome"] == ["succeeded"]
+    assert ["shown", "2. wait_until water_boiling (timeout 4s)", "2. wait_until water_boiling"] in seen["running"]
+    assert seen["running"][-1] == []
+    readings = [e["average"] for e in events if e["event"] == "reading"]
+    assert len(seen["average"]) >= len(readings) - 2 and seen["average"][-1] == pytest.approx(readings[-1])
+    assert [e["event"] for e in seen["events"]][-1] == "run_finished"
+
+
+def test_a_confirm_step_is_answered_through_the_operator_service(tmp_path):
+    recipe = recipe_file(tmp_path, "confirm: Put the egg in the pan", "stove: {burner: front_right, power: low}",
+                         "stove: {burner: front_right, power: 'off'}")
+    with kitchen(tmp_path):
+        process, journal_path = start_recipe(tmp_path, recipe)
+        try:
+            wait_for(lambda: any(e["event"] == "operator_asked" for e in journal(journal_path)), 60,
+                     "the question")
+            call = [sys.executable, "-c", "import sys, rclpy; from std_srvs.srv import SetBool; rclpy.init(); "
+                    "n = rclpy.create_node('answer'); c = n.create_client(SetBool, '/cookbot/operator/answer'); "
+                    "assert c.wait_for_service(timeout_sec=10); f = c.call_async(SetBool.Request(data=True)); "
+                    "rclpy.spin_until_future_complete(n, f, timeout_sec=10); print(f.result().message)"]
+            answered = subprocess.run(call, capture_output=True, text=True, timeout=60, env=ENV)
+            process.wait(60)
+        finally:
+            if process.poll() is None:
+                process.kill()
+    assert answered.stdout.strip() == "answered 'Put the egg in the pan'", answered.stderr[-1000:]
+    events = journal(journal_path)
+    assert process.returncode == 0 and events[-1]["outcome"] == "succeeded"
+    assert any(e["event"] == "operator_answered" and e.get("by") == "ros2" for e in events)

@@ -186,6 +186,15 @@ class Vocabulary:
 
 
 @runtime_checkable
+class RunObserver(Protocol):
+    """A backend that shows a run where its users look (a robot's ROS topics): it sees every journal event."""
+
+    def observe(self, record: dict) -> None:
+        """One journal event, as it is written; must not block."""
+        ...
+
+
+@runtime_checkable
 class GroundTruth(Protocol):
     """A backend that knows what really happened (the sim): a run journals it as ``sim_truth``, every so
     often while it runs (the backend says when) and once more at the end, after any safe stop."""

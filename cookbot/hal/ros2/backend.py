@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections import deque
 from collections.abc import Callable
 
 import numpy as np
@@ -20,11 +21,15 @@ import numpy as np
 from cookbot.hal import Frame, HardwareFault, MotionStatus
 from cookbot.hal.motions import Plan, PlannedMotion, together
 from cookbot.hal.ros2.config import RobotConfig
+from cookbot.hal.ros2.introspection import Introspection
+from cookbot.hal.ros2.operator import RosOperator
 from cookbot.hal.ros2.messages import TrajectoryTypes, frame_from_message, joint_trajectory, waypoints
 
 
 #: s the node stays up after a run, so that what it published last reaches the drivers.
 LINGER = 0.5
+#: Camera images kept for the run between its reads (2 s at 10 Hz); older ones are dropped.
+BACKLOG = 20
 
 
 def _wait(future, seconds: float, what: str):
@@ -71,25 +76,28 @@ class RosClock:
 
 
 class RosCamera:
-    """The newest image on the configured topic, with sensor-data QoS, stamped by the message; the head
-    aimed through its trajectory controller where the config has one."""
+    """The images on the configured topic (sensor-data QoS), each stamped by its message, in the order
+    they came: the last `BACKLOG` kept while the run is busy elsewhere, so a recognizer sees every frame
+    it can keep up with; the head aimed through its trajectory controller where the config has one."""
 
     def __init__(self, node, config: RobotConfig, clock: RosClock, robot: RosRobot):
         from rclpy.qos import qos_profile_sensor_data
         from sensor_msgs.msg import CompressedImage, Image
 
-        self.clock, self._lock, self._latest, self._seen = clock, threading.Lock(), None, None
+        self.clock, self._lock, self._waiting = clock, threading.Lock(), deque(maxlen=BACKLOG)
         self.config, self.robot = config, robot
         kind = CompressedImage if config.camera.compressed else Image
         node.create_subscription(kind, config.camera.topic, self._receive, qos_profile_sensor_data)
 
     def _receive(self, message) -> None:
         with self._lock:
-            self._latest = message
+            self._waiting.append(message)
 
     def watch(self, recognizer: str, look_at: str | None) -> None:
         """Turn the head towards ``look_at`` (a motion of its own, not waited for: the frames taken while it
         turns count like any other); with no head in the config, the camera stays as it is aimed."""
+        with self._lock:
+            self._waiting.clear()  # frames from before belong to no recognizer
         head = self.config.head
         if look_at is None or head is None:
             return
@@ -100,10 +108,9 @@ class RosCamera:
 
     def read(self) -> Frame | None:
         with self._lock:
-            message = self._latest
-        if message is None or message is self._seen:
-            return None
-        self._seen = message
+            if not self._waiting:
+                return None
+            message = self._waiting.popleft()
         frame = frame_from_message(message)
         return Frame(frame.image, self.clock.to_clock(frame.timestamp))
 
@@ -407,6 +414,8 @@ class Ros2Backend:
                                clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._report: Callable[[dict], None] | None = None
         self._latest: dict = {}
+        self.observe = Introspection(self.node).observe  # `cookbot.hal.RunObserver`
+        self.operator = RosOperator(self.node)  # whom a confirm step asks, unless --yes
         if config.ground_truth_topic is not None:
             self.node.create_subscription(String, config.ground_truth_topic, self._truth, 10)
 
