@@ -307,6 +307,25 @@ def test_wait_until_polls_a_camera_that_cannot_say_when_its_next_frame_comes(tmp
     assert ctx.wake_times == [pytest.approx(10.05)]  # POLL: 50 ms later, well before the camera deadline
 
 
+class FloodingCamera(LiveCamera):
+    """A live topic faster than the recognizer: a frame is always waiting."""
+
+    def read(self):
+        from cookbot.hal import Frame
+
+        return Frame(np.zeros((4, 4, 3), np.uint8), self.clock.now())
+
+
+def test_a_camera_that_always_has_a_frame_cannot_hold_a_tick_forever(tmp_path):
+    from cookbot.executive.behaviours import FRAMES_PER_TICK
+
+    ctx, watcher = camera_ctx(tmp_path / "flood", [0.0])
+    ctx.backend.camera = FloodingCamera(ctx.backend.clock, [])
+    state = WaitUntil("wait_until water_boiling", "water_boiling", watcher)
+    assert state.run_tick(ctx) is None  # returned, so the loop sees signals and time limits between ticks
+    assert len(events(ctx, "reading")) == FRAMES_PER_TICK
+
+
 def test_a_tick_past_the_camera_deadline_is_a_fault(tmp_path):
     ctx, watcher = camera_ctx(tmp_path / "gap", [0.5, 0.5, 1.0], stamps=[0.0, 1.0, 30.0])
     state = WaitUntil("wait_until water_boiling", "water_boiling", watcher)

@@ -117,6 +117,11 @@ class Reading(Protocol):
     done: bool
 
 
+#: The most frames one tick feeds a recognizer: a camera that delivers faster than frames are encoded
+#: (a live topic, a busy machine) must not keep the loop from seeing stop signals and time limits.
+FRAMES_PER_TICK = 30
+
+
 class Looking:
     """A watcher fed from the camera, for the states that wait on a recognizer (`WaitUntil`, and a
     ``repeat`` until one): aimed once, every frame journalled as a ``reading``, ``recognized`` once it is
@@ -139,10 +144,10 @@ class Looking:
     def done(self) -> bool:
         return self.reading is not None and self.reading.done
 
-    def feed(self, ctx: Context, most: int | None = None) -> int:
+    def feed(self, ctx: Context, most: int = FRAMES_PER_TICK) -> int:
         """Feed the frames the camera has (at most ``most``) until the watcher is done; return how many."""
         camera, fed = ctx.backend.camera, 0
-        while not self.done and (most is None or fed < most):
+        while not self.done and fed < most:
             frame = camera.read()
             if frame is None:
                 break

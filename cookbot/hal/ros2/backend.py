@@ -18,12 +18,13 @@ from collections.abc import Callable
 
 import numpy as np
 
+from cookbot.errors import CookbotError
 from cookbot.hal import Frame, HardwareFault, MotionStatus
 from cookbot.hal.motions import Plan, PlannedMotion, together
 from cookbot.hal.ros2.config import RobotConfig
 from cookbot.hal.ros2.introspection import Introspection
-from cookbot.hal.ros2.operator import RosOperator
 from cookbot.hal.ros2.messages import TrajectoryTypes, frame_from_message, joint_trajectory, waypoints
+from cookbot.hal.ros2.operator import RosOperator
 
 
 #: s the node stays up after a run, so that what it published last reaches the drivers.
@@ -85,6 +86,8 @@ class RosCamera:
         from sensor_msgs.msg import CompressedImage, Image
 
         self.clock, self._lock, self._waiting = clock, threading.Lock(), deque(maxlen=BACKLOG)
+        self._aiming: RosMotion | None = None
+        self._aim_target: str | None = None
         self.config, self.robot = config, robot
         kind = CompressedImage if config.camera.compressed else Image
         node.create_subscription(kind, config.camera.topic, self._receive, qos_profile_sensor_data)
@@ -104,9 +107,14 @@ class RosCamera:
         if look_at not in self.config.objects:
             raise HardwareFault(f"'{recognizer}' looks at '{look_at}', which the robot config's objects lack")
         d = np.array(self.config.objects[look_at], float) - head.pivot
-        self.robot.aim(head.joints, [math.atan2(d[1], d[0]), math.atan2(-d[2], math.hypot(d[0], d[1]))])
+        self._aiming = self.robot.aim(head.joints, [math.atan2(d[1], d[0]), math.atan2(-d[2], math.hypot(d[0], d[1]))])
+        self._aim_target = look_at
 
     def read(self) -> Frame | None:
+        """The oldest frame not yet read; reading also moves the head's turn on (it is polled, like every
+        motion), and a turn that failed is the camera's fault."""
+        if self._aiming is not None and self._aiming.status is MotionStatus.FAILED:
+            raise HardwareFault(f"the head could not turn to '{self._aim_target}': {self._aiming.reason}")
         with self._lock:
             if not self._waiting:
                 return None
@@ -404,6 +412,8 @@ class Ros2Backend:
         self._executor.add_node(self.node)
         self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
         self._spinner.start()
+        if config.use_sim_time:
+            self._wait_for_clock(config.server_timeout)
         self.clock = RosClock(self.node, config.use_sim_time, config.server_timeout)
         self.stove = RosStove(self.node, config)
         self.robot = RosRobot(self.node, config)
@@ -418,6 +428,17 @@ class Ros2Backend:
         self.operator = RosOperator(self.node)  # whom a confirm step asks, unless --yes
         if config.ground_truth_topic is not None:
             self.node.create_subscription(String, config.ground_truth_topic, self._truth, 10)
+
+    def _wait_for_clock(self, seconds: float) -> None:
+        """Simulated time reads 0 until the first /clock message: a run started then would time its
+        steps from 0 and end them early. Nothing has been commanded yet, so not getting one is bad input."""
+        deadline = time.monotonic() + seconds
+        while self.node.get_clock().now().nanoseconds == 0:
+            if time.monotonic() > deadline:
+                self.__exit__()
+                raise CookbotError(f"use_sim_time is set, but no /clock came within {seconds:g} s: is the "
+                                   f"simulator running (cookbot sim serve), in this ROS_DOMAIN_ID?")
+            time.sleep(0.01)
 
     def _truth(self, message) -> None:
         import json
