@@ -96,10 +96,8 @@ class TrajectoryController:
         self.server, self.action, self.joints, self.is_arm = server, action, joints, is_arm
         self._type, self._goal = FollowJointTrajectory, None
         self._Accept, self._Cancel = GoalResponse, CancelResponse
-        kitchen, robot = server.sim.kitchen, server.sim.robot
-        index = [robot._names.index(j) for j in joints]
-        self.lower = np.array(robot._lower)[index]
-        self.upper = np.array(robot._upper)[index]
+        kitchen = server.sim.kitchen
+        self.lower, self.upper = server.sim.robot.limits(joints)
         info = [kitchen.p.getJointInfo(kitchen.robot, kitchen.joints[j], physicsClientId=kitchen.client)
                 for j in joints]
         self.speed = np.array([i[11] if i[11] > 0 else 1.0 for i in info])

@@ -120,6 +120,11 @@ class SimRobot:
         self._upper = [j[9] if j[8] < j[9] else math.pi for j in info]
         self._names = [j[1].decode() for j in info]
 
+    def limits(self, joints) -> tuple[np.ndarray, np.ndarray]:
+        """The named joints' lower and upper limits (a continuous joint's: -pi, pi)."""
+        index = [self._names.index(j) for j in joints]
+        return np.array(self._lower)[index], np.array(self._upper)[index]
+
     def solve(self, arm: str, target, down: bool = True) -> tuple[float, ...]:
         """Joint angles putting the tool frame at ``target``, the gripper pointing down where it can; or a fault.
 
