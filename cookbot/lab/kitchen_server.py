@@ -70,9 +70,9 @@ def _seconds(duration) -> float:
 class _Goal:
     """A trajectory goal being tracked: where the joints must be when, and how it ended."""
 
-    def __init__(self, handle, order: list[int], times: np.ndarray, points: np.ndarray, start: np.ndarray,
-                 goal_tolerance: np.ndarray, time_tolerance: float):
-        self.handle, self.order, self.start = handle, order, start
+    def __init__(self, handle, times: np.ndarray, points: np.ndarray, start: np.ndarray, goal_tolerance: np.ndarray,
+                 time_tolerance: float):
+        self.handle = handle
         self.times, self.points = np.concatenate([[0.0], times]), np.vstack([start, points])
         self.goal_tolerance, self.time_tolerance = goal_tolerance, time_tolerance
         self.elapsed, self.desired, self.actual = 0.0, start.copy(), start.copy()
@@ -155,7 +155,7 @@ class TrajectoryController:
                 tolerance[self.joints.index(t.name)] = t.position
         time_tolerance = _seconds(request.goal_time_tolerance) or GOAL_TIME_TOLERANCE
         with self.server.lock:
-            goal = _Goal(handle, order, times, points, self.positions(), tolerance, time_tolerance)
+            goal = _Goal(handle, times, points, self.positions(), tolerance, time_tolerance)
             if self._goal is not None and self._goal.handle.is_cancel_requested:
                 self._goal.end("canceled", 0, "cancelled")
             elif self._goal is not None:
