@@ -22,9 +22,11 @@ from cookbot.recipe.compiler import compile_recipe
 from cookbot.recipe.loader import LoadedRecipe
 
 
-def load_watchers(loaded: LoadedRecipe, encoder: str | None = None, cache: Path | None = None) -> dict[str, Watcher]:
+def load_watchers(loaded: LoadedRecipe, encoder: str | None = None, cache: Path | None = None,
+                  threads: int | None = None) -> dict[str, Watcher]:
     """A watcher for each recognizer the recipe names, on the encoder they were calibrated with
-    (``encoder`` overrides the recipe's ``encoder:``). Loads the model: heavy."""
+    (``encoder`` overrides the recipe's ``encoder:``; ``threads``: torch's, see `load_encoder`). Loads the
+    model: heavy."""
     from cookbot.perception.encoders import load_encoder
     from cookbot.perception.encoding import EmbeddingCache, default_cache_path
     from cookbot.perception.watcher import Watcher as ModelWatcher
@@ -35,7 +37,7 @@ def load_watchers(loaded: LoadedRecipe, encoder: str | None = None, cache: Path 
     if spec is None:
         raise CookbotError(f"{loaded.path}: name the encoder its recognizers need, with 'encoder:' in the "
                            f"recipe or --encoder SPEC")
-    model = load_encoder(spec, base=None if encoder else loaded.path.parent)
+    model = load_encoder(spec, base=None if encoder else loaded.path.parent, threads=threads)
     embeddings = EmbeddingCache(cache or default_cache_path())
     try:
         return {name: ModelWatcher(recognizer, model, embeddings) for name, recognizer in loaded.recognizers.items()}

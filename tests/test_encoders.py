@@ -30,7 +30,7 @@ def test_checkpoint_loads_through_the_users_path_and_matches_open_clip(tiny_clip
     direct_texts = torch.nn.functional.normalize(direct_texts, dim=-1).numpy()
     got_images, got_texts = encoder.embed_images(images), encoder.embed_texts(texts)
     assert got_images.shape == (7, 32) and got_images.dtype == np.float32
-    assert np.allclose(got_images, direct_images, atol=1e-5)
+    assert np.allclose(got_images, direct_images, atol=1e-3)  # preprocessed on arrays: a pixel 1/255 off at times
     assert np.allclose(got_texts, direct_texts, atol=1e-5)
     assert np.allclose(np.linalg.norm(got_images, axis=1), 1.0, atol=1e-5)
 
@@ -106,3 +106,76 @@ def test_a_checkpoint_that_does_not_load_says_why_in_one_line(tiny_clip, tmp_pat
     with pytest.raises(CookbotError) as err:
         load_encoder(f"openclip:{config}/{checkpoint}")
     assert reason in str(err.value) and "\n" not in str(err.value) and "weights_only=False" not in str(err.value)
+
+
+@pytest.mark.parametrize("interpolation, pil", [("bicubic", 3), ("bilinear", 2)])
+def test_resize_matrix_is_pils_resize_along_one_axis(interpolation, pil):
+    from PIL import Image
+
+    from cookbot.perception.encoders.openclip import resize_matrix
+
+    image = np.random.default_rng(0).integers(0, 256, (37, 61, 3), dtype=np.uint8)
+    for columns in (96, 61, 30, 7):  # enlarge, keep, shrink (PIL then widens its filter), shrink a lot
+        expected = np.asarray(Image.fromarray(image).resize((columns, 37), pil)).astype(int)
+        got = np.einsum("ow,hwc->hoc", resize_matrix(61, columns, interpolation), image.astype(np.float32))
+        got = np.clip(np.floor(got + 0.5), 0, 255)  # PIL's rounding to 8 bits
+        assert np.abs(got - expected).max() <= 1 and np.mean(got != expected) < 0.01
+    matrix = resize_matrix(37, 20, interpolation)
+    expected = np.asarray(Image.fromarray(image).resize((61, 20), pil)).astype(int)
+    got = np.clip(np.floor(np.einsum("oh,hwc->owc", matrix, image.astype(np.float32)) + 0.5), 0, 255)
+    assert np.abs(got - expected).max() <= 1 and np.allclose(matrix.sum(axis=1), 1.0)
+
+
+def test_preprocessing_on_arrays_is_open_clips_transform_on_sim_frames():
+    """The head camera's frames at the sizes the sim renders (224 for recordings, 144 for cookbot-sim's
+    runs, 96), a crop and an enlargement: the model's input equals open_clip's transform on PIL images
+    to within PIL's fixed-point rounding (1/255 now and then), and so do the embeddings."""
+    pytest.importorskip("pybullet")
+    from PIL import Image
+
+    from cookbot.hal.sim.backend import SimBackend
+
+    encoder = load_encoder("openclip:cookbot-sim")
+    backend = SimBackend(seed=3)
+    try:
+        kitchen = backend.kitchen
+        kitchen.power["front_left"] = "high"
+        kitchen.aim_head(kitchen.position("pot"))
+        frames = {size: [] for size in (224, 144, 96, 64)}
+        for _ in range(3):  # cold, warm, boiling
+            for _ in range(2500):
+                kitchen.advance(0.1)
+            for size, shots in frames.items():
+                shots.append(kitchen.render(size))
+    finally:
+        backend.kitchen.close()
+    frames["crop"] = [np.ascontiguousarray(image[20:200, 10:150]) for image in frames[224]]
+    std = torch.tensor(encoder.model.visual.preprocess_cfg["std"]).view(1, 3, 1, 1)
+    for images in frames.values():
+        expected = torch.stack([encoder.preprocess(Image.fromarray(image)) for image in images])
+        got = encoder.pixels(images)
+        assert got.shape == expected.shape == (3, 3, 96, 96)
+        off = ((got - expected) * std * 255).abs()
+        assert off.max() < 1.001 and off.mean() < 0.01
+        with torch.inference_mode():
+            cosine = torch.nn.functional.cosine_similarity(encoder.model.encode_image(got),
+                                                           encoder.model.encode_image(expected))
+        assert cosine.min() > 0.9999
+    assert np.allclose(encoder.embed_images([frames[224][0], frames[96][1]]),  # any mix of sizes in a batch
+                       np.concatenate([encoder.embed_images([frames[224][0]]), encoder.embed_images([frames[96][1]])]),
+                       atol=1e-6)
+
+
+def test_a_model_that_resizes_its_longest_side_keeps_open_clips_own_transform(tiny_clip):
+    from PIL import Image
+
+    from cookbot.perception.encoders.openclip import OpenClipEncoder
+    from open_clip.transform import PreprocessCfg, image_transform_v2
+
+    model = load_encoder(tiny_clip).model
+    cfg = {**model.visual.preprocess_cfg, "resize_mode": "longest"}
+    open_clip.set_model_preprocess_cfg(model, cfg)
+    preprocess = image_transform_v2(PreprocessCfg(**cfg), is_train=False)
+    encoder = OpenClipEncoder(model, preprocess, None, "test:longest", "cpu")
+    images = [np.ascontiguousarray(image[:, :40]) for image, _ in cooking_frames(2)]  # 48 x 40: padded to a square
+    assert torch.equal(encoder.pixels(images), torch.stack([preprocess(Image.fromarray(i)) for i in images]))

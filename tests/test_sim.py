@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,7 +13,7 @@ pytest.importorskip("pybullet")
 
 from cookbot.executive.run import settle  # noqa: E402
 from cookbot.hal import HardwareFault, MotionStatus  # noqa: E402
-from cookbot.hal.sim.backend import POSES, SimBackend  # noqa: E402
+from cookbot.hal.sim.backend import POSES, SimBackend, camera_size  # noqa: E402
 from cookbot.hal.sim.food import Butter, Egg, Onion, Pan, Water  # noqa: E402
 from cookbot.lab.scenarios import SCENARIOS, record  # noqa: E402
 from cookbot.hal.sim.world import Kitchen, mirrored  # noqa: E402
@@ -229,6 +230,37 @@ def test_the_camera_looks_where_it_is_told_not_where_a_name_suggests():
         assert head()[0] > 0
         with pytest.raises(HardwareFault, match="'egg' looks at 'wok', but there is no 'wok' in this kitchen"):
             camera.watch("egg", "wok")
+    finally:
+        backend.kitchen.close()
+
+
+def test_the_head_camera_renders_one_and_a_half_times_the_encoders_size_at_most_the_recordings():
+    assert [camera_size(size) for size in (None, 96, 32, 150, 224)] == [224, 144, 48, 224, 224]
+    for frame_size, side in ((96, 144), (None, 224)):
+        backend = SimBackend(seed=0, frame_size=frame_size)
+        try:
+            backend.camera.watch("water_boiling", "pot")
+            image = backend.camera.read().image
+            assert image.shape == (side, side, 3) and image.dtype == np.uint8
+        finally:
+            backend.kitchen.close()
+
+
+def test_a_sim_run_renders_for_its_recognizers_encoder():
+    pytest.importorskip("open_clip")
+    from cookbot.cli import build_parser
+    from cookbot.cli.recipes import _backend
+    from cookbot.recipe.loader import load_recipe
+    from cookbot.runner import load_watchers
+
+    recipe = Path(__file__).resolve().parents[1] / "recipes" / "broccoli.yaml"
+    args = build_parser().parse_args(["run", str(recipe), "--backend", "sim"])
+    loaded = load_recipe(recipe)
+    watchers = load_watchers(loaded)
+    assert {w.frame_size for w in watchers.values()} == {96}  # openclip:cookbot-sim takes 96 x 96, no crop
+    backend = _backend(args, loaded, watchers)
+    try:
+        assert backend.camera.size == 144
     finally:
         backend.kitchen.close()
 

@@ -1,8 +1,28 @@
 import math
 
+import numpy as np
 import pytest
 
-from cookbot.perception.watcher import ETA_FROM, sigmoid_eta
+from conftest import exact_spec
+from cookbot.perception.watcher import ETA_FROM, Watcher, sigmoid_eta
+
+
+class Flat:
+    """An encoder of 96 x 96 images whose embeddings say nothing."""
+
+    id, image_size = "test:flat", 96
+
+    def embed_images(self, images):
+        return np.tile(np.array([1.0, 0.0], np.float32), (len(images), 1))
+
+    def embed_texts(self, texts):
+        return np.tile(np.array([1.0, 0.0], np.float32), (len(texts), 1))
+
+
+def test_frame_size_is_what_the_crop_needs_to_fill_the_encoders_input():
+    assert Watcher(exact_spec(), Flat()).frame_size == 96
+    cropped = exact_spec().model_copy(update={"roi": (0.25, 0.0, 0.75, 0.8)})  # half the width, 0.8 of the height
+    assert Watcher(cropped, Flat()).frame_size == 192
 
 
 def test_eta_is_the_distance_along_the_sigmoid_to_the_threshold():

@@ -104,7 +104,7 @@ def _replay_backend(args: argparse.Namespace, loaded):
     return ReplayBackend(recordings, default, speed=args.speed)
 
 
-def _backend(args: argparse.Namespace, loaded):
+def _backend(args: argparse.Namespace, loaded, watchers: dict):
     if args.backend == "replay":
         return _replay_backend(args, loaded)
     if args.backend == "ros2":
@@ -127,7 +127,9 @@ def _backend(args: argparse.Namespace, loaded):
     from cookbot.hal.sim.backend import SimBackend
 
     needs = loaded.recipe.needs
-    return SimBackend(seed=args.seed, gui=args.gui, **({"items": frozenset(needs)} if needs else {}))
+    frame_size = max((watcher.frame_size for watcher in watchers.values()), default=None)  # the camera renders for it
+    return SimBackend(seed=args.seed, gui=args.gui, frame_size=frame_size,
+                      **({"items": frozenset(needs)} if needs else {}))
 
 
 def _operator(args: argparse.Namespace, backend):
@@ -162,9 +164,11 @@ def _run(args: argparse.Namespace) -> int:
     loaded = load_recipe(args.recipe, _vocabulary(args.backend), args.backend, _params(args))
     log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
     try:
-        backend = _backend(args, loaded)
-        recipe_run = RecipeRun(loaded, backend, load_watchers(loaded, args.encoder, args.cache), log,
-                               args.camera_timeout, _operator(args, backend))
+        # Before the backend: the sim renders at their encoder's size, and encodes with one thread, which is
+        # fastest for one frame at a time and leaves the other core to its renderer (docs/sim.md).
+        watchers = load_watchers(loaded, args.encoder, args.cache, threads=1 if args.backend == "sim" else None)
+        backend = _backend(args, loaded, watchers)
+        recipe_run = RecipeRun(loaded, backend, watchers, log, args.camera_timeout, _operator(args, backend))
     except BaseException:
         if log:
             log.close()

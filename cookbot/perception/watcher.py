@@ -55,6 +55,14 @@ class Watcher:
         self.look_at = spec.look_at
 
     @property
+    def frame_size(self) -> int:
+        """The side of the square camera frames whose crop gives the encoder images of its full size."""
+        if self.roi is None:
+            return self.encoder.image_size
+        shortest = min(self.roi.right - self.roi.left, self.roi.bottom - self.roi.top)
+        return math.ceil(self.encoder.image_size / shortest)
+
+    @property
     def threshold(self) -> float:
         return self.recognizer.threshold
 

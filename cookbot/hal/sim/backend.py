@@ -33,6 +33,19 @@ VOCABULARY = Vocabulary(burners=tuple(BURNERS), objects=(*GRASPABLE, *VESSELS), 
 IK_TOLERANCE = 0.03  # m: a target the arm gets no closer to than this is unreachable
 TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
 STEP = 0.1  # s: the longest step of simulated time
+RECORDING_SIZE = 224  # px: the side of `cookbot sim record`'s frames, which recognizers are calibrated on
+OVERSAMPLE = 1.5  # the head camera renders this many times the encoder's input side (`camera_size`)
+
+
+def camera_size(frame_size: int | None) -> int:
+    """The side the head camera renders at for an encoder that takes ``frame_size`` px (None: no encoder).
+
+    TinyRenderer does not antialias, so the camera renders 1.5 times the
+    encoder's side and the encoder's own resize smooths the edges, as it
+    does on the 224 px frames its recognizers were calibrated on; never
+    more than those (docs/sim.md, "What the camera sees").
+    """
+    return RECORDING_SIZE if frame_size is None else min(math.ceil(OVERSAMPLE * frame_size), RECORDING_SIZE)
 
 
 class SimClock:
@@ -78,7 +91,7 @@ class SimStove:
 class SimCamera:
     """The head camera at 10 frames per simulated second, rendered only when read."""
 
-    def __init__(self, kitchen: Kitchen, fps: float = 10.0, size: int = 224):
+    def __init__(self, kitchen: Kitchen, fps: float = 10.0, size: int = RECORDING_SIZE):
         self.kitchen, self.period, self.size = kitchen, 1.0 / fps, size
         self._next = 0.0
 
@@ -276,19 +289,24 @@ class SimRobot:
 
 
 class SimBackend:
-    """The kitchen for a recipe: pot of water, pan with butter, a sieve of broccoli and a spatula."""
+    """The kitchen for a recipe: pot of water, pan with butter, a sieve of broccoli and a spatula.
+
+    ``frame_size`` is the side of the images the recognizers' encoder takes;
+    the head camera renders at `camera_size` of it.
+    """
 
     name = "sim"
 
     def __init__(self, seed: int = 0, gui: bool = False,
-                 items: frozenset[str] = frozenset({"pot", "pan", "butter", "broccoli", "spatula"})):
+                 items: frozenset[str] = frozenset({"pot", "pan", "butter", "broccoli", "spatula"}),
+                 frame_size: int | None = None):
         self.kitchen = Kitchen(set(items), Variation.from_seed(seed), seed, gui)
         self.robot = SimRobot(self.kitchen)
         self.clock = SimClock(self.kitchen, self.robot)
         self.kitchen.observer = self._observe
         self._next_truth = 0.0
         self.stove = SimStove(self.kitchen)
-        self.camera = SimCamera(self.kitchen)
+        self.camera = SimCamera(self.kitchen, size=camera_size(frame_size))
         self._report: Callable[[dict], None] | None = None
 
     def truth(self) -> dict:

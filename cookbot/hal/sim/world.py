@@ -112,6 +112,8 @@ class Kitchen:
         self.contents = Contents()
         self.florets_in: str | None = None  # the florets lie in the sieve until poured into a vessel
         self.observer = None  # called after every step of time (the backend reports ground truth)
+        self._colours: dict[int, tuple] = {}
+        self._unseen: set[int] = set()  # bodies put away by `_put`, transparent
         self._build(items)
 
     # ----- scene -----
@@ -124,9 +126,28 @@ class Kitchen:
             visual = p.createVisualShape(p.GEOM_CYLINDER, radius=size[0], length=size[1], rgbaColor=color,
                                          physicsClientId=self.client)
         body = p.createMultiBody(0, -1, visual, basePosition=position, physicsClientId=self.client)
+        self._colours[body] = color
         if name:
             self.bodies[name] = body
         return body
+
+    def _put(self, body: int, spot=None) -> None:
+        """Place ``body`` at ``spot``, or put it away (None): out of sight and fully transparent.
+
+        TinyRenderer skips a transparent body, while one that is merely out
+        of the camera's view still costs it its triangles: the bubbles, steam
+        and butter shapes waiting out of sight took a seventh of a frame.
+        """
+        away = spot is None
+        if away and body in self._unseen:
+            return
+        if away != (body in self._unseen):
+            colour = self._colours[body]
+            self.p.changeVisualShape(body, -1, rgbaColor=(*colour[:3], 0.0 if away else colour[3]),
+                                     physicsClientId=self.client)
+            (self._unseen.add if away else self._unseen.discard)(body)
+        self.p.resetBasePositionAndOrientation(body, self.hidden if away else spot, (0, 0, 0, 1),
+                                               physicsClientId=self.client)
 
     def _build(self, items: set[str]) -> None:
         v, dx, dy = self.variation, *self.variation.placement
@@ -268,16 +289,14 @@ class Kitchen:
                 if i < shown:
                     r, a = 0.09 * math.sqrt(self.rng.random()), self.rng.uniform(0, 2 * math.pi)
                     size = 1.0 + intensity
-                    p.resetBasePositionAndOrientation(body, (pot[0] + r * math.cos(a), pot[1] + r * math.sin(a),
-                                                             level + 0.003 * size), (0, 0, 0, 1), physicsClientId=cid)
+                    self._put(body, (pot[0] + r * math.cos(a), pot[1] + r * math.sin(a), level + 0.003 * size))
                 else:
-                    p.resetBasePositionAndOrientation(body, self.hidden, (0, 0, 0, 1), physicsClientId=cid)
+                    self._put(body)
             steam = int(round(max(intensity - 0.4, 0) / 0.6 * len(self.steam)))
             for i, body in enumerate(self.steam):
                 height = level + 0.05 + ((self.now * 0.1 + i * 0.037) % 0.25)
                 spot = (pot[0] + 0.05 * math.sin(i * 2.1 + self.now), pot[1] + 0.05 * math.cos(i * 1.7), height)
-                p.resetBasePositionAndOrientation(body, spot if i < steam else self.hidden, (0, 0, 0, 1),
-                                                  physicsClientId=cid)
+                self._put(body, spot if i < steam else None)
             whiteness = 0.25 * intensity
             p.changeVisualShape(self.bodies["water"], -1, rgbaColor=(0.55 + whiteness, 0.65 + whiteness * 0.8,
                                                                      0.78 + whiteness * 0.5, 1), physicsClientId=cid)
@@ -288,12 +307,10 @@ class Kitchen:
                 scale = (1.0 - c.butter.melted) ** (1 / 3)
                 spot = (pan[0], pan[1], self.pan_top + 0.0125 * scale)
                 visible = i == block and c.butter.melted < 0.97
-                p.resetBasePositionAndOrientation(body, spot if visible else self.hidden, (0, 0, 0, 1),
-                                                  physicsClientId=cid)
+                self._put(body, spot if visible else None)
             pool = int(c.butter.melted * len(self.butter_pools)) - 1
             for i, body in enumerate(self.butter_pools):
-                p.resetBasePositionAndOrientation(body, (pan[0], pan[1], self.pan_top + 0.001) if i == pool
-                                                  else self.hidden, (0, 0, 0, 1), physicsClientId=cid)
+                self._put(body, (pan[0], pan[1], self.pan_top + 0.001) if i == pool else None)
             if pool >= 0:  # a thin film shows the dark pan through it; the pool turns yellow as it deepens
                 depth = c.butter.melted ** 2
                 p.changeVisualShape(self.butter_pools[pool], -1, rgbaColor=(0.2 + 0.75 * depth, 0.2 + 0.6 * depth,

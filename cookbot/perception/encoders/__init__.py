@@ -34,6 +34,8 @@ class Encoder(Protocol):
     """
 
     id: str
+    #: The side of the square images the model takes (a camera that can choose renders at about this).
+    image_size: int
 
     def embed_images(self, images: Sequence[np.ndarray]) -> np.ndarray:
         """HxWx3 uint8 RGB images to a (len(images), D) float32 array of unit rows."""
@@ -100,8 +102,17 @@ def file_digest(path: Path) -> str:
     return digest.hexdigest()[:16]
 
 
-def load_encoder(spec: str, device: str | None = None, batch_size: int = 16, base: Path | None = None) -> Encoder:
-    """The encoder a spec string names (see the module docstring); paths relative to ``base`` if found there."""
+def load_encoder(spec: str, device: str | None = None, batch_size: int = 16, base: Path | None = None,
+                 threads: int | None = None) -> Encoder:
+    """The encoder a spec string names (see the module docstring); paths relative to ``base`` if found there.
+
+    ``threads`` sets torch's intra-op threads for the whole process (None:
+    torch's default, one per core).
+    """
+    if threads is not None:
+        import torch
+
+        torch.set_num_threads(threads)
     backend, _, rest = spec.partition(":")
     if backend == "openclip" and rest:
         from cookbot.perception.encoders.openclip import OpenClipEncoder

@@ -14,7 +14,7 @@ class ImageBindEncoder:
 
     def __init__(self, model, device: str, batch_size: int):
         self.model, self.device, self.batch_size = model, device, batch_size
-        self.id = "imagebind:huge"
+        self.id, self.image_size = "imagebind:huge", 224
 
     @classmethod
     def from_spec(cls, variant: str, device: str | None = None, batch_size: int = 16) -> ImageBindEncoder:

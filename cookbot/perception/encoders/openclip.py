@@ -19,16 +19,58 @@ def _offline_help(arch: str, tag: str) -> str:
             f"cache here and set HF_HOME to it, or name a local file: openclip:{arch}/path/to/checkpoint.pt")
 
 
+#: PIL's resampling filters (Resample.c): each one's support in input pixels at scale 1, and its kernel of |x|.
+_FILTERS = {
+    "bicubic": (2.0, lambda x: np.where(x < 1, (1.5 * x - 2.5) * x * x + 1,
+                                        np.where(x < 2, ((-0.5 * x + 2.5) * x - 4) * x + 2, 0.0))),
+    "bilinear": (1.0, lambda x: np.maximum(1 - x, 0.0)),
+}
+
+
+def resize_matrix(n_in: int, n_out: int, interpolation: str) -> np.ndarray:
+    """The (n_out, n_in) float32 matrix that PIL's resize applies along one axis.
+
+    As PIL does: the filter is stretched by the scale when shrinking (its
+    antialiasing), each output sample takes the input pixels PIL's bounds
+    give it, and its weights are normalised to sum to one.
+    """
+    support, kernel = _FILTERS[interpolation]
+    scale = n_in / n_out
+    stretch = max(scale, 1.0)
+    centres = (np.arange(n_out) + 0.5) * scale
+    first = np.maximum((centres - support * stretch + 0.5).astype(int), 0)
+    last = np.minimum((centres + support * stretch + 0.5).astype(int), n_in)
+    pixels = np.arange(n_in)
+    inside = (pixels >= first[:, None]) & (pixels < last[:, None])
+    weights = np.where(inside, kernel(np.abs(pixels - centres[:, None] + 0.5) / stretch), 0.0)
+    return (weights / weights.sum(axis=1, keepdims=True)).astype(np.float32)
+
+
 class OpenClipEncoder:
     """A CLIP model from open_clip with its own preprocessing and tokenizer.
 
     Runs on CUDA in half precision when a GPU is there, on the CPU in float32
     otherwise; images and texts go through in batches of ``batch_size``.
+    Images are preprocessed as open_clip's transform does (`pixels`), on
+    arrays rather than through PIL, which costs more than a small model's
+    forward pass.
     """
 
     def __init__(self, model, preprocess, tokenizer, id: str, device: str, batch_size: int = 16):
+        import torch
+
         self.model, self.preprocess, self.tokenizer = model, preprocess, tokenizer
         self.id, self.device, self.batch_size = id, device, batch_size
+        cfg = self._cfg = model.visual.preprocess_cfg
+        size = (cfg["size"], cfg["size"]) if isinstance(cfg["size"], int) else tuple(cfg["size"])
+        #: The side of the (square) images the model takes.
+        self.image_size: int = size[0]
+        self._on_arrays = (size[0] == size[1] and cfg["resize_mode"] in ("shortest", "squash")
+                           and cfg["interpolation"] in _FILTERS)
+        # ToTensor's / 255 and Normalize in one multiply-add
+        self._scale = 1 / (255 * torch.tensor(cfg["std"]).view(1, 3, 1, 1))
+        self._shift = -torch.tensor(cfg["mean"]).view(1, 3, 1, 1) / torch.tensor(cfg["std"]).view(1, 3, 1, 1)
+        self._matrices: dict[tuple[int, int], torch.Tensor] = {}
 
     @classmethod
     def from_spec(cls, rest: str, device: str | None = None, batch_size: int = 16,
@@ -79,18 +121,52 @@ class OpenClipEncoder:
                 outputs.append(torch.nn.functional.normalize(features, dim=-1).cpu().numpy())
         return np.concatenate(outputs) if outputs else np.zeros((0, 0), np.float32)
 
-    def embed_images(self, images: Sequence[np.ndarray]) -> np.ndarray:
+    def _matrix(self, n_in: int, n_out: int):
+        """`resize_matrix` as a tensor, kept for the next frame of that size."""
         import torch
-        from PIL import Image
 
+        if (n_in, n_out) not in self._matrices:
+            self._matrices[n_in, n_out] = torch.from_numpy(resize_matrix(n_in, n_out, self._cfg["interpolation"]))
+        return self._matrices[n_in, n_out]
+
+    def pixels(self, images: Sequence[np.ndarray]):
+        """The model's input (N, 3, size, size) for HxWx3 uint8 RGB images: open_clip's preprocessing
+        (resize with PIL's filter, centre crop, normalise), on arrays.
+
+        Equal to open_clip's transform up to PIL's fixed-point rounding (a pixel
+        off by 1/255 here and there). What it does not cover (a non-square
+        input size, resizing to the longest side) goes through open_clip's
+        transform on PIL images.
+        """
+        import torch
+
+        if not self._on_arrays:
+            from PIL import Image
+
+            return torch.stack([self.preprocess(Image.fromarray(image)) for image in images])
+        if len({image.shape for image in images}) > 1:
+            return torch.cat([self.pixels([image]) for image in images])
+        side = self.image_size
+        x = torch.from_numpy(np.stack(images)).permute(0, 3, 1, 2).float()
+        height, width = x.shape[2:]
+        short = min(height, width)
+        if self._cfg["resize_mode"] == "squash":
+            rows, columns = side, side
+        elif height == short:  # torchvision's Resize(side): the shorter side becomes side, the ratio is kept
+            rows, columns = side, int(side * width / short)
+        else:
+            rows, columns = int(side * height / short), side
+        if (rows, columns) != (height, width):  # as PIL: horizontally, then vertically, rounding to 8 bits after each
+            x = (x @ self._matrix(width, columns).T).add_(0.5).floor_().clamp_(0, 255)
+            x = (self._matrix(height, rows) @ x).add_(0.5).floor_().clamp_(0, 255)
+        top, left = int(round((rows - side) / 2.0)), int(round((columns - side) / 2.0))
+        return x[:, :, top:top + side, left:left + side].mul_(self._scale).add_(self._shift)
+
+    def embed_images(self, images: Sequence[np.ndarray]) -> np.ndarray:
         dtype = next(self.model.parameters()).dtype
-
-        def batches():
-            for start in range(0, len(images), self.batch_size):
-                chunk = images[start:start + self.batch_size]
-                yield torch.stack([self.preprocess(Image.fromarray(image)) for image in chunk]).to(dtype)
-
-        return self._encode(batches(), self.model.encode_image)
+        batches = (self.pixels(images[start:start + self.batch_size]).to(dtype)
+                   for start in range(0, len(images), self.batch_size))
+        return self._encode(batches, self.model.encode_image)
 
     def embed_texts(self, texts: Sequence[str]) -> np.ndarray:
         batches = (self.tokenizer(list(texts[s:s + self.batch_size])) for s in range(0, len(texts), self.batch_size))
