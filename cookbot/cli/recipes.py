@@ -164,9 +164,10 @@ def _run(args: argparse.Namespace) -> int:
     loaded = load_recipe(args.recipe, _vocabulary(args.backend), args.backend, _params(args))
     log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
     try:
-        # Before the backend: the sim renders at their encoder's size, and encodes with one thread, which is
-        # fastest for one frame at a time and leaves the other core to its renderer (docs/sim.md).
-        watchers = load_watchers(loaded, args.encoder, args.cache, threads=1 if args.backend == "sim" else None)
+        # Before the backend: the sim renders at their encoder's size. A run encodes one frame at a time, for
+        # which one torch thread is fastest, and leaves the other cores to the renderer (docs/sim.md) or to
+        # ROS 2's threads: torch's spinning workers beside them made each frame 80 times slower over DDS.
+        watchers = load_watchers(loaded, args.encoder, args.cache, threads=1)
         backend = _backend(args, loaded, watchers)
         recipe_run = RecipeRun(loaded, backend, watchers, log, args.camera_timeout, _operator(args, backend))
     except BaseException:
