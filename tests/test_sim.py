@@ -246,6 +246,23 @@ def test_the_head_camera_renders_one_and_a_half_times_the_encoders_size_at_most_
             backend.kitchen.close()
 
 
+def test_bodies_put_away_are_transparent_and_drawn_again_when_shown():
+    kitchen = Kitchen({"pot"})
+    try:
+        alpha = lambda body: kitchen.p.getVisualShapeData(body, physicsClientId=kitchen.client)[0][7][3]  # noqa: E731
+        kitchen.aim_head(kitchen.position("pot"))
+        cold = kitchen.render(144)
+        assert {alpha(body) for body in kitchen.bubbles + kitchen.steam} == {0.0}  # none in use: TinyRenderer skips them
+        water = kitchen.contents.water
+        water.temperature, water.boiling_for = 100.0, 60.0  # a rolling boil: every bubble and the steam
+        boiling = kitchen.render(144)
+        assert {alpha(body) for body in kitchen.bubbles + kitchen.steam} == {1.0}
+        water.temperature, water.boiling_for = 20.0, 0.0
+        assert np.array_equal(kitchen.render(144), cold) and not np.array_equal(boiling, cold)
+    finally:
+        kitchen.close()
+
+
 def test_a_sim_run_renders_for_its_recognizers_encoder():
     pytest.importorskip("open_clip")
     from cookbot.cli import build_parser
