@@ -4,8 +4,10 @@ Each round runs ``cookbot run recipes/broccoli.yaml --backend sim`` twice,
 each in a fresh process as the command runs (imports and model loading
 included): first as it ran before issue 17, then as it runs now.
 
-    before: the head camera at 224 x 224, open_clip's preprocessing on PIL images, torch's default threads
-    now:    cookbot's defaults (the camera at the encoder's size times 1.5, preprocessing on arrays, 1 thread)
+    before: the head camera at 224 x 224 drawing every body (those put away too), open_clip's preprocessing
+            on PIL images, torch's default threads
+    now:    cookbot's defaults (the camera at 1.5 times the encoder's side, bodies put away transparent,
+            preprocessing on arrays, one thread)
 
 The verdict is the median of the per-round ratios (`rounds.py`). Each stage
 is timed inside the run, exclusive of the stages it calls: render
@@ -89,8 +91,13 @@ def run_side(side: str, recipe: str, journal: str, stages_file: str) -> int:
 
             return torch.stack([self.preprocess(Image.fromarray(image)) for image in images])
 
+        def put_in_sight(self, body, spot=None):
+            self.p.resetBasePositionAndOrientation(body, self.hidden if spot is None else spot, (0, 0, 0, 1),
+                                                   physicsClientId=self.client)
+
         load_watchers = cookbot.runner.load_watchers
         sim.camera_size = lambda frame_size: 224
+        Kitchen._put = put_in_sight
         OpenClipEncoder.pixels = pil_pixels
         cookbot.runner.load_watchers = lambda loaded, encoder, cache, threads: load_watchers(loaded, encoder, cache)
     stages = Stages()
