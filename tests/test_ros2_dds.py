@@ -205,6 +205,7 @@ def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=int(ENV["ROS_DOMAIN_ID"]))
     seen: dict[str, list] = {"running": [], "outcome": [], "average": [], "events": []}
+    executor = SingleThreadedExecutor(context=context)
     try:
         node = rclpy.create_node("introspection_test", context=context)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -214,7 +215,6 @@ def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
         node.create_subscription(String, "/cookbot/events", lambda m: seen["events"].append(json.loads(m.data)), 100)
         node.create_subscription(Float64, "/cookbot/recognizers/water_boiling/average",
                                  lambda m: seen["average"].append(m.data), 10)
-        executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         spinner = threading.Thread(target=executor.spin, daemon=True)
         spinner.start()
@@ -222,6 +222,7 @@ def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
             done, events = run_recipe(tmp_path, recipe)
             wait_for(lambda: seen["outcome"], 10, "the outcome on /cookbot/outcome")
     finally:
+        executor.shutdown()
         rclpy.shutdown(context=context)
     assert done.returncode == 0 and seen["outcome"] == ["succeeded"]
     assert ["shown", "2. wait_until water_boiling (timeout 4s)", "2. wait_until water_boiling"] in seen["running"]
