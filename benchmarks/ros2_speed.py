@@ -6,11 +6,13 @@ CLI: ``--backend sim`` in one process (the baseline), then ``--backend
 ros2`` against ``cookbot sim serve --rate 1000`` (as fast as the kitchen
 can go, the executive following its ``/clock``). The real-time factor is
 simulated over wall seconds between the wait's first and last reading, from
-the journal (its ``t`` and ``wall``); the frames' age when read over DDS is
-the reading's clock time minus the frame's stamp, and is measured at
-``--rate 1`` after the rounds (there simulated and wall seconds agree; the
-clock moves in 0.1 s steps, so single ages are coarse, their median less).
-Needs the ``ros2`` extra and ``cookbot ros2 setup``.
+the journal (its ``t`` and ``wall``). Both render the head camera at the
+size the in-process sim picks for the recognizer's encoder (``--camera-size``
+of the server). After the rounds, at ``--rate 1``, this script subscribes to
+the camera topic itself and the latency of each frame is the wall time of
+its reading in the journal minus the wall time the frame reached this
+script (the journal's wall times are to the millisecond). Needs the
+``ros2`` extra and ``cookbot ros2 setup``.
 
     python benchmarks/ros2_speed.py            # 3 rounds of 60 simulated s, about 5 minutes
     python benchmarks/ros2_speed.py --quick    # a smoke check
@@ -36,6 +38,7 @@ from rounds import add_round_options, spread  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 COOKBOT = [sys.executable, "-m", "cookbot.cli"]
+CAMERA_SIZE = 144  # what the in-process sim renders for openclip:cookbot-sim (1.5 x its 96 px)
 ENV = {**os.environ, "ROS_DOMAIN_ID": str(random.randrange(101, 200)), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
 
 
@@ -67,14 +70,39 @@ def run(recipe: Path, log: Path, *backend: str) -> list[dict]:
 
 
 def served(recipe: Path, log: Path, rate: float) -> list[dict]:
-    server = subprocess.Popen([*COOKBOT, "sim", "serve", "--rate", str(rate)], stdout=subprocess.PIPE,
-                              stderr=subprocess.DEVNULL, text=True, env=ENV)
+    server = subprocess.Popen([*COOKBOT, "sim", "serve", "--rate", str(rate), "--camera-size", str(CAMERA_SIZE)],
+                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=ENV)
     try:
         server.stdout.readline()  # "... Ctrl-C stops it": its nodes are up
         return run(recipe, log, "--backend", "ros2", "--config", str(ROOT / "sim" / "ros2_robot.yaml"))
     finally:
         server.send_signal(signal.SIGINT)
         server.wait(30)
+
+
+def arrivals_while(work):
+    """Run ``work()`` while a node of this process notes when each camera frame arrives (stamp -> wall time)."""
+    import threading
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import qos_profile_sensor_data
+    from sensor_msgs.msg import Image
+
+    os.environ.update(ROS_DOMAIN_ID=ENV["ROS_DOMAIN_ID"], ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    rclpy.init()
+    node, arrived = rclpy.create_node("latency_probe"), {}
+    node.create_subscription(Image, "/head_camera/image_raw", lambda m: arrived.setdefault(
+        round(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, 3), time.time()), qos_profile_sensor_data)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    try:
+        return work(), arrived
+    finally:
+        executor.shutdown()
+        rclpy.shutdown()
 
 
 def main() -> None:
@@ -93,15 +121,17 @@ def main() -> None:
             events = served(recipe, folder / f"ros{k}.jsonl", rate=1000.0)
             over_dds.append(speed(events))
             frames.append(len(events) / args.seconds)
-        ages = [e["t"] - e["frame_time"] for e in served(recipe, folder / "latency.jsonl", rate=1.0)]
-    print(f"watching water_boiling for {args.seconds:.0f} simulated s, 224 x 224 frames, {args.rounds} rounds, "
-          f"{os.cpu_count()} cores, no GPU")
+        events, arrived = arrivals_while(lambda: served(recipe, folder / "latency.jsonl", rate=1.0))
+    wall = lambda e: datetime.fromisoformat(e["wall"].replace("Z", "+00:00")).timestamp()  # noqa: E731
+    ages = [wall(e) - arrived[round(e["frame_time"], 3)] for e in events if round(e["frame_time"], 3) in arrived]
+    print(f"watching water_boiling for {args.seconds:.0f} simulated s, {CAMERA_SIZE} x {CAMERA_SIZE} frames, "
+          f"{args.rounds} rounds, {os.cpu_count()} cores, no GPU")
     print(f"  --backend sim (in process):       {spread(in_process, 'x')} real time")
     print(f"  --backend ros2 (sim serve, DDS):  {spread(over_dds, 'x')} real time, "
           f"{statistics.median(frames):.1f} of 10 frames per simulated s read")
     print(f"  ratio in process / over DDS: {spread([a / b for a, b in zip(in_process, over_dds)], 'x')}")
     print(f"camera to reading over DDS at --rate 1: median {1000 * statistics.median(ages):.0f} ms, 90th percentile "
-          f"{1000 * statistics.quantiles(ages, n=10)[-1]:.0f} ms ({len(ages)} frames; the clock steps 0.1 s)")
+          f"{1000 * statistics.quantiles(ages, n=10)[-1]:.0f} ms ({len(ages)} of {len(events)} frames matched)")
 
 
 if __name__ == "__main__":
