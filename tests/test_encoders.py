@@ -128,8 +128,9 @@ def test_resize_matrix_is_pils_resize_along_one_axis(interpolation, pil):
 
 def test_preprocessing_on_arrays_is_open_clips_transform_on_sim_frames():
     """The head camera's frames at the sizes the sim renders (224 for recordings, 144 for cookbot-sim's
-    runs, 96), a crop and an enlargement: the model's input equals open_clip's transform on PIL images
-    to within PIL's fixed-point rounding (1/255 now and then), and so do the embeddings."""
+    runs, 96), smaller ones and crops (shrunk, enlarged, both): the model's input equals open_clip's
+    transform on PIL images to within PIL's fixed-point rounding (1/255 now and then), and so do the
+    embeddings."""
     pytest.importorskip("pybullet")
     from PIL import Image
 
@@ -149,7 +150,9 @@ def test_preprocessing_on_arrays_is_open_clips_transform_on_sim_frames():
                 shots.append(kitchen.render(size))
     finally:
         backend.kitchen.close()
-    frames["crop"] = [np.ascontiguousarray(image[20:200, 10:150]) for image in frames[224]]
+    for name, (rows, columns) in {"crop": (slice(20, 200), slice(10, 150)), "strip": (slice(100, 164), slice(20, 130)),
+                                  "small crop": (slice(10, 119), slice(30, 121))}.items():
+        frames[name] = [np.ascontiguousarray(image[rows, columns]) for image in frames[224]]
     std = torch.tensor(encoder.model.visual.preprocess_cfg["std"]).view(1, 3, 1, 1)
     for images in frames.values():
         expected = torch.stack([encoder.preprocess(Image.fromarray(image)) for image in images])

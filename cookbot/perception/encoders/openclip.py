@@ -156,7 +156,9 @@ class OpenClipEncoder:
             rows, columns = side, int(side * width / short)
         else:
             rows, columns = int(side * height / short), side
-        if (rows, columns) != (height, width):  # as PIL: horizontally, then vertically, rounding to 8 bits after each
+        # Two passes rounding to 8 bits after each, as PIL's resampler (which may take them in the other order:
+        # on camera frames, whole or cropped, that moves no pixel by more than 1/255).
+        if (rows, columns) != (height, width):
             x = (x @ self._matrix(width, columns).T).add_(0.5).floor_().clamp_(0, 255)
             x = (self._matrix(height, rows) @ x).add_(0.5).floor_().clamp_(0, 255)
         top, left = int(round((rows - side) / 2.0)), int(round((columns - side) / 2.0))
