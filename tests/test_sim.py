@@ -252,7 +252,7 @@ def test_bodies_put_away_are_transparent_and_drawn_again_when_shown():
         alpha = lambda body: kitchen.p.getVisualShapeData(body, physicsClientId=kitchen.client)[0][7][3]  # noqa: E731
         kitchen.aim_head(kitchen.position("pot"))
         cold = kitchen.render(144)
-        assert {alpha(body) for body in kitchen.bubbles + kitchen.steam} == {0.0}  # none in use: TinyRenderer skips them
+        assert {alpha(body) for body in kitchen.bubbles + kitchen.steam} == {0.0}  # none in use: not drawn
         water = kitchen.contents.water
         water.temperature, water.boiling_for = 100.0, 60.0  # a rolling boil: every bubble and the steam
         boiling = kitchen.render(144)
