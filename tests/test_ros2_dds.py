@@ -42,10 +42,12 @@ def kitchen(tmp_path: Path, *options: str):
         if server.poll() is None:
             server.send_signal(signal.SIGINT)
             try:
-                server.wait(15)
+                stopped = server.wait(15)
             except subprocess.TimeoutExpired:
                 server.kill()
                 server.wait()
+                raise AssertionError("the kitchen did not stop within 15 s of SIGINT") from None
+            assert stopped == 130, f"the kitchen exited {stopped} on SIGINT"
 
 
 def wait_for(condition, seconds: float, what: str) -> None:

@@ -37,7 +37,7 @@ def test_a_missing_compiler_is_one_line(tmp_path):
     env = {**os.environ, "PATH": str(empty)}
     done = subprocess.run([*COOKBOT, "--work", str(tmp_path)], capture_output=True, text=True, timeout=120, env=env)
     assert done.returncode == 2 and done.stderr.strip() == (
-        "cookbot: error: cmake not found on PATH: it builds the interfaces (e.g. apt-get install cmake g++)")
+        "cookbot: error: cmake not found on PATH: it builds the interfaces (e.g. apt-get install cmake make g++)")
 
 
 def test_a_sourced_system_ros_is_used_and_nothing_is_built(tmp_path):

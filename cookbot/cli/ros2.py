@@ -26,8 +26,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
         "setup", help="build the control_msgs and moveit_msgs interfaces into this environment",
         description="After `pip install -e '.[ros2]'`: build the interfaces a PR2 speaks (control_msgs' "
                     "FollowJointTrajectory and GripperCommand, moveit_msgs' GetPositionIK) from their upstream "
-                    "interface files into this Python environment, with cmake and g++ (about two minutes the "
-                    "first time; nothing is rebuilt when nothing changed). Where a system ROS 2 Jazzy is "
+                    "interface files into this Python environment, with cmake, make and g++ (about a minute and "
+                    "a half the first time; nothing is rebuilt when nothing changed). Where a system ROS 2 Jazzy is "
                     "sourced, it is used and nothing is built.")
     setup.add_argument("--work", type=Path, default=_default_work(), metavar="DIR",
                        help="where sources, build files and logs go (default: %(default)s)")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -82,6 +83,9 @@ def _sim_serve(args: argparse.Namespace) -> int:
         raise CookbotError(f"sim serve needs ROS 2 Jazzy with {', '.join(missing)}: pip install -e '.[ros2]' "
                            f"and run 'cookbot ros2 setup' (docs/ros2.md)")
     from cookbot.lab.kitchen_server import Faults, KitchenServer
+
+    # A simulated PR2 must not publish joint states and a clock to a real one on the lab's network.
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
     server = KitchenServer(seed=args.seed, rate=args.rate, camera_size=args.camera_size,
                            faults=Faults(**dict(args.fault)), dead_man=args.dead_man)

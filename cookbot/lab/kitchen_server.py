@@ -28,7 +28,6 @@ import json
 import math
 import threading
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,8 +58,8 @@ class Faults:
 def _stamp(seconds: float):
     from builtin_interfaces.msg import Time
 
-    whole = int(seconds)
-    return Time(sec=whole, nanosec=int(round((seconds - whole) * 1e9)))
+    sec, nanosec = divmod(int(round(seconds * 1e9)), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def _seconds(duration) -> float:
@@ -80,8 +79,10 @@ class _Goal:
         self.outcome: tuple[str, int, str] | None = None  # (succeed|abort|canceled, error code, why)
 
     def end(self, how: str, code: int = 0, why: str = "") -> None:
-        self.outcome = (how, code, why)
-        self.ended.set()
+        """The goal's outcome, once: the first to end it (the sim loop, a preemption, the shutdown) wins."""
+        if self.outcome is None:
+            self.outcome = (how, code, why)
+            self.ended.set()
 
 
 class TrajectoryController:
@@ -164,6 +165,9 @@ class TrajectoryController:
         feedback = self._type.Feedback()
         feedback.joint_names = list(self.joints)
         while not goal.ended.wait(0.05):
+            if self.server.stopped:
+                goal.end("abort", self._type.Result.INVALID_GOAL, "the kitchen is shutting down")
+                break
             with self.server.lock:
                 feedback.header.stamp = _stamp(self.server.sim.kitchen.now)
                 feedback.desired.positions, feedback.actual.positions = list(goal.desired), list(goal.actual)
@@ -237,6 +241,9 @@ class GripperController:
                 if self._target > self.hands.opening(self.arm):
                     self.hands.open(self.arm)  # opening lets go at once
             while not self._done.wait(0.05):
+                if self.server.stopped:
+                    handle.abort()
+                    return self._type.Result(position=self.hands.opening(self.arm) * GAP_PER_RADIAN)
                 if handle.is_cancel_requested:
                     with self.server.lock:
                         self._target = None
@@ -275,7 +282,7 @@ class StoveDriver:
         from std_msgs.msg import Empty, String
 
         self.node, self.sim, self.lock, self.dead_man = node, sim, lock, dead_man
-        self._alive_at: float | None = None  # the last heartbeat or command: the executive was alive then
+        self._alive_at: float | None = None  # the last heartbeat (or, before any, the first command)
         self.all_off("the driver started")
         for burner in BURNERS:
             node.create_subscription(String, f"/stove/{burner}/power",
@@ -292,7 +299,8 @@ class StoveDriver:
             return
         with self.lock:
             self.sim.stove.set_power(burner, power)
-        self._alive_at = time.monotonic()  # its heartbeats may not have reached us yet: give them dead_man s
+        if self._alive_at is None:  # the executive's first heartbeat may still be on its way: dead_man s of grace
+            self._alive_at = time.monotonic()
         self.node.get_logger().info(f"stove: {burner} {power}")
 
     def _watch(self) -> None:
@@ -347,8 +355,7 @@ class KitchenServer:
         self._PointStamped = PointStamped
         self._objects = {name: self.node.create_publisher(PointStamped, f"{OBJECTS_TOPICS}/{name}", 10)
                          for name in (*GRASPABLE, *VESSELS) if name in kitchen.bodies}
-        self._Clock, self._JointState, self._Image, self._CameraInfo, self._String = (
-            Clock, JointState, Image, CameraInfo, String)
+        self._Clock, self._JointState, self._Image, self._CameraInfo = Clock, JointState, Image, CameraInfo
         self.sim.report_truth_to(lambda truth: self._truth.publish(
             String(data=json.dumps({"t": round(kitchen.now, 3), **truth}))))
         self._executor = MultiThreadedExecutor(num_threads=8)
@@ -409,9 +416,9 @@ class KitchenServer:
         self._image.publish(image)
         self._info.publish(info)
 
-    def run(self, until: float | None = None, progress: Callable[[float], None] | None = None) -> None:
+    def run(self, until: float | None = None) -> None:
         """Step the kitchen, ``rate`` simulated seconds per wall second (as fast as it can when it falls
-        behind), until `stop` or simulated time ``until``."""
+        behind), until `stop` or simulated time ``until``. Once only."""
         self._spinner.start()
         start, next_frame, silent = time.monotonic(), 0.0, self.faults.camera_silent_after
         while not self._stopped.is_set():
@@ -426,8 +433,6 @@ class KitchenServer:
                 if frame:
                     next_frame += 1.0 / CAMERA_FPS
                 self._publish(now, frame)
-            if progress is not None:
-                progress(now)
             if until is not None and now >= until:
                 break
             self._stopped.wait(max(start + now / self.rate - time.monotonic(), 0.0))
@@ -435,12 +440,20 @@ class KitchenServer:
     def stop(self) -> None:
         self._stopped.set()
 
+    @property
+    def stopped(self) -> bool:
+        return self._stopped.is_set()
+
     def close(self) -> None:
         """The stove driver's last act: every burner off; then the nodes go."""
         import rclpy
 
+        self.stop()
         self.stove.all_off("the driver is shutting down")
+        time.sleep(0.2)  # goals still running end (aborted) and their threads return
         self._executor.shutdown(timeout_sec=2.0)
+        if self._spinner.is_alive():
+            self._spinner.join(timeout=2.0)  # a spinning thread left behind aborts the interpreter at exit
         for node in (self.node, self.stove_node):
             node.destroy_node()
         rclpy.try_shutdown()

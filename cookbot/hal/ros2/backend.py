@@ -101,12 +101,13 @@ class RosCamera:
         turns count like any other); with no head in the config, the camera stays as it is aimed."""
         with self._lock:
             self._waiting.clear()  # frames from before belong to no recognizer
+        self._aiming = None
         head = self.config.head
         if look_at is None or head is None:
             return
         if look_at not in self.config.objects:
             raise HardwareFault(f"'{recognizer}' looks at '{look_at}', which the robot config's objects lack")
-        d = np.array(self.config.objects[look_at], float) - head.pivot
+        d = self.robot.where(look_at) - head.pivot
         self._aiming = self.robot.aim(head.joints, [math.atan2(d[1], d[0]), math.atan2(-d[2], math.hypot(d[0], d[1]))])
         self._aim_target = look_at
 
@@ -127,14 +128,21 @@ class RosCamera:
 
 
 class RosStove:
-    """Each burner on its configured topic (std_msgs/String) or service (std_srvs/SetBool)."""
+    """Each burner on its configured topic (std_msgs/String) or service (std_srvs/SetBool), and the
+    heartbeat its driver's dead man's switch listens to, every ``period`` s of wall time while the run is
+    alive (the beat must not stop when simulated time does). No burner is switched on before the driver
+    hears the heartbeat."""
 
     def __init__(self, node, config: RobotConfig):
-        from std_msgs.msg import String
+        from rclpy.clock import Clock, ClockType
+        from std_msgs.msg import Empty, String
         from std_srvs.srv import SetBool
 
         self.config, self.burners = config, tuple(config.stove)
-        self._String, self._SetBool = String, SetBool
+        self._String, self._SetBool, self._Empty = String, SetBool, Empty
+        self._beat = node.create_publisher(Empty, config.heartbeat.topic, 10)
+        node.create_timer(config.heartbeat.period, lambda: self._beat.publish(Empty()),
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._topics = {n: node.create_publisher(String, b.name, 10)
                         for n, b in config.stove.items() if b.interface == "topic"}
         self._services = {n: node.create_client(SetBool, b.name)
@@ -143,6 +151,8 @@ class RosStove:
     def set_power(self, burner: str, power: str, deadline: float | None = None) -> None:
         """Command one burner, waiting at most ``server_timeout`` (or until the wall-clock ``deadline``)."""
         deadline = time.monotonic() + self.config.server_timeout if deadline is None else deadline
+        if power != "off":
+            self._heard(deadline)
         if burner in self._topics:
             self._publish(burner, power, deadline)
             return
@@ -153,6 +163,17 @@ class RosStove:
                        f"stove service {self.config.stove[burner].name}")
         if not answer.success:
             raise HardwareFault(f"stove refused {burner} {power}: {answer.message}")
+
+    def _heard(self, deadline: float) -> None:
+        """Wait until the stove driver listens to the heartbeat, and beat once at once: its dead man's switch
+        must hold from the moment a burner is on."""
+        topic = self.config.heartbeat.topic
+        while self._beat.get_subscription_count() == 0:
+            if time.monotonic() > deadline:
+                raise HardwareFault(f"no stove driver listens to the heartbeat on {topic}: its dead man's switch "
+                                    f"would not hold, so no burner is switched on")
+            time.sleep(0.01)
+        self._beat.publish(self._Empty())
 
     def _publish(self, burner: str, power: str, deadline: float) -> None:
         """Publish (reliable QoS) once a driver listens: a command published before discovery matched
@@ -325,7 +346,7 @@ class RosRobot:
         solution = dict(zip(reply.solution.joint_state.name, reply.solution.joint_state.position))
         return [solution[j] for j in self._arm(arm).joints]
 
-    def _where(self, obj: str) -> np.ndarray:
+    def where(self, obj: str) -> np.ndarray:
         if obj not in self.config.objects:
             raise HardwareFault(f"the robot config gives no position for '{obj}' (add it under 'objects')")
         return np.array(self._seen.get(obj, self.config.objects[obj]), float)
@@ -337,7 +358,7 @@ class RosRobot:
         return self._start(self._pick(obj, arm))
 
     def _pick(self, obj: str, arm: str) -> Plan:
-        spot = self._where(obj)
+        spot = self.where(obj)
         yield from self._gripper(arm, self._arm(arm).gripper_open)
         yield from self._reach(arm, spot + [0, 0, 0.12])
         yield from self._reach(arm, spot)
@@ -351,7 +372,7 @@ class RosRobot:
         return self._start(self._place(into, arm))
 
     def _place(self, into: str, arm: str) -> Plan:
-        yield from self._reach(arm, self._where(into) + [0, 0, 0.25])
+        yield from self._reach(arm, self.where(into) + [0, 0, 0.25])
         yield from self._gripper(arm, self._arm(arm).gripper_open)
         if arm in self.config.poses.get("tuck", {}):
             yield from self._pose("tuck", arm)
@@ -360,7 +381,7 @@ class RosRobot:
         return self._start(self._pour(into, arm))
 
     def _pour(self, into: str, arm: str) -> Plan:
-        above = yield from self._solve(arm, self._where(into) + [0, 0, 0.25])
+        above = yield from self._solve(arm, self.where(into) + [0, 0, 0.25])
         yield from self._move_joints(arm, above)
         yield from self._move_joints(arm, above[:-1] + [above[-1] + 1.8])
         yield from self._move_joints(arm, above)
@@ -369,7 +390,7 @@ class RosRobot:
         return self._start(self._stir(target, times, arm))
 
     def _stir(self, target: str, times: int, arm: str) -> Plan:
-        centre = self._where(target) + [0, 0, 0.15]
+        centre = self.where(target) + [0, 0, 0.15]
         ring = [centre + 0.05 * np.array([math.cos(a), math.sin(a), 0.0]) for a in np.linspace(0, 2 * math.pi, 5)]
         yield from self._reach(arm, ring[0])
         for _ in range(times):  # a stir is a full turn around the vessel
@@ -400,10 +421,9 @@ class Ros2Backend:
 
     def __init__(self, config: RobotConfig):
         import rclpy
-        from rclpy.clock import Clock, ClockType
         from rclpy.executors import MultiThreadedExecutor
         from rclpy.parameter import Parameter
-        from std_msgs.msg import Empty, String
+        from std_msgs.msg import String
 
         rclpy.init()
         self.node = rclpy.create_node("cookbot", parameter_overrides=[
@@ -418,10 +438,6 @@ class Ros2Backend:
         self.stove = RosStove(self.node, config)
         self.robot = RosRobot(self.node, config)
         self.camera = RosCamera(self.node, config, self.clock, self.robot)
-        beat = self.node.create_publisher(Empty, config.heartbeat.topic, 10)
-        # On the wall clock: the beat must not stop when simulated time does (or stop when it runs fast).
-        self.node.create_timer(config.heartbeat.period, lambda: beat.publish(Empty()),
-                               clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._report: Callable[[dict], None] | None = None
         self._latest: dict = {}
         self.observe = Introspection(self.node).observe  # `cookbot.hal.RunObserver`
@@ -441,10 +457,17 @@ class Ros2Backend:
             time.sleep(0.01)
 
     def _truth(self, message) -> None:
+        """A truth message; one that is not a JSON object with a numeric ``t`` is dropped (an exception
+        here would end the executor's thread, and with it every ROS callback of the run)."""
         import json
 
-        truth = json.loads(message.data)
-        self._latest = {**truth, "t": self.clock.to_clock(truth["t"])}
+        try:
+            truth = json.loads(message.data)
+            t = float(truth["t"])
+        except (ValueError, KeyError, TypeError):
+            self.node.get_logger().warning(f"{message.data[:80]!r} on the ground-truth topic is not a truth")
+            return
+        self._latest = {**truth, "t": self.clock.to_clock(t)}
         if self._report is not None:
             self._report(self._latest)
 

@@ -54,10 +54,10 @@ def joint_trajectory(types: TrajectoryTypes, joints: list[str], path: list[tuple
     """A trajectory_msgs/JointTrajectory through ``path``, starting when the controller receives it."""
     points = []
     for t, angles in path:
-        seconds = int(t)
+        seconds, nanoseconds = divmod(int(round(t * 1e9)), 1_000_000_000)
         points.append(types.JointTrajectoryPoint(
             positions=np.asarray(angles, np.float64), velocities=np.zeros(0), accelerations=np.zeros(0),
-            effort=np.zeros(0), time_from_start=types.Duration(sec=seconds, nanosec=int(round((t - seconds) * 1e9)))))
+            effort=np.zeros(0), time_from_start=types.Duration(sec=seconds, nanosec=nanoseconds)))
     header = types.Header(stamp=types.Time(sec=0, nanosec=0), frame_id="")
     return types.JointTrajectory(header=header, joint_names=list(joints), points=points)
 

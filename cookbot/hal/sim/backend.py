@@ -134,9 +134,13 @@ class SimRobot:
         self._names = [j[1].decode() for j in info]
 
     def limits(self, joints) -> tuple[np.ndarray, np.ndarray]:
-        """The named joints' lower and upper limits (a continuous joint's: -pi, pi)."""
-        index = [self._names.index(j) for j in joints]
-        return np.array(self._lower)[index], np.array(self._upper)[index]
+        """The named joints' lower and upper limits (a continuous joint has none: -inf, inf)."""
+        kitchen = self.kitchen
+        info = [kitchen.p.getJointInfo(kitchen.robot, kitchen.joints[j], physicsClientId=kitchen.client)
+                for j in joints]
+        continuous = np.array([i[8] >= i[9] for i in info])
+        return (np.where(continuous, -np.inf, [i[8] for i in info]),
+                np.where(continuous, np.inf, [i[9] for i in info]))
 
     def solve(self, arm: str, target, down: bool = True) -> tuple[float, ...]:
         """Joint angles putting the tool frame at ``target``, the gripper pointing down where it can; or a fault.
@@ -224,7 +228,7 @@ class SimRobot:
         yield from self._move(arm, self.solve(arm, grasp + [0, 0, 0.12]))
         yield from self._move(arm, self.solve(arm, grasp))
         if self.hands.close(arm) != obj:
-            self.hands.open(arm)  # what it closed on instead, if anything, is let go where it is
+            self.hands.open(arm)  # what it closed on instead, if anything, is let go again
             self.hands.fingers(arm, 0.0)
             raise HardwareFault(f"nothing grasped: the {arm} gripper closed on nothing at '{obj}'")
         yield from self._move(arm, self.solve(arm, grasp + [0, 0, 0.15]))
