@@ -235,6 +235,12 @@ def test_wait_until_with_no_frame_for_the_camera_timeout_is_a_fault(tmp_path):
     assert events(ctx, "step_finished")[-1]["reason"] == "no camera frame for 5 s while waiting for 'water_boiling'"
 
 
+def test_a_context_without_a_camera_timeout_waits_five_seconds_as_the_cli_does(tmp_path):
+    ctx, watcher = camera_ctx(tmp_path / "gap", [0.5, 0.5, 0.5, 1.0], stamps=[0.0, 1.0, 2.0, 30.0])
+    outcome, times = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher), ctx)
+    assert outcome is Outcome.FAILED and times == [0.0, 1.0, 2.0, 7.0]
+
+
 def test_wait_until_names_the_recording_it_watches(tmp_path):
     ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD)
     outcome, _ = drive(WaitUntil("wait_until egg", "egg_fried", watcher), ctx)

@@ -229,6 +229,22 @@ def test_retry_does_not_retry_a_stop_signal(ctx):
     assert calls == [("start", "long"), ("cancel", "long")]
 
 
+def test_only_a_failure_or_an_abort_is_recoverable():
+    assert [outcome for outcome in Outcome if outcome.recoverable is True] == [Outcome.ABORTED, Outcome.FAILED]
+    assert all(outcome.recoverable is False for outcome in (Outcome.SUCCEEDED, Outcome.PREEMPTED))
+
+
+@pytest.mark.parametrize("body_outcome", [Outcome.SUCCEEDED, Outcome.PREEMPTED])
+def test_a_body_that_succeeds_or_is_preempted_is_neither_retried_nor_recovered(ctx, body_outcome):
+    calls = []
+    assert execute(Retry("retry", Probe("once", 1, body_outcome, calls=calls), 3), ctx, lambda: False) is body_outcome
+    fallback = Fallback("pick", Probe("pick", 1, body_outcome, calls=calls),
+                        Sequence("on failure", [Probe("move away", 1, calls=calls)]))
+    assert execute(fallback, ctx, lambda: False) is body_outcome
+    assert calls == [("start", "once"), ("start", "pick")]
+    assert [e["event"] for e in ctx.journal.events if e["event"] in ("retry", "on_failure")] == []
+
+
 @pytest.mark.parametrize("body_outcome", [Outcome.FAILED, Outcome.ABORTED])
 def test_on_failure_runs_the_recovery_then_carries_on(ctx, body_outcome):
     calls = []

@@ -24,6 +24,17 @@
 # RECHECK=1 tools/mutation.sh MODULE... runs only the survivors of the last run
 # again, against the tests of REV (after adding tests that should kill them);
 # the module's source must be the one that run mutated.
+#
+# A module in FAST (below) is run in two passes: every mutant against FAST's
+# quicker selection of its tests, then the survivors of that pass against all
+# of TESTS. A mutant counts as killed only when a test failed, so the result is
+# that of a run against TESTS alone; the first pass only spares the slow tests
+# for the mutants that a quick one already kills.
+#
+# BUDGET=SECONDS stops a run after that many seconds (whatever mutant is under
+# test then stays pending); RESUME=1 goes on with the pending mutants of the
+# last run of that source instead of starting again. The summary line says how
+# many mutants are still pending, and its score is over those that were run.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -58,6 +69,11 @@ declare -A TESTS=(
   [recipe/loader.py]="tests/test_recipes.py tests/test_hostile.py"
   [recipe/compiler.py]="tests/test_recipes.py"
 )
+# Module -> a quicker selection of TESTS for the first pass (see above): the same
+# file without its slowest property test (300 hypothesis examples, 7 of its 11 s).
+declare -A FAST=(
+  [perception/sigmoid.py]="tests/test_sigmoid.py --deselect tests/test_sigmoid.py::test_fit_is_never_worse_than_the_reference"
+)
 QUICK=(perception/curves.py perception/recognizer.py executive/behaviours.py recipe/schema.py)
 
 if [ $# -eq 0 ]; then
@@ -81,18 +97,14 @@ if not cookbot.__file__.startswith(os.environ["PYTHONPATH"]):
     sys.exit(f"the copy's tests would import cookbot from {cookbot.__file__}")
 EOF
 
-for module in "${modules[@]}"; do
-  tests=${TESTS[$module]:-}
-  [ -n "$tests" ] || { echo "no tests named for $module in TESTS" >&2; exit 2; }
-  name=${module//\//.}
-  name=${name%.py}
-  config=$copy/$name.toml
-  cat > "$config" <<EOF
+# write_config FILE MODULE TESTS: cosmic-ray's configuration for MODULE against TESTS.
+write_config() {
+  cat > "$1" <<EOF
 [cosmic-ray]
-module-path = "cookbot/$module"
+module-path = "cookbot/$2"
 timeout = $timeout
 excluded-modules = []
-test-command = "python -m pytest -x -q -p no:cacheprovider $tests"
+test-command = "python -m pytest -x -q -p no:cacheprovider $3"
 
 [cosmic-ray.distributor]
 name = "local"
@@ -100,23 +112,66 @@ name = "local"
 [cosmic-ray.filters.operators-filter]
 exclude-operators = ["core/ReplaceBinaryOperator_.*_(Mod|FloorDiv|Pow|LShift|RShift|BitXor)$"]
 EOF
+}
+
+# forget_survivors SESSION: the survivors become pending again.
+forget_survivors() {
+  python -c "import sqlite3, sys; db = sqlite3.connect(sys.argv[1]); \
+db.execute(\"DELETE FROM work_results WHERE test_outcome = 'SURVIVED'\"); db.commit()" "$1"
+}
+
+# pending SESSION: how many of its mutants have no result yet.
+pending() {
+  python -c "import sqlite3, sys; db = sqlite3.connect(sys.argv[1]); print(db.execute( \
+'SELECT COUNT(*) FROM work_items WHERE job_id NOT IN (SELECT job_id FROM work_results)').fetchone()[0])" "$1"
+}
+
+# run_exec CONFIG SESSION: cosmic-ray exec, stopped when BUDGET (if set) is spent.
+run_exec() {
+  if [ -n "${BUDGET:-}" ]; then
+    left=$(( BUDGET - ($(date +%s) - started) ))
+    [ "$left" -gt 0 ] || return 0
+    timeout "$left" cosmic-ray exec "$1" "$2" || [ $? -eq 124 ]
+  else
+    cosmic-ray exec "$1" "$2"
+  fi
+}
+
+for module in "${modules[@]}"; do
+  tests=${TESTS[$module]:-}
+  [ -n "$tests" ] || { echo "no tests named for $module in TESTS" >&2; exit 2; }
+  name=${module//\//.}
+  name=${name%.py}
+  config=$copy/$name.toml
+  write_config "$config" "$module" "$tests"
+  fast=${FAST[$module]:-}
+  [ -z "$fast" ] || write_config "$copy/$name.fast.toml" "$module" "$fast"
+
   session=$out/$name.sqlite
   source_hash=$(sha256sum "cookbot/$module" | cut -d' ' -f1)
   echo "== cookbot/$module against $tests"
   cosmic-ray baseline "$config" || { echo "$module: the tests fail on the unmutated code" >&2; exit 1; }
-  if [ "${RECHECK:-}" = 1 ]; then
+  if [ "${RECHECK:-}" = 1 ] || [ "${RESUME:-}" = 1 ]; then
     [ -f "$session" ] && [ "$(cat "$out/$name.source-sha256" 2>/dev/null)" = "$source_hash" ] || {
-      echo "$module: no earlier run of this source to recheck" >&2; exit 2; }
-    python -c "import sqlite3, sys; db = sqlite3.connect(sys.argv[1]); \
-db.execute(\"DELETE FROM work_results WHERE test_outcome = 'SURVIVED'\"); db.commit()" "$session"
+      echo "$module: no earlier run of this source to go on with" >&2; exit 2; }
+    [ "${RECHECK:-}" != 1 ] || forget_survivors "$session"
   else
     rm -f "$session"
     cosmic-ray init "$config" "$session"
     cr-filter-operators "$session" "$config"
     echo "$source_hash" > "$out/$name.source-sha256"
+    if [ -n "$fast" ]; then echo fast; else echo full; fi > "$out/$name.pass"
   fi
   started=$(date +%s)
-  cosmic-ray exec "$config" "$session"
+  # $name.pass says which pass a session is in, so that RESUME=1 goes on with it.
+  if [ -n "$fast" ] && [ "${RECHECK:-}" != 1 ] && [ "$(cat "$out/$name.pass" 2>/dev/null)" != full ]; then
+    run_exec "$copy/$name.fast.toml" "$session"
+    if [ "$(pending "$session")" -eq 0 ]; then
+      forget_survivors "$session"
+      echo full > "$out/$name.pass"
+    fi
+  fi
+  [ "$(cat "$out/$name.pass" 2>/dev/null)" = fast ] || run_exec "$config" "$session"
   cr-report --show-diff --surviving-only "$session" > "$out/$name.survivors.txt"
   python - "$session" "$module" "$(( $(date +%s) - started ))" >> "$out/summary.txt" <<'EOF'
 import re
@@ -127,6 +182,7 @@ from cosmic_ray.work_item import TestOutcome, WorkerOutcome
 session, module, seconds = sys.argv[1:]
 with use_db(session, WorkDB.Mode.open) as db:
     done = list(db.completed_work_items)
+    pending = db.num_work_items - db.num_results
 run = [(item, result) for item, result in done if result.worker_outcome != WorkerOutcome.SKIPPED]
 survivors = [(item, result) for item, result in run if result.test_outcome == TestOutcome.SURVIVED]
 # `X | None` in an annotation (a parameter's, a return's, an attribute's) is never evaluated under
@@ -140,7 +196,7 @@ score = 100 * killed / len(run) if run else float("nan")
 rest = len(run) - len(annotations)
 print(f"cookbot/{module}: {killed} killed, {len(survivors)} survived of {len(run)} ({score:.1f} %); "
       f"without the {len(annotations)} annotation mutants {100 * killed / rest if rest else float('nan'):.1f} %; "
-      f"{len(done) - len(run)} filtered out, {seconds} s")
+      f"{len(done) - len(run)} filtered out, {seconds} s" + (f"; {pending} still pending" if pending else ""))
 EOF
   tail -1 "$out/summary.txt"
 done
