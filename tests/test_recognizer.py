@@ -48,11 +48,12 @@ def test_invalid_file_names_the_field(spec, tmp_path, change, message):
 
 def test_online_equals_offline_at_a_fixed_rate(spec):
     data = synthetic_similarities("late", n_frames=1200, n_prompts=24, seed=5)
-    values, averages = Recognizer(spec).replay(data)
+    values, averages, done = Recognizer(spec).replay(data)
     online = Recognizer(spec)
     readings = [online.update_similarities(row, t) for row, t in zip(data.similarities, data.timestamps)]
     assert [r.value for r in readings] == pytest.approx(values, rel=1e-12, abs=1e-12)
     assert [r.average for r in readings] == pytest.approx(averages, rel=1e-12, abs=1e-12)
+    assert [r.done for r in readings] == done.tolist()
     first = next(i for i, r in enumerate(readings) if r.done)
     assert averages[first] >= spec.threshold > averages[first - 1]
     assert all(r.done for r in readings[first:])  # done latches
@@ -63,7 +64,7 @@ def test_online_equals_offline_on_irregular_frames(boiling):
     stamps = np.cumsum(rng.uniform(0.5, 4.0, 80))
     data = SimilarityData(boiling.similarities[::15][:80], boiling.polarity, stamps)
     spec = calibrate(data, "all", window_seconds=6.0)
-    values, averages = Recognizer(spec).replay(data)
+    values, averages, _ = Recognizer(spec).replay(data)
     online = Recognizer(spec)
     got = [online.update_similarities(row, t).average for row, t in zip(data.similarities, stamps)]
     assert got == pytest.approx(averages, rel=1e-12, abs=1e-12)

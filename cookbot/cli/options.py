@@ -108,11 +108,14 @@ def add_encoding_options(parser: argparse.ArgumentParser) -> None:
                        help="a frame that does not decode: report and skip it, or stop (default: skip)")
 
 
-def add_input_options(parser: argparse.ArgumentParser, with_prompts: bool) -> None:
-    group = parser.add_argument_group("input: a similarity file, or a recording encoded on the fly")
-    group.add_argument("--similarities", type=Path, metavar="S.npz",
+def add_input_options(parser: argparse.ArgumentParser, with_prompts: bool, several: bool = False) -> None:
+    """--similarities or --recording (with what encoding needs); ``several``: each may be repeated."""
+    group = parser.add_argument_group("input: a similarity file, or a recording encoded on the fly"
+                                      + ("; repeat either for several recordings" if several else ""))
+    repeat = {"action": "append"} if several else {}
+    group.add_argument("--similarities", type=Path, metavar="S.npz", **repeat,
                        help="similarity file (T x N) from 'cookbot encode' or 'cookbot synthesize'")
-    group.add_argument("--recording", type=Path, metavar="PATH", help=RECORDING_HELP)
+    group.add_argument("--recording", type=Path, metavar="PATH", help=RECORDING_HELP, **repeat)
     if with_prompts:
         group.add_argument("--prompts", type=Path, metavar="P.yaml", help="prompt set to encode the recording against")
         group.add_argument("--roi", metavar="L,T,R,B", help="crop box in normalised coordinates, kept in the recognizer")

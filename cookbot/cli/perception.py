@@ -58,19 +58,27 @@ def _encode_recording(args: argparse.Namespace, prompts, roi):
             cache.close()
 
 
+def _calibration_inputs(args: argparse.Namespace) -> tuple[list, list[str]]:
+    """Each --similarities and --recording given, encoded: the recordings to calibrate on, and their names."""
+    given = [(path, None) for path in args.similarities or []] + [(None, path) for path in args.recording or []]
+    encoded = [_encoded(argparse.Namespace(**{**vars(args), "similarities": similarities, "recording": recording}))
+               for similarities, recording in given or [(None, None)]]
+    return [data for data, _ in encoded], [source for _, source in encoded]
+
+
 def _calibrate(args: argparse.Namespace) -> int:
     from cookbot.perception.calibration import calibrate, fit_caution
     from cookbot.perception.optimize import GASettings
 
-    data, source = _encoded(args)
+    recordings, sources = _calibration_inputs(args)
     settings = GASettings(
         population=args.population, generations=args.generations,
         crossover_probability=args.crossover_probability, blend_alpha=args.blend_alpha,
         mutation_probability=args.mutation_probability, mutation_sigma=args.mutation_sigma,
         gene_mutation_probability=args.gene_mutation_probability, tournament_size=args.tournament_size)
     spec = calibrate(
-        data, args.method, name=args.name or Path(args.out).stem, source=source, window_seconds=args.window, threshold=args.threshold,
-        settings=settings, seed=args.seed, look_at=args.look_at)
+        recordings, args.method, name=args.name or Path(args.out).stem, source=sources, window_seconds=args.window,
+        threshold=args.threshold, settings=settings, seed=args.seed, look_at=args.look_at, baseline_seconds=args.baseline)
     spec.save(args.out)
     caution = fit_caution(spec)
     if caution:
@@ -81,12 +89,19 @@ def _calibrate(args: argparse.Namespace) -> int:
             "E": fit.E, "alpha": fit.alpha, "beta": fit.beta, "sigma": fit.sigma,
             "alpha_per_second": fit.alpha_per_second, "beta_seconds": fit.beta_seconds,
             "weights": [p.weight for p in spec.prompts], "method": spec.calibration.method,
+            "E_per_recording": [r.E for r in spec.calibration.recordings or []] or [fit.E],
+            "baseline": spec.baseline.model_dump() if spec.baseline else None,
             "seconds": spec.calibration.seconds, "out": str(args.out)}))
     else:
-        print(f"{spec.name}: {spec.calibration.method} on {data.n_frames} frames x {data.n_prompts} prompts "
+        frames = " + ".join(str(data.n_frames) for data in recordings)
+        print(f"{spec.name}: {spec.calibration.method} on {frames} frames x {len(spec.prompts)} prompts "
               f"in {spec.calibration.seconds:.1f} s")
-        print(f"  E = {fit.E:.2f}  (alpha = {fit.alpha_per_second:.4g}/s, beta = {fit.beta_seconds:.1f} s, "
+        worst = f" (the worst of {len(recordings)}: {spec.calibration.source})" if len(recordings) > 1 else ""
+        print(f"  E = {fit.E:.2f}{worst}  (alpha = {fit.alpha_per_second:.4g}/s, beta = {fit.beta_seconds:.1f} s, "
               f"sigma = {fit.sigma:.4f})")
+        if spec.baseline:
+            print(f"  baseline: the first {spec.baseline.seconds:g} s of each run; a_max follows it by "
+                  f"{spec.baseline.follow:.2f}")
         for prompt in sorted(spec.prompts, key=lambda p: -p.weight)[:5]:
             print(f"  {prompt.weight:6.3f}  {prompt.polarity:+d}  {prompt.text}")
         print(f"wrote {args.out}")
@@ -181,10 +196,12 @@ def _synthesize(args: argparse.Namespace) -> int:
 def add_commands(commands: argparse._SubParsersAction) -> None:
     """Register calibrate, evaluate, encode, prompts and synthesize."""
     cal = commands.add_parser(
-        "calibrate", help="find prompt weights on one recording's similarities (no labels needed)",
+        "calibrate", help="find prompt weights on recordings of the state change (no labels needed)",
         description="Find the prompt weights that make the weighted similarity follow the state "
-                    "change like a sigmoid (the paper's E = alpha*beta/sigma), and write a recognizer file.")
-    add_input_options(cal, with_prompts=True)
+                    "change like a sigmoid (the paper's E = alpha*beta/sigma), and write a recognizer file. "
+                    "On several recordings (repeat --recording or --similarities), one scaling is shared and "
+                    "the weights are those whose worst recording fits best: they transfer to other kitchens.")
+    add_input_options(cal, with_prompts=True, several=True)
     cal.add_argument("--method", choices=("ga", "one", "all"), default="ga",
                      help="ga: the paper's genetic algorithm (OPT); one: best single prompt; all: equal weights "
                           "(default: ga)")
@@ -196,6 +213,11 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     cal.add_argument("--window", type=non_negative, default=3.0, metavar="SECONDS",
                      help="trailing moving-average window; 0 averages nothing, as for one frame per stir "
                           "(default: 3)")
+    cal.add_argument("--baseline", type=positive, metavar="SECONDS",
+                     help="re-anchor the scaling on the first SECONDS of each run, while the state is known not "
+                          "to have changed (dimmer light, more butter); the recognizer does not fire before "
+                          "they are over. Use only where each wait starts well before the change (default: "
+                          "off, the paper's fixed scaling)")
     cal.add_argument("--threshold", type=threshold, default=0.8,
                      help="averaged scaled similarity at which the state counts as reached (default: 0.8)")
     cal.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")

@@ -8,21 +8,24 @@ annotated ``t_data`` is needed only to report ``t_diff``).
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import datetime, timezone
 
 import numpy as np
 
 from cookbot.errors import CookbotError
-from cookbot.perception.curves import THRESHOLD, WINDOW_SECONDS, SimilarityCurves, check_window
+from cookbot.perception.curves import THRESHOLD, WINDOW_SECONDS, CalibrationCurves, check_window
 from cookbot.perception.optimize import GASettings, optimize_all, optimize_ga, optimize_one
-from cookbot.perception.recognizer import Calibration, Recognizer, RecognizerSpec, SigmoidSummary, WeightedPrompt
+from cookbot.perception.recognizer import (
+    Baseline, Calibration, CalibrationRecording, Recognizer, RecognizerSpec, SigmoidSummary, WeightedPrompt,
+)
 from cookbot.perception.sigmoid import SigmoidFit, fit_sigmoids
+from cookbot.perception.similarity import SimilarityData
 
 #: A calibrated fit whose change lies closer than this fraction of the
 #: recording to its first or last frame is near the edge where it would score 0.
 EDGE_MARGIN = 0.05
-from cookbot.perception.similarity import SimilarityData
 
 
 def _seconds_per_frame(data: SimilarityData) -> float:
@@ -39,52 +42,102 @@ def _summary(fit: SigmoidFit, score: float, data: SimilarityData) -> SigmoidSumm
         sigma=float(fit.sigma[0]), E=float(score))
 
 
+def _names(source: str | Sequence[str], count: int) -> list[str]:
+    """What to call each recording in messages and in the file ("recording k" where none is given)."""
+    given = [source] if isinstance(source, str) else list(source)
+    if count == 1:
+        return [given[0] if given and given[0] else "recording"]
+    return [given[k] if k < len(given) and given[k] else f"recording {k + 1}" for k in range(count)]
+
+
+def _check_alike(recordings: Sequence[SimilarityData], sources: Sequence[str]) -> None:
+    """Refuse calibration recordings that were not encoded alike: one scaling and one set of weights
+    mean something only over the same prompts, encoder and crop."""
+    first = recordings[0]
+    for data, source in zip(recordings[1:], sources[1:]):
+        differs = [what for what, same in (
+            ("prompts", data.n_prompts == first.n_prompts and np.array_equal(data.polarity, first.polarity)
+             and (data.prompts is None or first.prompts is None or data.prompts == first.prompts)),
+            ("encoder", data.encoder == first.encoder),
+            ("roi", data.roi == first.roi)) if not same]
+        if differs:
+            raise CookbotError(f"{source}: its {' and '.join(differs)} differ from {sources[0]}'s; calibrate on "
+                               f"recordings encoded with the same prompts, encoder and crop")
+
+
 def calibrate(
-    data: SimilarityData,
+    data: SimilarityData | Sequence[SimilarityData],
     method: str = "ga",
     *,
     name: str = "recognizer",
-    source: str = "",
+    source: str | Sequence[str] = "",
     window_seconds: float = WINDOW_SECONDS,
     threshold: float = THRESHOLD,
     settings: GASettings = GASettings(),
     seed: int = 0,
     look_at: str | None = None,
+    baseline_seconds: float | None = None,
 ) -> RecognizerSpec:
     """Find prompt weights on ``data`` by ``method`` (``ga``, ``one`` or ``all``) and
-    return the recognizer file's contents; ``look_at`` names what the camera should watch."""
-    check_window(data, window_seconds, source or "recording")
+    return the recognizer file's contents; ``look_at`` names what the camera should watch.
+
+    ``data`` may be several recordings of the same change (``source`` then
+    names each): they are scored as one, by `CalibrationCurves` (one scaling,
+    the worst recording's E). ``baseline_seconds`` re-anchors the scaling on
+    each run's first seconds (None: the paper's fixed scaling).
+    """
+    recordings = [data] if isinstance(data, SimilarityData) else list(data)
+    if not recordings:
+        raise CookbotError("calibrate needs at least one recording")
+    sources = _names(source, len(recordings))
+    _check_alike(recordings, sources)
+    for recording, text in zip(recordings, sources):
+        check_window(recording, window_seconds, text)
+        if baseline_seconds is not None and baseline_seconds >= recording.duration:
+            raise CookbotError(f"{text}: the {baseline_seconds:g} s baseline is not shorter than the recording "
+                               f"({recording.duration:.1f} s)")
     started = time.perf_counter()
-    curves = SimilarityCurves(data, window_seconds, threshold)
+    curves = CalibrationCurves(recordings, window_seconds, threshold, baseline_seconds)
+    n_prompts = recordings[0].n_prompts
     if method == "ga":
-        weights = optimize_ga(curves.score, data.n_prompts, settings, seed)
+        weights = optimize_ga(curves.score, n_prompts, settings, seed)
     elif method == "one":
-        weights = optimize_one(curves.score, data.n_prompts)
+        weights = optimize_one(curves.score, n_prompts)
     elif method == "all":
-        weights = optimize_all(curves.score, data.n_prompts)
+        weights = optimize_all(curves.score, n_prompts)
     else:
         raise CookbotError(f"unknown optimisation method '{method}' (choose ga, one or all)")
-    weights = weights / weights.sum() if weights.sum() > 0 else np.full(data.n_prompts, 1.0 / data.n_prompts)
+    weights = weights / weights.sum() if weights.sum() > 0 else np.full(n_prompts, 1.0 / n_prompts)
     result = curves.evaluate(weights[None])
-    if not result.high[0] > result.low[0]:
-        raise CookbotError(f"{source or 'recording'}: the weighted similarity is flat; nothing to calibrate on")
-    texts = data.prompts or tuple(f"prompt {i}" for i in range(data.n_prompts))
+    if not result.a_max[0] > result.a_min[0]:
+        raise CookbotError(f"{', '.join(sources)}: the weighted similarity is flat; nothing to calibrate on")
+    scores = result.scores[:, 0]
+    worst = int(scores.argmin())
+    first = recordings[0]
+    texts = first.prompts or tuple(f"prompt {i}" for i in range(n_prompts))
+    fps = {recording.fps for recording in recordings}
     return RecognizerSpec(
         name=name,
-        encoder=data.encoder,
+        encoder=first.encoder,
         look_at=look_at,
-        roi=data.roi,
+        roi=first.roi,
         prompts=[WeightedPrompt(text=text, polarity=int(p), weight=float(w))
-                 for text, p, w in zip(texts, data.polarity, weights)],
+                 for text, p, w in zip(texts, first.polarity, weights)],
         window_seconds=window_seconds,
-        fps=data.fps,
-        a_min=float(result.low[0]),
-        a_max=float(result.high[0]),
+        fps=fps.pop() if len(fps) == 1 else None,
+        a_min=float(result.a_min[0]),
+        a_max=float(result.a_max[0]),
+        baseline=None if result.level is None else Baseline(seconds=baseline_seconds, level=float(result.level[0]),
+                                                                 follow=float(result.follow[0])),
         threshold=threshold,
-        fit=_summary(result.fit, float(result.score[0]), data),
+        fit=_summary(result.recordings[worst].fit, float(scores[worst]), recordings[worst]),
         calibration=Calibration(
-            method=method, source=source, date=datetime.now(timezone.utc).isoformat(timespec="seconds"),
-            frames=data.n_frames, seed=seed if method == "ga" else None,
+            method=method, source=sources[worst], date=datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            frames=recordings[worst].n_frames,
+            recordings=None if len(recordings) == 1 else [
+                CalibrationRecording(source=text, frames=recording.n_frames, E=float(score))
+                for text, recording, score in zip(sources, recordings, scores)],
+            seed=seed if method == "ga" else None,
             settings=settings.as_dict() if method == "ga" else None,
             seconds=time.perf_counter() - started),
     )
@@ -155,8 +208,7 @@ def evaluate(spec: RecognizerSpec, data: SimilarityData, t_data: float | None = 
         raise CookbotError(f"{source or 'similarities'}: encoded with '{data.encoder}' but recognizer "
                            f"'{spec.name}' was calibrated with '{spec.encoder}'")
     recognizer = Recognizer(spec)
-    values, averages = recognizer.replay(data)
-    reached = np.flatnonzero(averages >= recognizer.threshold)
-    t_detected = float(data.timestamps[reached[0]]) if reached.size else None
+    values, averages, done = recognizer.replay(data)
+    t_detected = float(data.timestamps[done.argmax()]) if done.any() else None
     return Judgement(data.timestamps, values, averages, t_detected,
                      data.t_data if t_data is None else t_data, fit_sigmoids(averages[None]), recognizer.threshold)

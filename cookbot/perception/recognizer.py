@@ -5,6 +5,13 @@ polarity and weight, the averaging window, the ``a_min``/``a_max`` scaling
 from calibration, the threshold -- plus the fit and where it was calibrated,
 so a result can be traced back. `Recognizer.update` computes, one frame at a
 time, exactly what `Recognizer.replay` computes for a whole recording.
+
+With a ``baseline``, the scaling is re-anchored on each run: ``a_min``
+moves by the difference between the mean weighted similarity of the run's
+first seconds and the calibration's, and ``a_max`` by ``follow`` times as
+much, so a dimmer kitchen or more butter starts from the same place; the
+recognizer does not fire before those seconds are over (the state is
+assumed unchanged during them).
 """
 
 from __future__ import annotations
@@ -20,8 +27,10 @@ from pydantic import Field, ValidationInfo, field_validator
 
 from cookbot.errors import CookbotError
 from cookbot.files import read_versioned_yaml, write_atomically
-from cookbot.limits import Box, Fraction, FrameRate, Probability, Seconds, Strict
-from cookbot.perception.curves import EDGE_TOLERANCE, THRESHOLD, moving_average, window_starts
+from cookbot.limits import MAX_SECONDS, Box, Fraction, FrameRate, Probability, Seconds, Strict
+from cookbot.perception.curves import (
+    EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, moving_average, window_starts,
+)
 from cookbot.perception.similarity import SimilarityData
 from cookbot.yamlsource import validated
 
@@ -45,13 +54,35 @@ class SigmoidSummary(Strict):
     E: float = Field(ge=0.0)
 
 
+class Baseline(Strict):
+    """The run-time baseline: the scaling is re-anchored on each run's first ``seconds``."""
+
+    seconds: float = Field(gt=0.0, le=MAX_SECONDS)
+    level: float = Field(description="the calibration recordings' mean weighted similarity over their first "
+                                     "seconds, the level a_min and a_max go with")
+    follow: Fraction = Field(default=1.0, description="how far a_max moves with a_min (1: as far; 0: not at all)")
+
+
+class CalibrationRecording(Strict):
+    """One of several calibration recordings, and how well the chosen weights fit it."""
+
+    source: str
+    frames: int = Field(ge=2)
+    E: float = Field(ge=0.0)
+
+
 class Calibration(Strict):
-    """Where and how the weights were found, so a result can be reproduced."""
+    """Where and how the weights were found, so a result can be reproduced.
+
+    ``source`` and ``frames`` name the recording ``fit`` was fitted on; of
+    several (``recordings``), the one with the lowest ``E``.
+    """
 
     method: Literal["ga", "one", "all"]
     source: str
     date: str
     frames: int = Field(ge=2)
+    recordings: list[CalibrationRecording] | None = Field(default=None, min_length=2)
     seed: int | None = None
     settings: dict[str, float] | None = None
     seconds: float = Field(ge=0.0)
@@ -72,6 +103,7 @@ class RecognizerSpec(Strict):
     fps: FrameRate | None = None
     a_min: float
     a_max: float
+    baseline: Baseline | None = None
     threshold: Probability = THRESHOLD
     fit: SigmoidSummary
     calibration: Calibration
@@ -141,17 +173,23 @@ class Recognizer:
         self.reset()
 
     def reset(self) -> None:
-        """Forget every frame seen, as before the first `update`."""
+        """Forget every frame seen, as before the first `update` (a new run's baseline begins)."""
         self._window: deque[tuple[float, float]] = deque(maxlen=self._window_frames)
         self._done = False
+        self._baseline_until: float | None = None
+        self._baseline_total, self._baseline_count = 0.0, 0
+        self._shift = 0.0
 
     def weighted(self, similarities: np.ndarray) -> np.ndarray:
         """``a_t(w)`` for similarity rows (..., N)."""
         return np.asarray(similarities, dtype=np.float64) @ self._signed_weights
 
-    def scaled(self, similarities: np.ndarray) -> np.ndarray:
-        """``a_hat``: the weighted similarity under the calibration's min/max scaling."""
-        return (self.weighted(similarities) - self.spec.a_min) / (self.spec.a_max - self.spec.a_min)
+    def _scaled(self, weighted: np.ndarray | float, shift: np.ndarray | float) -> np.ndarray:
+        """``a_hat``: weighted similarity under the calibration's scaling, anchored on a baseline
+        ``shift`` above the calibration's level (0 without a baseline)."""
+        follow = self.spec.baseline.follow if self.spec.baseline else 1.0
+        low, high = anchored_bounds(self.spec.a_min, self.spec.a_max, shift, follow)
+        return (weighted - low) / (high - low)
 
     def update(self, embedding: np.ndarray, timestamp: float) -> Reading:
         """Feed one frame's unit image embedding (D,) taken at ``timestamp`` seconds."""
@@ -161,18 +199,44 @@ class Recognizer:
 
     def update_similarities(self, row: np.ndarray, timestamp: float) -> Reading:
         """Feed one frame's similarities to the N prompts (N,) taken at ``timestamp`` seconds."""
-        value = float(self.scaled(row))
+        weighted = float(self.weighted(row))
+        armed = self._take_baseline(weighted, timestamp)
         # The calibration's frames (at most its fps x window) and, where frames were dropped (a camera
         # slower than the recording, a busy machine), only those of the last window_seconds.
         while self._window and self._window[0][0] <= timestamp - self.spec.window_seconds + EDGE_TOLERANCE:
             self._window.popleft()
-        self._window.append((timestamp, value))
-        average = float(np.mean([v for _, v in self._window]))
-        self._done = self._done or average >= self.threshold
-        return Reading(timestamp, value, average, self._done)
+        self._window.append((timestamp, weighted))
+        average = float(self._scaled(np.mean([v for _, v in self._window]), self._shift))
+        self._done = self._done or (armed and average >= self.threshold)
+        return Reading(timestamp, float(self._scaled(weighted, self._shift)), average, self._done)
 
-    def replay(self, data: SimilarityData) -> tuple[np.ndarray, np.ndarray]:
-        """Scaled values and their trailing averages for a whole recording, offline."""
-        values = self.scaled(data.similarities)
+    def _take_baseline(self, weighted: float, timestamp: float) -> bool:
+        """Count a frame of the baseline's first seconds into the shift; True once they are over
+        (at once without a baseline), when the recognizer may fire."""
+        baseline = self.spec.baseline
+        if baseline is None:
+            return True
+        if self._baseline_until is None:
+            self._baseline_until = timestamp + baseline.seconds
+        if timestamp < self._baseline_until - EDGE_TOLERANCE:
+            self._baseline_total += weighted
+            self._baseline_count += 1
+            self._shift = self._baseline_total / self._baseline_count - baseline.level
+            return False
+        return True
+
+    def replay(self, data: SimilarityData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Scaled values, their trailing averages and whether the recognizer is done, per frame of a
+        whole recording, offline."""
+        weighted = self.weighted(data.similarities)
+        shift, armed = np.zeros(len(weighted)), np.ones(len(weighted), dtype=bool)
+        if self.spec.baseline is not None:
+            first = baseline_frames(data.timestamps, self.spec.baseline.seconds)
+            shift[:first] = np.cumsum(weighted[:first]) / np.arange(1, first + 1)
+            shift[first:] = shift[first - 1]
+            shift -= self.spec.baseline.level
+            armed[:first] = False
         starts = window_starts(data.timestamps, self.spec.window_seconds, self.spec.fps)
-        return values, moving_average(values, starts)
+        averages = self._scaled(moving_average(weighted, starts), shift)
+        done = np.logical_or.accumulate(armed & (averages >= self.threshold))
+        return self._scaled(weighted, shift), averages, done
