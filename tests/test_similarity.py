@@ -1,3 +1,4 @@
+import dataclasses
 import re
 
 import numpy as np
@@ -91,3 +92,95 @@ def test_unreadable_and_missing_files(tmp_path):
 def test_validate_rejects_timestamps_of_the_wrong_length():
     with pytest.raises(CookbotError, match="one entry per frame"):
         SimilarityData(np.ones((4, 2)), np.array([1.0, -1.0]), np.arange(3.0)).validate()
+
+
+def test_frames_prompts_and_duration_are_read_off_the_matrix_and_timestamps():
+    data = SimilarityData(np.ones((5, 3)), np.array([1, -1, 1]), np.array([2.0, 2.5, 3.5, 4.0, 7.0]))
+    assert (data.n_frames, data.n_prompts, data.duration) == (5, 3, 5.0)
+    at_fps = SimilarityData.at_fps(np.ones((4, 2)), np.array([1, -1]), 2.0)
+    assert at_fps.timestamps.tolist() == [0.0, 0.5, 1.0, 1.5] and at_fps.fps == 2.0
+
+
+def test_similarity_data_is_frozen():
+    data = SimilarityData.at_fps(np.ones((4, 2)), np.array([1, -1]), 2.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        data.fps = 3.0
+
+
+def test_round_trip_keeps_the_encoder_and_the_crop(boiling, tmp_path):
+    data = dataclasses.replace(boiling, encoder="openclip:ViT-B-32", roi=(0.1, 0.2, 0.9, 1.0))
+    save_similarities(tmp_path / "s.npz", data)
+    loaded = load_similarities(tmp_path / "s.npz")
+    assert (loaded.encoder, loaded.roi) == ("openclip:ViT-B-32", (0.1, 0.2, 0.9, 1.0))
+
+
+def test_one_prompt_and_an_fps_saved_as_a_list_of_one_are_read(tmp_path):
+    path = tmp_path / "s.npz"
+    np.savez(path, similarities=np.ones((3, 1)), polarity=[1], fps=[10.0], prompts=["boiling water"])
+    loaded = load_similarities(path)
+    assert (loaded.n_prompts, loaded.polarity.tolist(), loaded.fps, loaded.prompts) == (1, [1.0], 10.0,
+                                                                                         ("boiling water",))
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("fps", np.array([]), "field 'fps' must be one real number, got shape (0,) of float64"),
+    ("fps", np.array([1.0, 2.0]), "field 'fps' must be one real number, got shape (2,) of float64"),
+    ("timestamps", np.zeros((5, 1)), "field 'timestamps' must be a list of real numbers, got shape (5, 1) of float64"),
+    ("prompts", np.array([1.0, 2.0]), "field 'prompts' must be a list of strings, got shape (2,) of float64"),
+    ("prompts", np.array([b"a", b"b"]), "field 'prompts' must be a list of strings, got shape (2,) of |S1"),
+])
+def test_fields_of_the_wrong_shape_or_kind_are_named(tmp_path, field, value, message):
+    path = tmp_path / "bad.npz"
+    np.savez(path, **{**GOOD, field: value})
+    with pytest.raises(CookbotError) as raised:
+        load_similarities(path)
+    assert str(raised.value) == f"{path}: {message}"
+
+
+def test_a_file_with_neither_matrix_nor_polarity_names_the_matrix(tmp_path):
+    np.savez(tmp_path / "bad.npz", fps=10.0)
+    with pytest.raises(CookbotError, match="missing field 'similarities'$"):
+        load_similarities(tmp_path / "bad.npz")
+
+
+def data(n_frames: int = 4, n_prompts: int = 2, **fields) -> SimilarityData:
+    """Valid similarities of ``n_frames`` x ``n_prompts`` at 1 fps, with ``fields`` replaced."""
+    base = SimilarityData.at_fps(np.zeros((n_frames, n_prompts)), np.resize([1, -1], n_prompts), 1.0)
+    return dataclasses.replace(base, **fields)
+
+
+@pytest.mark.parametrize("similarities", [np.ones(5), np.ones((5, 2, 1)), np.ones((1, 3)), np.ones((5, 0))],
+                         ids=["a list", "three dimensions", "one frame", "no prompt"])
+def test_validate_needs_a_matrix_of_two_frames_or_more_and_one_prompt_or_more(similarities):
+    with pytest.raises(CookbotError, match="must be a T x N matrix with T >= 2, got shape"):
+        data(similarities=similarities).validate()
+
+
+def test_the_smallest_matrices_and_the_fps_bounds_are_accepted():
+    assert data(2, 1).validate().n_frames == 2
+    assert data(2, 3).validate().n_prompts == 3
+    assert data(2, 300, prompts=tuple(f"p{i}" for i in range(300))).validate().n_prompts == 300
+    for fps in (0.5, 1000.0):
+        assert data(fps=fps).validate().fps == fps
+    with pytest.raises(CookbotError, match="field 'fps' must be a positive number"):
+        data(fps=0.0).validate()
+
+
+def test_validate_names_the_first_frame_that_is_not_finite():
+    s = np.zeros((5, 2))
+    s[3, 1], s[4, 0] = np.nan, np.inf
+    with pytest.raises(CookbotError, match=r"holds NaN or infinity \(first at frame 3\)$"):
+        data(5, 2, similarities=s).validate()
+
+
+@pytest.mark.parametrize("fields, message", [
+    (dict(polarity=np.array([1])), "field 'polarity' must have one entry per prompt (2), got shape (1,)"),
+    (dict(timestamps=np.arange(5.0)), "field 'timestamps' must have one entry per frame (4), got shape (5,)"),
+    (dict(timestamps=np.array([0.0, 1.0, 1.0, 2.0])), "field 'timestamps' must be finite and strictly increasing"),
+    (dict(prompts=("a", "b", "c")), "field 'prompts' must name each of the 2 prompts, got 3"),
+    (dict(prompts=("a",)), "field 'prompts' must name each of the 2 prompts, got 1"),
+])
+def test_validate_names_what_does_not_match_the_matrix(fields, message):
+    with pytest.raises(CookbotError) as raised:
+        data(**fields).validate("s.npz")
+    assert str(raised.value) == f"s.npz: {message}"
