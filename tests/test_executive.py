@@ -286,3 +286,43 @@ def test_a_cancel_during_the_recovery_reaches_the_recovery(ctx):
     ticks = iter(range(100))
     assert execute(fallback, ctx, lambda: next(ticks) == 3) is Outcome.PREEMPTED
     assert calls == [("start", "slow recovery"), ("cancel", "slow recovery")]
+
+
+def tick_until(state, ctx, done, max_ticks=1000):
+    """Tick ``state`` (sleeping to the earliest wake-up between ticks) until ``done()``; its outcome so far."""
+    for _ in range(max_ticks):
+        ctx.wake_times.clear()
+        outcome = state.run_tick(ctx)
+        if done() or outcome is not None:
+            return outcome
+        ctx.backend.clock.sleep_until(min(ctx.wake_times))
+    raise AssertionError(f"{state.label}: not done in {max_ticks} ticks")
+
+
+def test_a_sequence_shows_the_step_it_is_in():
+    ctx = Context(Backend(), Journal(VirtualClock()))
+    steps = [Probe("a", 1), Probe("b", 3), Probe("c", 1)]
+    sequence = Sequence("s", steps)
+    assert tick_until(sequence, ctx, lambda: steps[1].count == 1) is None
+    assert sequence.progress(ctx) == {"step": 2, "of": 3}
+
+
+def test_a_repeat_shows_its_pass_of_its_most_and_what_it_watches(tmp_path):
+    ctx = Context(Backend(), Journal(VirtualClock()))
+    counted = Repeat("three times", Sequence("pass", [Wait("stir", 2.0)]), most=3)
+    assert tick_until(counted, ctx, lambda: counted.passes == 1 and counted.body.running) is None
+    assert counted.progress(ctx) == {"step": 2, "of": 3}
+    endless = Repeat("stir", Sequence("pass", [Wait("stir", 2.0)]))
+    assert tick_until(endless, ctx, lambda: endless.passes == 1) is None
+    assert endless.progress(ctx) == {"step": 2}
+    ctx, watcher = camera_ctx(tmp_path / "f", RISING)
+    watching = Repeat("stir until done", Sequence("pass", [Wait("stir", 3.0)]), "water_boiling", watcher, most=40)
+    assert tick_until(watching, ctx, lambda: ctx.now() >= 1.0) is None
+    assert watching.progress(ctx) == {"step": 1, "of": 40, "fraction": pytest.approx(0.5 / 0.75), "value": 0.5,
+                                      "eta": watcher.eta(0.5)}
+
+
+def test_a_repeat_of_more_passes_than_python_caches_small_integers_for_ends_at_its_most(ctx):
+    repeat = Repeat("300 times", Sequence("pass", [Probe("stir", 1)]), most=300)
+    outcome = execute(TimeLimit("limited", repeat, 1000 * MOTION_POLL, "abort"), ctx, lambda: False)
+    assert outcome is Outcome.SUCCEEDED and repeat.passes == 300
