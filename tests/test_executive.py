@@ -160,9 +160,10 @@ def test_repeat_reads_one_frame_after_each_pass_and_ends_the_pass_it_fired(tmp_p
     assert len(events(ctx, "reading")) == 5 and len(events(ctx, "recognized")) == 1
 
 
-def test_repeat_during_its_passes_reads_every_frame_and_still_finishes_the_pass(tmp_path):
+@pytest.mark.parametrize("during", [dict(during=True), {}], ids=["during", "by default"])
+def test_repeat_during_its_passes_reads_every_frame_and_still_finishes_the_pass(tmp_path, during):
     ctx, watcher = camera_ctx(tmp_path / "f", RISING)
-    repeat = Repeat("stir until done", Sequence("pass", [Wait("stir", 3.0)]), "water_boiling", watcher, during=True)
+    repeat = Repeat("stir until done", Sequence("pass", [Wait("stir", 3.0)]), "water_boiling", watcher, **during)
     assert drive(repeat, ctx)[0] is Outcome.SUCCEEDED
     fired = events(ctx, "recognized")[0]["t"]
     assert fired == 4.0 and ctx.now() == 6.0 and repeat.passes == 2  # fired in the 2nd pass, which ran to its end
