@@ -327,3 +327,21 @@ def test_a_repeat_of_more_passes_than_python_caches_small_integers_for_ends_at_i
     repeat = Repeat("300 times", Sequence("pass", [Probe("stir", 1)]), most=300)
     outcome = execute(TimeLimit("limited", repeat, 1000 * MOTION_POLL, "abort"), ctx, lambda: False)
     assert outcome is Outcome.SUCCEEDED and repeat.passes == 300
+
+
+def test_counts_beyond_pythons_small_integer_cache_are_compared_by_value(ctx):
+    """300 steps in a sequence, 300 attempts of a retry: CPython shares the int objects up to 256 only."""
+    calls = []
+    assert execute(Sequence("long", [Probe(f"p{i}", 1, calls=calls) for i in range(300)]), ctx,
+                   lambda: False) is Outcome.SUCCEEDED
+    assert len(calls) == 300
+    grasp = Flaky("grasp", 300)
+    assert execute(Retry("retry", Sequence("attempt", [grasp]), 300), ctx, lambda: False) is Outcome.FAILED
+    assert grasp.tries == 300
+
+
+def test_on_failure_then_fail_is_read_by_value(ctx):
+    """A ``then`` read from a file is equal to "fail" without being the same object as the literal."""
+    then = "".join(["fa", "il"])
+    fallback = Fallback("pick", Flaky("pick", 1), Sequence("on failure", [Probe("move away", 1)]), then=then)
+    assert execute(fallback, ctx, lambda: False) is Outcome.FAILED
