@@ -345,3 +345,20 @@ def test_on_failure_then_fail_is_read_by_value(ctx):
     then = "".join(["fa", "il"])
     fallback = Fallback("pick", Flaky("pick", 1), Sequence("on failure", [Probe("move away", 1)]), then=then)
     assert execute(fallback, ctx, lambda: False) is Outcome.FAILED
+
+
+def test_a_parallel_of_300_branches_and_a_policy_read_from_a_file_are_compared_by_value(ctx):
+    assert execute(Parallel("wide", [Probe(f"p{i}", 1) for i in range(300)]), ctx, lambda: False) is Outcome.SUCCEEDED
+    policy = "".join(["con", "tinue"])  # equal to "continue", not the same object
+    limited = TimeLimit("limited", Probe("slow", 100), 5.0, policy)
+    assert execute(limited, ctx, lambda: False) is Outcome.SUCCEEDED and ctx.now() == 5.0
+
+
+def test_a_time_limit_on_the_wall_clock_ends_when_the_clock_is_past_its_deadline(tmp_path):
+    """A wall clock never wakes exactly at the deadline: the limit must end the step once it is past."""
+    backend = Backend()
+    backend.clock = WallClock()
+    ctx = Context(backend, Journal(backend.clock, tmp_path / "journal.jsonl"))
+    probe = Probe("slow", 100)
+    assert execute(TimeLimit("limited", probe, 0.05, "abort"), ctx, lambda: False) is Outcome.ABORTED
+    assert probe.count < 100
