@@ -414,3 +414,37 @@ def test_the_schema_covers_the_new_steps_and_their_short_forms():
     assert defs["Param"]["properties"]["type"]["enum"] == ["string", "integer", "number", "duration"]
     recipe = Recipe.model_validate({"name": "r", "steps": [{"confirm": "Put the egg in", "on_failure": [{"wait": 1}]}]})
     assert recipe.steps[0].confirm.message == "Put the egg in" and recipe.steps[0].on_failure.then == "continue"
+
+
+NESTED_RECIPE = """name: nested
+encoder: openclip:ViT-B-32/openai
+recognizers: {{water_boiling: {ok}}}
+steps:
+  - stove: {{burner: front_left, power: high}}
+  - sequence:
+      - wait: 10s
+      - robot: {{do: stir, target: pot}}
+  - parallel:
+      - [{{wait: 1min}}]
+      - [{{wait: 2min}}, {{robot: {{do: stir, target: pan}}}}]
+  - repeat: {{steps: [{{robot: {{do: stir, target: pot}}}}], until: water_boiling, threshold: 0.6, look_at: pan,
+             read: during, max: 5}}
+"""
+
+
+def test_the_compiler_numbers_nested_steps_and_watches_a_repeat_at_its_threshold(corpus, tmp_path):
+    from cookbot.recipe.compiler import describe
+
+    path = tmp_path / "nested.yaml"
+    path.write_text(NESTED_RECIPE.format(ok=corpus / "ok.yaml"))
+    loaded = load_recipe(path)
+    root = compile_recipe(loaded, {"water_boiling": Bound()})
+    _, sequence, parallel, repeat = root.steps
+    assert [describe(step) for step in loaded.recipe.steps[1:3]] == ["sequence", "parallel"]
+    assert (sequence.label, [step.label for step in sequence.steps]) == (
+        "2. sequence", ["2.1. wait 10s", "2.2. robot stir pot x1"])
+    assert [branch.label for branch in parallel.branches] == ["3.1 branch", "3.2 branch"]
+    assert [[step.label for step in branch.steps] for branch in parallel.branches] == [
+        ["3.1.1. wait 1min"], ["3.2.1. wait 2min", "3.2.2. robot stir pan x1"]]
+    assert [step.line for step in sequence.steps] == [7, 8]
+    assert (repeat.during, repeat.looking.watcher.threshold, repeat.looking.look_at) == (True, 0.6, "pan")
