@@ -29,7 +29,8 @@
 # quicker selection of its tests, then the survivors of that pass against all
 # of TESTS. A mutant counts as killed only when a test failed, so the result is
 # that of a run against TESTS alone; the first pass only spares the slow tests
-# for the mutants that a quick one already kills.
+# for the mutants that a quick one already kills. RECHECK=1 sends the survivors
+# through both passes too.
 #
 # BUDGET=SECONDS stops a run after that many seconds (whatever mutant is under
 # test then stays pending); RESUME=1 goes on with the pending mutants of the
@@ -58,6 +59,7 @@ declare -A TESTS=(
   [perception/plot.py]="tests/test_cli.py"
   [perception/encoders/__init__.py]="tests/test_encoders.py"
   [perception/encoders/openclip.py]="tests/test_encoders.py"
+  [perception/encoders/imagebind.py]="tests/test_encoders.py"
   [executive/behaviours.py]="tests/test_behaviours.py"
   [executive/composites.py]="tests/test_executive.py"
   [executive/state.py]="tests/test_executive.py tests/test_behaviours.py"
@@ -65,14 +67,24 @@ declare -A TESTS=(
   [executive/journal.py]="tests/test_executive.py tests/test_run.py"
   [executive/graph.py]="tests/test_recipes.py"
   [executive/view.py]="tests/test_run.py"
+  [executive/report.py]="tests/test_report.py"
   [recipe/schema.py]="tests/test_recipes.py"
   [recipe/loader.py]="tests/test_recipes.py tests/test_hostile.py"
   [recipe/compiler.py]="tests/test_recipes.py"
 )
-# Module -> a quicker selection of TESTS for the first pass (see above): the same
-# file without its slowest property test (300 hypothesis examples, 7 of its 11 s).
+# Module -> a quicker selection of TESTS for the first pass (see above): test_sigmoid.py
+# without its slowest property test (300 hypothesis examples, 7 of its 11 s);
+# test_recipes.py without the tests that start the CLI in a subprocess (7 of its 9 s).
+recipes=tests/test_recipes.py
+recipes_in_process="$recipes --deselect $recipes::test_validate_prints_every_error_as_file_line_column_and_exits_2 \
+--deselect $recipes::test_a_valid_recipe_gets_a_one_line_summary \
+--deselect $recipes::test_graph_draws_states_transitions_and_the_safe_stop \
+--deselect $recipes::test_run_on_the_sim_refuses_unknown_names_before_anything_moves \
+--deselect $recipes::test_validate_run_and_graph_take_set_from_the_command_line"
 declare -A FAST=(
   [perception/sigmoid.py]="tests/test_sigmoid.py --deselect tests/test_sigmoid.py::test_fit_is_never_worse_than_the_reference"
+  [executive/graph.py]="$recipes_in_process"
+  [recipe/compiler.py]="$recipes_in_process"
 )
 QUICK=(perception/curves.py perception/recognizer.py executive/behaviours.py recipe/schema.py)
 
@@ -154,7 +166,10 @@ for module in "${modules[@]}"; do
   if [ "${RECHECK:-}" = 1 ] || [ "${RESUME:-}" = 1 ]; then
     [ -f "$session" ] && [ "$(cat "$out/$name.source-sha256" 2>/dev/null)" = "$source_hash" ] || {
       echo "$module: no earlier run of this source to go on with" >&2; exit 2; }
-    [ "${RECHECK:-}" != 1 ] || forget_survivors "$session"
+    if [ "${RECHECK:-}" = 1 ]; then
+      forget_survivors "$session"
+      [ -z "$fast" ] || echo fast > "$out/$name.pass"  # the survivors go through the quick pass first
+    fi
   else
     rm -f "$session"
     cosmic-ray init "$config" "$session"
@@ -164,7 +179,7 @@ for module in "${modules[@]}"; do
   fi
   started=$(date +%s)
   # $name.pass says which pass a session is in, so that RESUME=1 goes on with it.
-  if [ -n "$fast" ] && [ "${RECHECK:-}" != 1 ] && [ "$(cat "$out/$name.pass" 2>/dev/null)" != full ]; then
+  if [ -n "$fast" ] && [ "$(cat "$out/$name.pass" 2>/dev/null)" != full ]; then
     run_exec "$copy/$name.fast.toml" "$session"
     if [ "$(pending "$session")" -eq 0 ]; then
       forget_survivors "$session"
