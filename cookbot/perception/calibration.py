@@ -1,8 +1,9 @@
-"""Calibrating a recognizer on one recording, and judging it on another.
+"""Calibrating a recognizer on one recording or several, and judging it on another.
 
-``calibrate`` is the paper's optimisation step (no labels: it only needs the
-recording of one state change); ``evaluate`` is its evaluation step (the
-annotated ``t_data`` is needed only to report ``t_diff``).
+``calibrate`` is the paper's optimisation step (no labels: it only needs
+recordings of one state change; several make weights and a scaling that hold
+in other kitchens); ``evaluate`` is its evaluation step (the annotated
+``t_data`` is needed only to report ``t_diff``).
 """
 
 from __future__ import annotations
