@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 
@@ -43,13 +43,38 @@ class Timings:
 
 def interleave(baseline: Callable[[], object], candidate: Callable[[], object], rounds: int) -> Timings:
     """Run ``baseline`` then ``candidate`` once per round; their wall times, round by round."""
+    return interleave_steps(lambda: _once(baseline), lambda: _once(candidate), rounds)
+
+
+def interleave_steps(baseline: Callable[[], Iterable], candidate: Callable[[], Iterable], rounds: int) -> Timings:
+    """Per round, step a new iterable of each side in turn (one step of the baseline, one of the
+    candidate, ...) until both are done; each side's wall time over its steps, round by round.
+
+    For a side that takes minutes (the plain GA), stepping both sides in turn puts them in the
+    same seconds of the machine, where timing one after the other would put them in different minutes.
+    """
     timings = Timings([], [])
     for _ in range(rounds):
-        for side, times in ((baseline, timings.baseline), (candidate, timings.candidate)):
-            started = time.perf_counter()
-            side()
-            times.append(time.perf_counter() - started)
+        sides, seconds = [iter(baseline()), iter(candidate())], [0.0, 0.0]
+        running = [0, 1]
+        while running:
+            for k in list(running):
+                started = time.perf_counter()
+                if next(sides[k], _DONE) is _DONE:
+                    running.remove(k)
+                seconds[k] += time.perf_counter() - started
+        timings.baseline.append(seconds[0])
+        timings.candidate.append(seconds[1])
     return timings
+
+
+_DONE = object()
+
+
+def _once(side: Callable[[], object]) -> Iterable[None]:
+    """``side`` as one step."""
+    side()
+    yield
 
 
 def spread(values: list[float], unit: str = "s") -> str:

@@ -1,11 +1,12 @@
 import dataclasses
+import random
 
 import numpy as np
 import pytest
 from deap import tools
 
 from cookbot.perception.curves import SimilarityCurves
-from cookbot.perception.optimize import GASettings, ga_toolbox, optimize_all, optimize_ga, optimize_one
+from cookbot.perception.optimize import GASettings, evolve, ga_toolbox, optimize_all, optimize_ga, optimize_one
 
 SMALL = GASettings(population=40, generations=15)
 
@@ -196,3 +197,21 @@ def test_the_default_seed_is_zero():
 
     assert optimize_ga(fitness, 3, SMALL).tolist() == optimize_ga(fitness, 3, SMALL, seed=0).tolist()
     assert optimize_ga(fitness, 3, SMALL).tolist() != optimize_ga(fitness, 3, SMALL, seed=1).tolist()
+
+
+def test_gas_stepped_in_turn_keep_their_own_random_streams():
+    """`evolve` sets its stream of `random` aside between generations: two GAs stepped in turn (as
+    benchmarks/ga_speed.py steps its two sides), each with a fitness that draws from `random` too,
+    end on the weights each finds alone; one step per generation, after the first population's."""
+    def quiet(weights):
+        return weights[:, 0] - weights[:, 1] * weights[:, 2]
+
+    def noisy(weights):
+        random.random()
+        return quiet(weights)
+
+    steps = list(zip(evolve(noisy, 4, SMALL, seed=2), evolve(noisy, 4, SMALL, seed=5)))
+    assert len(steps) == SMALL.generations + 1
+    assert steps[-1][0].tolist() == optimize_ga(quiet, 4, SMALL, seed=2).tolist()
+    assert steps[-1][1].tolist() == optimize_ga(quiet, 4, SMALL, seed=5).tolist()
+    assert optimize_ga(quiet, 4, SMALL, seed=2).tolist() != optimize_ga(quiet, 4, SMALL, seed=5).tolist()

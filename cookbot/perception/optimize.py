@@ -11,7 +11,7 @@ clipped into [0, 1] and are scored in a single batch, rather than one
 from __future__ import annotations
 
 import random
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -74,25 +74,38 @@ def _clip_and_score(fitness: Fitness, individuals: list) -> None:
             individual.fitness.values = (float(value),)
 
 
-def optimize_ga(fitness: Fitness, n_prompts: int, settings: GASettings = GASettings(), seed: int = 0) -> np.ndarray:
-    """The best weight vector ever seen by the paper's GA (``eaSimple`` with a hall of fame).
+def evolve(fitness: Fitness, n_prompts: int, settings: GASettings = GASettings(),
+           seed: int = 0) -> Iterator[np.ndarray]:
+    """The paper's GA (``eaSimple`` with a hall of fame) one generation at a time: yields the best
+    weight vector ever seen once the first population is scored and after each generation.
 
-    Seeds Python's `random` (which DEAP's operators draw from) with ``seed``,
-    so the same seed and data give the same weights.
+    DEAP's operators draw from Python's `random`; the GA keeps its own stream of it, seeded with
+    ``seed`` and set aside between generations, so the same seed and data give the same weights
+    whatever runs between the generations (another GA, the fitness itself).
     """
-    random.seed(seed)
     toolbox = ga_toolbox(n_prompts, settings)
-    population = toolbox.population(n=settings.population)
     best = tools.HallOfFame(1)
-    _clip_and_score(fitness, population)
-    best.update(population)
-    for _ in range(settings.generations):
-        offspring = toolbox.select(population, len(population))
-        offspring = varAnd(offspring, toolbox, settings.crossover_probability, settings.mutation_probability)
-        _clip_and_score(fitness, [individual for individual in offspring if not individual.fitness.valid])
-        best.update(offspring)
-        population[:] = offspring
-    return np.asarray(best[0], dtype=np.float64)
+    stream = random.Random(seed).getstate()
+    population: list = []
+    for generation in range(settings.generations + 1):
+        caller = random.getstate()
+        random.setstate(stream)
+        if generation == 0:
+            population = toolbox.population(n=settings.population)
+        else:
+            offspring = toolbox.select(population, len(population))
+            population = varAnd(offspring, toolbox, settings.crossover_probability, settings.mutation_probability)
+        stream = random.getstate()
+        random.setstate(caller)
+        _clip_and_score(fitness, [individual for individual in population if not individual.fitness.valid])
+        best.update(population)
+        yield np.asarray(best[0], dtype=np.float64)
+
+
+def optimize_ga(fitness: Fitness, n_prompts: int, settings: GASettings = GASettings(), seed: int = 0) -> np.ndarray:
+    """The best weight vector ever seen by the paper's GA: `evolve` to its last generation."""
+    *_, best = evolve(fitness, n_prompts, settings, seed)
+    return best
 
 
 def optimize_one(fitness: Fitness, n_prompts: int) -> np.ndarray:
