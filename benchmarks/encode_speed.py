@@ -4,10 +4,12 @@ ViT-B-32 with random weights (timing only) on 224 x 224 frames on this CPU.
 cookbot's time includes reading and decoding the frames, the model's own
 preprocessing, hashing and caching, and the similarity product; the raw
 time is `model.encode_image` alone on tensors preprocessed beforehand.
-Each round times the raw pass and then cookbot's first encode (into a new
-cache), and the verdict is the median of the per-round ratios; a fully
-cached re-encode is timed after each round. Targets (issue 3): overhead at
-most 25 %, a fully cached re-encode at least 1000 frames per second.
+Each round runs cookbot's first encode (into a new cache) with the raw
+pass over the same frames after each of its chunks of 64, so both sides
+share the same seconds of the machine, and the verdict is the median of
+the per-round ratios; a fully cached re-encode is timed after the rounds.
+Targets (issue 3): overhead at most 25 %, a fully cached re-encode at
+least 1000 frames per second.
 
     python benchmarks/encode_speed.py            # 5 rounds of 320 frames, about 3 minutes
     python benchmarks/encode_speed.py --quick    # a smoke check
@@ -25,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from rounds import add_round_options, interleave, report, spread  # noqa: E402
+from rounds import Timings, add_round_options, report, spread  # noqa: E402
 
 
 def frames(n: int, size: int = 224) -> list[tuple[np.ndarray, float]]:
@@ -69,20 +71,32 @@ def main() -> None:
         print(f"ViT-B-32 (random weights), {args.frames} frames of 224 x 224, batch {args.batch_size}, "
               f"{torch.get_num_threads()} threads; {args.rounds} rounds")
 
-        def raw() -> None:
+        def raw(batch) -> None:
             with torch.inference_mode():
-                for start in range(0, len(tensors), args.batch_size):
-                    encoder.model.encode_image(tensors[start:start + args.batch_size])
+                for start in range(0, len(batch), args.batch_size):
+                    encoder.model.encode_image(batch[start:start + args.batch_size])
+
+        def one_round(k: int) -> tuple[float, float]:
+            """cookbot's encode into a new cache, the raw pass over the same frames run after each of
+            its chunks (its ``progress`` callback): both sides in the same seconds of the machine."""
+            done, raw_seconds = 0, 0.0
+
+            def raw_in_turn(frames: int) -> None:
+                nonlocal done, raw_seconds
+                started = time.perf_counter()
+                raw(tensors[done:done + frames])
+                raw_seconds += time.perf_counter() - started
+                done += frames
+
+            caches.append(EmbeddingCache(Path(tmp) / f"cache{k}.sqlite"))
+            started = time.perf_counter()
+            encode_recording(recording, prompts, encoder, cache=caches[-1], progress=raw_in_turn)
+            return raw_seconds, time.perf_counter() - started - raw_seconds
 
         caches, cached = [], []
-
-        def cookbot() -> None:
-            cache = EmbeddingCache(Path(tmp) / f"cache{len(caches)}.sqlite")
-            caches.append(cache)
-            encode_recording(recording, prompts, encoder, cache=cache)
-
-        raw()  # warm-up
-        timings = interleave(raw, cookbot, args.rounds)
+        raw(tensors)  # warm-up
+        rounds = [one_round(k) for k in range(args.rounds)]
+        timings = Timings([raw_side for raw_side, _ in rounds], [ours for _, ours in rounds])
         for cache in caches:
             started = time.perf_counter()
             encode_recording(recording, prompts, encoder, cache=cache)

@@ -1,12 +1,17 @@
-"""The kitchen served over ROS 2 against the in-process sim: real-time factor and camera-to-reading latency.
+"""The kitchen served over ROS 2 against the in-process sim: frames read per second and camera-to-reading latency.
 
 Each round runs the same recipe (the burner on, then ``--seconds`` of
 simulated time watching the water with its recognizer) twice, through the
 CLI: ``--backend sim`` in one process (the baseline), then ``--backend
 ros2`` against ``cookbot sim serve --rate 1000`` (as fast as the kitchen
-can go, the executive following its ``/clock``). The real-time factor is
-simulated over wall seconds between the wait's first and last reading, from
-the journal (its ``t`` and ``wall``). Both render the head camera at the
+can go, the executive following its ``/clock``). From the journal (its
+``t`` and ``wall``), between the wait's first and last reading: the camera
+frames the recognizer read per wall second, which the verdict compares, and
+the real-time factor. Over DDS the kitchen does not wait for the
+executive, which reads the newest frame and drops the ones it cannot keep
+up with, so its real-time factor says which of the two was slower on the
+day; the frames read per wall second are the executive's throughput
+either way. Both render the head camera at the
 size the in-process sim picks for the recognizer's encoder (``--camera-size``
 of the server). After the rounds, at ``--rate 1``, this script subscribes to
 the camera topic itself and the latency of each frame is the wall time of
@@ -14,7 +19,7 @@ its reading in the journal minus the wall time the frame reached this
 script (the journal's wall times are to the millisecond). Needs the
 ``ros2`` extra and ``cookbot ros2 setup``.
 
-    python benchmarks/ros2_speed.py            # 3 rounds of 60 simulated s, about 5 minutes
+    python benchmarks/ros2_speed.py            # 5 rounds of 60 simulated s, about 4 minutes
     python benchmarks/ros2_speed.py --quick    # a smoke check
 """
 
@@ -56,9 +61,20 @@ def readings(log: Path) -> list[dict]:
     return [e for e in map(json.loads, log.read_text().splitlines()) if e["event"] == "reading"]
 
 
+def wall_seconds(events: list[dict]) -> float:
+    """Wall time from the first reading to the last (the journal's wall clock, to the millisecond)."""
+    first, last = (datetime.fromisoformat(e["wall"].replace("Z", "+00:00")).timestamp() for e in (events[0], events[-1]))
+    return last - first
+
+
 def speed(events: list[dict]) -> float:
-    wall = [datetime.fromisoformat(e["wall"].replace("Z", "+00:00")).timestamp() for e in (events[0], events[-1])]
-    return (events[-1]["t"] - events[0]["t"]) / (wall[1] - wall[0])
+    """Simulated seconds per wall second while the recognizer read."""
+    return (events[-1]["t"] - events[0]["t"]) / wall_seconds(events)
+
+
+def throughput(events: list[dict]) -> float:
+    """Camera frames the recognizer read per wall second."""
+    return (len(events) - 1) / wall_seconds(events)
 
 
 def run(recipe: Path, log: Path, *backend: str) -> list[dict]:
@@ -108,28 +124,29 @@ def arrivals_while(work):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds watched per run (default: 60)")
-    add_round_options(parser, rounds=3)
+    add_round_options(parser, rounds=5)
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.seconds = 1, 10.0
-    in_process, over_dds, frames = [], [], []
+    sides = {"sim": [], "ros2": []}  # the readings of each round
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         recipe = write_recipe(folder, args.seconds)
         for k in range(args.rounds):
-            in_process.append(speed(run(recipe, folder / f"sim{k}.jsonl", "--backend", "sim")))
-            events = served(recipe, folder / f"ros{k}.jsonl", rate=1000.0)
-            over_dds.append(speed(events))
-            frames.append(len(events) / args.seconds)
+            sides["sim"].append(run(recipe, folder / f"sim{k}.jsonl", "--backend", "sim"))
+            sides["ros2"].append(served(recipe, folder / f"ros{k}.jsonl", rate=1000.0))
         events, arrived = arrivals_while(lambda: served(recipe, folder / "latency.jsonl", rate=1.0))
     wall = lambda e: datetime.fromisoformat(e["wall"].replace("Z", "+00:00")).timestamp()  # noqa: E731
     ages = [wall(e) - arrived[round(e["frame_time"], 3)] for e in events if round(e["frame_time"], 3) in arrived]
     print(f"watching water_boiling for {args.seconds:.0f} simulated s, {CAMERA_SIZE} x {CAMERA_SIZE} frames, "
           f"{args.rounds} rounds, {os.cpu_count()} cores, no GPU")
-    print(f"  --backend sim (in process):       {spread(in_process, 'x')} real time")
-    print(f"  --backend ros2 (sim serve, DDS):  {spread(over_dds, 'x')} real time, "
-          f"{statistics.median(frames):.1f} of 10 frames per simulated s read")
-    print(f"  ratio in process / over DDS: {spread([a / b for a, b in zip(in_process, over_dds)], 'x')}")
+    for name, label in (("sim", "--backend sim (in process):     "), ("ros2", "--backend ros2 (sim serve, DDS):")):
+        rounds = sides[name]
+        print(f"  {label} {spread([throughput(r) for r in rounds], 'frames/s')} read, "
+              f"{spread([speed(r) for r in rounds], 'x')} real time, "
+              f"{statistics.median(len(r) / args.seconds for r in rounds):.1f} of 10 frames per simulated s")
+    ratios = [throughput(a) / throughput(b) for a, b in zip(sides["sim"], sides["ros2"])]
+    print(f"  ratio of frames read per wall s, in process / over DDS: {spread(ratios, 'x')}")
     print(f"camera to reading over DDS at --rate 1: median {1000 * statistics.median(ages):.0f} ms, 90th percentile "
           f"{1000 * statistics.quantiles(ages, n=10)[-1]:.0f} ms ({len(ages)} of {len(events)} frames matched)")
 

@@ -6,7 +6,7 @@ time (the baseline: one simulated second per wall second), median and
 spread over the rounds. Target (issue 5): at least 4 times faster than
 real time.
 
-    python benchmarks/sim_speed.py            # 9 rounds of 30 simulated s, about a minute and a half
+    python benchmarks/sim_speed.py            # 25 rounds of 30 simulated s, about two minutes
     python benchmarks/sim_speed.py --quick    # a smoke check
 """
 
@@ -29,7 +29,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=30.0, help="simulated seconds per round (default: 30)")
     parser.add_argument("--seed", type=int, default=0)
-    add_round_options(parser, rounds=9)
+    add_round_options(parser, rounds=25)
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.seconds = 2, 5.0
