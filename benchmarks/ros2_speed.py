@@ -8,9 +8,9 @@ can go, the executive following its ``/clock``). From the journal (its
 ``t`` and ``wall``), between the wait's first and last reading: the camera
 frames the recognizer read per wall second, which the verdict compares, and
 the real-time factor. Over DDS the kitchen does not wait for the
-executive, which reads the newest frame and drops the ones it cannot keep
-up with, so its real-time factor says which of the two was slower on the
-day; the frames read per wall second are the executive's throughput
+executive, which may read only some of the frames (the camera's QoS is
+best effort), so its real-time factor says which of the two was slower on
+the day; the frames read per wall second are the executive's throughput
 either way. Both render the head camera at the
 size the in-process sim picks for the recognizer's encoder (``--camera-size``
 of the server). After the rounds, at ``--rate 1``, this script subscribes to
