@@ -135,6 +135,18 @@ def test_a_recognizer_does_not_fire_during_its_baseline():
     assert Recognizer(spec).replay(data)[2].tolist() == [r.done for r in readings]
 
 
+def test_a_baseline_shorter_than_a_frame_holds_the_first_frame_online_as_offline():
+    """However short the baseline (any seconds > 0 is valid), its first frame is in it, online as
+    offline: that frame sets the shift and the recognizer cannot fire on it."""
+    spec = baseline_spec(seconds=1e-12, level=0.9)
+    data = SimilarityData.at_fps(np.full((4, 1), 0.9), np.array([1.0]), fps=1.0)
+    values, averages, done = Recognizer(spec).replay(data)
+    online = Recognizer(spec)
+    readings = [online.update_similarities(row, t) for row, t in zip(data.similarities, data.timestamps)]
+    assert [r.done for r in readings] == done.tolist() == [False, True, True, True]
+    assert [r.average for r in readings] == pytest.approx(averages) and averages == pytest.approx(0.9)
+
+
 @pytest.mark.parametrize("fps", [10.0, None])
 def test_online_equals_offline_with_a_baseline(fps):
     data = synthetic_similarities("late", n_frames=900, n_prompts=12, seed=3)

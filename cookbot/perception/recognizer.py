@@ -211,14 +211,15 @@ class Recognizer:
         return Reading(timestamp, float(self._scaled(weighted, self._shift)), average, self._done)
 
     def _take_baseline(self, weighted: float, timestamp: float) -> bool:
-        """Count a frame of the baseline's first seconds into the shift; True once they are over
-        (at once without a baseline), when the recognizer may fire."""
+        """Count a frame of the baseline's first seconds into the shift (the first frame always, as
+        `baseline_frames` does offline); True once they are over (at once without a baseline), when
+        the recognizer may fire."""
         baseline = self.spec.baseline
         if baseline is None:
             return True
         if self._baseline_until is None:
             self._baseline_until = timestamp + baseline.seconds
-        if timestamp < self._baseline_until - EDGE_TOLERANCE:
+        if self._baseline_count == 0 or timestamp < self._baseline_until - EDGE_TOLERANCE:
             self._baseline_total += weighted
             self._baseline_count += 1
             self._shift = self._baseline_total / self._baseline_count - baseline.level
