@@ -141,6 +141,31 @@ def test_the_node_beats_and_turns_camera_messages_into_frames():
     assert beats and frame is not None and frame.image.shape == (4, 4, 3)
 
 
+def test_a_stopped_spinner_has_no_thread_left_in_ros():
+    """A spinning thread alive at interpreter exit aborts the process (exit -6) after a good run."""
+    rclpy = pytest.importorskip("rclpy", reason="ROS 2 Jazzy's rclpy is not installed on this machine")
+    import time
+
+    from cookbot.hal.ros2.spinner import Spinner
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = rclpy.create_node("cookbot_spinner_test", context=context)
+        ticks = []
+        node.create_timer(0.005, lambda: ticks.append(time.monotonic()))
+        spinner = Spinner(node)
+        time.sleep(0.2)
+        spinner.stop()
+        stopped, count = time.monotonic(), len(ticks)
+        assert not spinner._thread.is_alive()
+        time.sleep(0.1)
+        assert count > 5 and len(ticks) == count and ticks[-1] <= stopped
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
+
+
 class Future:
     """Stands in for an rclpy Future (this machine has no ROS 2): done once it has a result."""
 

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cookbot.hal import ARM_JOINTS, POWERS
+from cookbot.hal.ros2.spinner import Spinner
 from cookbot.hal.sim.backend import STEP, SimBackend
 from cookbot.hal.sim.hands import CLOSED, GRASPABLE, HOLDING, OPEN, VESSELS, Hands, grasp_point
 from cookbot.hal.sim.world import BURNERS
@@ -321,7 +322,6 @@ class KitchenServer:
                  heartbeat: str = "/cookbot/heartbeat", dead_man: float = 2.0):
         import rclpy
         from rclpy.callback_groups import ReentrantCallbackGroup
-        from rclpy.executors import MultiThreadedExecutor
         from rosgraph_msgs.msg import Clock
         from sensor_msgs.msg import CameraInfo, Image, JointState
         from std_msgs.msg import String
@@ -358,10 +358,7 @@ class KitchenServer:
         self._Clock, self._JointState, self._Image, self._CameraInfo = Clock, JointState, Image, CameraInfo
         self.sim.report_truth_to(lambda truth: self._truth.publish(
             String(data=json.dumps({"t": round(kitchen.now, 3), **truth}))))
-        self._executor = MultiThreadedExecutor(num_threads=8)
-        for node in (self.node, self.stove_node):
-            self._executor.add_node(node)
-        self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
+        self._spinner = Spinner(self.node, self.stove_node, threads=8)
 
     def _ik(self) -> None:
         from moveit_msgs.msg import MoveItErrorCodes
@@ -419,7 +416,6 @@ class KitchenServer:
     def run(self, until: float | None = None) -> None:
         """Step the kitchen, ``rate`` simulated seconds per wall second (as fast as it can when it falls
         behind), until `stop` or simulated time ``until``. Once only."""
-        self._spinner.start()
         start, next_frame, silent = time.monotonic(), 0.0, self.faults.camera_silent_after
         while not self._stopped.is_set():
             with self.lock:
@@ -451,9 +447,7 @@ class KitchenServer:
         self.stop()
         self.stove.all_off("the driver is shutting down")
         time.sleep(0.2)  # goals still running end (aborted) and their threads return
-        self._executor.shutdown(timeout_sec=2.0)
-        if self._spinner.is_alive():
-            self._spinner.join(timeout=2.0)  # a spinning thread left behind aborts the interpreter at exit
+        self._spinner.stop()
         for node in (self.node, self.stove_node):
             node.destroy_node()
         rclpy.try_shutdown()

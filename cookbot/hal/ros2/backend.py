@@ -25,6 +25,7 @@ from cookbot.hal.ros2.config import RobotConfig
 from cookbot.hal.ros2.introspection import Introspection
 from cookbot.hal.ros2.messages import TrajectoryTypes, frame_from_message, joint_trajectory, waypoints
 from cookbot.hal.ros2.operator import RosOperator
+from cookbot.hal.ros2.spinner import Spinner
 
 
 #: s the node stays up after a run, so that what it published last reaches the drivers.
@@ -421,17 +422,13 @@ class Ros2Backend:
 
     def __init__(self, config: RobotConfig):
         import rclpy
-        from rclpy.executors import MultiThreadedExecutor
         from rclpy.parameter import Parameter
         from std_msgs.msg import String
 
         rclpy.init()
         self.node = rclpy.create_node("cookbot", parameter_overrides=[
             Parameter("use_sim_time", Parameter.Type.BOOL, config.use_sim_time)])
-        self._executor = MultiThreadedExecutor()
-        self._executor.add_node(self.node)
-        self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
-        self._spinner.start()
+        self._spinner = Spinner(self.node)
         if config.use_sim_time:
             self._wait_for_clock(config.server_timeout)
         self.clock = RosClock(self.node, config.use_sim_time, config.server_timeout)
@@ -487,6 +484,6 @@ class Ros2Backend:
 
         self._report = None  # the run has ended: what comes now belongs to no run
         time.sleep(LINGER)  # the last commands (the safe stop's) leave before the node goes
-        self._executor.shutdown()
+        self._spinner.stop()
         self.node.destroy_node()
         rclpy.shutdown()
