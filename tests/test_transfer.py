@@ -195,6 +195,14 @@ def test_recordings_encoded_differently_are_refused_by_name(change, message):
     assert str(err.value).startswith("b.npz: ") and "a.npz" in str(err.value) and "\n" not in str(err.value)
 
 
+def test_the_prompt_texts_come_from_any_recording_that_has_them():
+    texts = kitchen((0.03, 0.03), 1)
+    unnamed = SimilarityData(texts.similarities, texts.polarity, texts.timestamps, texts.fps, t_data=texts.t_data)
+    spec = calibrate([unnamed, texts], "all")
+    assert [p.text for p in spec.prompts] == ["steam", "bubbles"]
+    assert [p.text for p in calibrate([unnamed, unnamed], "all").prompts] == ["prompt 0", "prompt 1"]
+
+
 def test_a_baseline_as_long_as_a_recording_is_refused():
     with pytest.raises(CookbotError, match="short.npz: the 60 s baseline is not shorter than the recording"):
         calibrate([kitchen((0.03, 0.03), 1, n_frames=700), kitchen((0.03, 0.03), 2)], baseline_seconds=60.0,

@@ -115,7 +115,7 @@ def calibrate(
     scores = result.scores[:, 0]
     worst = int(scores.argmin())
     first = recordings[0]
-    texts = first.prompts or tuple(f"prompt {i}" for i in range(n_prompts))
+    texts = next((r.prompts for r in recordings if r.prompts), None) or tuple(f"prompt {i}" for i in range(n_prompts))
     fps = {recording.fps for recording in recordings}
     return RecognizerSpec(
         name=name,
