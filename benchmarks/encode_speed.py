@@ -11,7 +11,7 @@ the per-round ratios; a fully cached re-encode is timed after the rounds.
 Targets (issue 3): overhead at most 25 %, a fully cached re-encode at
 least 1000 frames per second.
 
-    python benchmarks/encode_speed.py            # 5 rounds of 320 frames, about 3 minutes
+    python benchmarks/encode_speed.py            # 8 rounds of 320 frames, about 5 minutes
     python benchmarks/encode_speed.py --quick    # a smoke check
 """
 
@@ -55,7 +55,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=320)
     parser.add_argument("--batch-size", type=int, default=16)
-    add_round_options(parser, rounds=5)
+    add_round_options(parser, rounds=8)
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.frames = 2, 48

@@ -19,7 +19,7 @@ its reading in the journal minus the wall time the frame reached this
 script (the journal's wall times are to the millisecond). Needs the
 ``ros2`` extra and ``cookbot ros2 setup``.
 
-    python benchmarks/ros2_speed.py            # 5 rounds of 60 simulated s, about 4 minutes
+    python benchmarks/ros2_speed.py            # 8 rounds of 60 simulated s, about 6 minutes
     python benchmarks/ros2_speed.py --quick    # a smoke check
 """
 
@@ -124,7 +124,7 @@ def arrivals_while(work):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds watched per run (default: 60)")
-    add_round_options(parser, rounds=5)
+    add_round_options(parser, rounds=8)
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.seconds = 1, 10.0
