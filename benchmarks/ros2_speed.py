@@ -19,7 +19,7 @@ its reading in the journal minus the wall time the frame reached this
 script (the journal's wall times are to the millisecond). Needs the
 ``ros2`` extra and ``cookbot ros2 setup``.
 
-    python benchmarks/ros2_speed.py            # 8 rounds of 60 simulated s, about 6 minutes
+    python benchmarks/ros2_speed.py            # 6 rounds of 180 simulated s, about 5 minutes
     python benchmarks/ros2_speed.py --quick    # a smoke check
 """
 
@@ -98,33 +98,30 @@ def served(recipe: Path, log: Path, rate: float) -> list[dict]:
 
 def arrivals_while(work):
     """Run ``work()`` while a node of this process notes when each camera frame arrives (stamp -> wall time)."""
-    import threading
-
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import qos_profile_sensor_data
     from sensor_msgs.msg import Image
+
+    from cookbot.hal.ros2.spinner import Spinner
 
     os.environ.update(ROS_DOMAIN_ID=ENV["ROS_DOMAIN_ID"], ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     rclpy.init()
     node, arrived = rclpy.create_node("latency_probe"), {}
     node.create_subscription(Image, "/head_camera/image_raw", lambda m: arrived.setdefault(
         round(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, 3), time.time()), qos_profile_sensor_data)
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
-    spinner.start()
+    spinner = Spinner(node)
     try:
         return work(), arrived
     finally:
-        executor.shutdown()
+        spinner.stop()
+        node.destroy_node()
         rclpy.shutdown()
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds watched per run (default: 60)")
-    add_round_options(parser, rounds=8)
+    parser.add_argument("--seconds", type=float, default=180.0, help="simulated seconds watched per run (default: 180)")
+    add_round_options(parser, rounds=6)
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.seconds = 1, 10.0

@@ -191,12 +191,11 @@ def test_a_killed_kitchen_fails_the_run_within_the_server_timeout(tmp_path):
 
 
 def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
-    import threading
-
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import DurabilityPolicy, QoSProfile
     from std_msgs.msg import Float64, String
+
+    from cookbot.hal.ros2.spinner import Spinner
 
     recipe = tmp_path / "shown.yaml"
     recipe.write_text("name: shown\nencoder: openclip:cookbot-sim\n"
@@ -207,24 +206,20 @@ def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=int(ENV["ROS_DOMAIN_ID"]))
     seen: dict[str, list] = {"running": [], "outcome": [], "average": [], "events": []}
-    executor = SingleThreadedExecutor(context=context)
+    node = rclpy.create_node("introspection_test", context=context)
+    latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    node.create_subscription(String, "/cookbot/running", lambda m: seen["running"].append(json.loads(m.data)), latched)
+    node.create_subscription(String, "/cookbot/outcome", lambda m: seen["outcome"].append(m.data), latched)
+    node.create_subscription(String, "/cookbot/events", lambda m: seen["events"].append(json.loads(m.data)), 100)
+    node.create_subscription(Float64, "/cookbot/recognizers/water_boiling/average",
+                             lambda m: seen["average"].append(m.data), 10)
+    spinner = Spinner(node)
     try:
-        node = rclpy.create_node("introspection_test", context=context)
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        node.create_subscription(String, "/cookbot/running", lambda m: seen["running"].append(json.loads(m.data)),
-                                 latched)
-        node.create_subscription(String, "/cookbot/outcome", lambda m: seen["outcome"].append(m.data), latched)
-        node.create_subscription(String, "/cookbot/events", lambda m: seen["events"].append(json.loads(m.data)), 100)
-        node.create_subscription(Float64, "/cookbot/recognizers/water_boiling/average",
-                                 lambda m: seen["average"].append(m.data), 10)
-        executor.add_node(node)
-        spinner = threading.Thread(target=executor.spin, daemon=True)
-        spinner.start()
         with kitchen(tmp_path, "--rate", "2"):
             done, events = run_recipe(tmp_path, recipe)
             wait_for(lambda: seen["outcome"], 10, "the outcome on /cookbot/outcome")
     finally:
-        executor.shutdown()
+        spinner.stop()
         rclpy.shutdown(context=context)
     assert done.returncode == 0 and seen["outcome"] == ["succeeded"]
     assert ["shown", "2. wait_until water_boiling (timeout 4s)", "2. wait_until water_boiling"] in seen["running"]
