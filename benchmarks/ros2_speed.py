@@ -13,13 +13,13 @@ best effort), so its real-time factor says which of the two was slower on
 the day; the frames read per wall second are the executive's throughput
 either way. Both render the head camera at the
 size the in-process sim picks for the recognizer's encoder (``--camera-size``
-of the server). After the rounds, at ``--rate 1``, this script subscribes to
+of the server). After the rounds, at ``--rate 1`` for 60 s, this script subscribes to
 the camera topic itself and the latency of each frame is the wall time of
 its reading in the journal minus the wall time the frame reached this
 script (the journal's wall times are to the millisecond). Needs the
 ``ros2`` extra and ``cookbot ros2 setup``.
 
-    python benchmarks/ros2_speed.py            # 6 rounds of 180 simulated s, about 5 minutes
+    python benchmarks/ros2_speed.py            # 8 rounds of 60 simulated s, about 5 minutes
     python benchmarks/ros2_speed.py --quick    # a smoke check
 """
 
@@ -43,12 +43,12 @@ from rounds import add_round_options, spread  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 COOKBOT = [sys.executable, "-m", "cookbot.cli"]
+LATENCY_SECONDS = 60.0  # of real time at --rate 1, for the latency
 CAMERA_SIZE = 144  # what the in-process sim renders for openclip:cookbot-sim (1.5 x its 96 px)
 ENV = {**os.environ, "ROS_DOMAIN_ID": str(random.randrange(101, 200)), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
 
 
-def write_recipe(folder: Path, seconds: float) -> Path:
-    recipe = folder / "watch.yaml"
+def write_recipe(recipe: Path, seconds: float) -> Path:
     recipe.write_text("name: watch\nencoder: openclip:cookbot-sim\n"
                       f"recognizers: {{water_boiling: {ROOT / 'weights' / 'water_boiling.yaml'}}}\n"
                       "steps:\n  - stove: {burner: front_left, power: high}\n"
@@ -120,19 +120,20 @@ def arrivals_while(work):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=180.0, help="simulated seconds watched per run (default: 180)")
-    add_round_options(parser, rounds=6)
+    parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds watched per run (default: 60)")
+    add_round_options(parser, rounds=8)
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.seconds = 1, 10.0
     sides = {"sim": [], "ros2": []}  # the readings of each round
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        recipe = write_recipe(folder, args.seconds)
+        recipe = write_recipe(folder / "watch.yaml", args.seconds)
+        live = write_recipe(folder / "live.yaml", min(args.seconds, LATENCY_SECONDS))
         for k in range(args.rounds):
             sides["sim"].append(run(recipe, folder / f"sim{k}.jsonl", "--backend", "sim"))
             sides["ros2"].append(served(recipe, folder / f"ros{k}.jsonl", rate=1000.0))
-        events, arrived = arrivals_while(lambda: served(recipe, folder / "latency.jsonl", rate=1.0))
+        events, arrived = arrivals_while(lambda: served(live, folder / "latency.jsonl", rate=1.0))
     wall = lambda e: datetime.fromisoformat(e["wall"].replace("Z", "+00:00")).timestamp()  # noqa: E731
     ages = [wall(e) - arrived[round(e["frame_time"], 3)] for e in events if round(e["frame_time"], 3) in arrived]
     print(f"watching water_boiling for {args.seconds:.0f} simulated s, {CAMERA_SIZE} x {CAMERA_SIZE} frames, "
