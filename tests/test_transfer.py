@@ -11,7 +11,7 @@ from conftest import exact_spec
 from cookbot.errors import CookbotError
 from cookbot.perception.calibration import calibrate, evaluate
 from cookbot.perception.curves import (
-    MIN_RANGE_FRACTION, CalibrationCurves, SimilarityCurves, anchored_bounds, baseline_follow, moving_average,
+    CalibrationCurves, SimilarityCurves, anchored_bounds, baseline_follow, moving_average,
     window_starts,
 )
 from cookbot.perception.optimize import GASettings
@@ -116,7 +116,7 @@ def test_anchored_bounds_move_low_by_the_shift_and_high_by_follow_times_it():
     assert anchored_bounds(1.0, 3.0, 0.5, 0.0) == (1.5, 3.0)
     assert anchored_bounds(1.0, 3.0, -0.5, 0.5) == (0.5, 2.75)
     low, high = anchored_bounds(1.0, 3.0, 10.0, 0.0)  # a start far above the calibrated end
-    assert (low, high - low) == (11.0, MIN_RANGE_FRACTION * 2.0)
+    assert (low, high - low) == (11.0, 0.5)  # a quarter of the calibrated range is left to climb
 
 
 def baseline_spec(seconds: float = 5.0, level: float = 0.0, fps: float | None = 1.0, follow: float = 1.0):

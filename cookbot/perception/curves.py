@@ -167,7 +167,7 @@ def baseline_follow(shifts: np.ndarray, highs: np.ndarray) -> np.ndarray:
     the least-squares slope of the recordings' maxima (K x P) on their baseline shifts (K x P, mean 0),
     kept in [0, 1]; 1 where the recordings cannot tell (one recording, equal baselines)."""
     spread = (shifts ** 2).sum(axis=0)
-    slope = np.divide((shifts * (highs - highs.mean(axis=0))).sum(axis=0), spread,
+    slope = np.divide((shifts * highs).sum(axis=0), spread,  # the shifts' mean 0 centres it
                       out=np.ones(shifts.shape[1]), where=spread > 0)
     return np.clip(slope, 0.0, 1.0)
 
