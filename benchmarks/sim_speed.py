@@ -4,8 +4,8 @@ Each round records the water-boiling scenario (the longest) for
 ``--seconds`` simulated seconds, and, as the baseline in the same seconds
 of the machine, renders the same kitchen's head camera as many times with
 nothing else (no food models, no PNG files): the renderer's floor. The
-ratio recording / bare render is what holds still from run to run, as the
-VM's drift lands on both; the target is on the recording's speed against
+printed ratio, bare render / recording, is what holds still from run to
+run, as the VM's drift lands on both; the target is on the recording's speed against
 real time (one simulated second per wall second). Target (issue 5): at
 least 4 times faster than real time.
 
