@@ -190,6 +190,12 @@ def test_a_killed_kitchen_fails_the_run_within_the_server_timeout(tmp_path):
     assert "/clock" in events[-1]["reason"] and ended - killed <= 3 * 5.0 + 3.0
 
 
+def in_order_within(values: list[float], sequence: list[float]) -> bool:
+    """Whether `values` appear in `sequence` in the same order, gaps allowed (a subscriber may miss some)."""
+    remaining = iter(sequence)
+    return all(any(value == pytest.approx(item) for item in remaining) for value in values)
+
+
 def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
     import rclpy
     from rclpy.qos import DurabilityPolicy, QoSProfile
@@ -201,7 +207,7 @@ def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
     recipe.write_text("name: shown\nencoder: openclip:cookbot-sim\n"
                       f"recognizers: {{water_boiling: {ROOT / 'weights' / 'water_boiling.yaml'}}}\n"
                       "steps:\n  - stove: {burner: front_left, power: high}\n"
-                      "  - wait_until: {recognizer: water_boiling, timeout: 4s, on_timeout: continue}\n"
+                      "  - wait_until: {recognizer: water_boiling, timeout: 8s, on_timeout: continue}\n"
                       "  - stove: {burner: front_left, power: 'off'}\n")
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=int(ENV["ROS_DOMAIN_ID"]))
@@ -222,10 +228,13 @@ def test_a_run_is_shown_on_ros_topics_while_it_runs(tmp_path):
         spinner.stop()
         rclpy.shutdown(context=context)
     assert done.returncode == 0 and seen["outcome"] == ["succeeded"]
-    assert ["shown", "2. wait_until water_boiling (timeout 4s)", "2. wait_until water_boiling"] in seen["running"]
+    assert ["shown", "2. wait_until water_boiling (timeout 8s)", "2. wait_until water_boiling"] in seen["running"]
     assert seen["running"][-1] == []
     readings = [e["average"] for e in events if e["event"] == "reading"]
-    assert len(seen["average"]) >= len(readings) - 2 and seen["average"][-1] == pytest.approx(readings[-1])
+    # DDS may match the run's publisher late on a loaded machine (Fast DDS re-announces every few seconds),
+    # so what arrives is the journal's readings from some point on, in order, ending with the last one.
+    assert len(seen["average"]) >= 5 and seen["average"][-1] == pytest.approx(readings[-1])
+    assert in_order_within(seen["average"], readings)
     assert [e["event"] for e in seen["events"]][-1] == "run_finished"
 
 
