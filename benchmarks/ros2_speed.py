@@ -1,4 +1,5 @@
-"""The kitchen served over ROS 2 against the in-process sim: frames read per second and camera-to-reading latency.
+"""The kitchen served over ROS 2 against the in-process sim: the executive's CPU per frame, frames read per
+second, and camera-to-reading latency.
 
 Each round runs the same recipe (the burner on, then ``--seconds`` of
 simulated time watching the water with its recognizer) twice, through the
@@ -6,14 +7,23 @@ CLI: ``--backend sim`` in one process (the baseline), then ``--backend
 ros2`` against ``cookbot sim serve --rate 1000`` (as fast as the kitchen
 can go, the executive following its ``/clock``). From the journal (its
 ``t`` and ``wall``), between the wait's first and last reading: the camera
-frames the recognizer read per wall second, which the verdict compares, and
-the real-time factor. Over DDS the kitchen does not wait for the
-executive, which may read only some of the frames (the camera's QoS is
-best effort), so its real-time factor says which of the two was slower on
-the day; the frames read per wall second are the executive's throughput
-either way. Both render the head camera at the
-size the in-process sim picks for the recognizer's encoder (``--camera-size``
-of the server). After the rounds, at ``--rate 1`` for 60 s, this script subscribes to
+frames the recognizer read per wall second and the real-time factor. Over
+DDS the kitchen does not wait for the executive, which may read only some
+of the frames (the camera's QoS is best effort), so its real-time factor
+says which of the two was slower on the day; the frames read per wall
+second are the executive's throughput either way. Both render the head
+camera at the size the in-process sim picks for the recognizer's encoder
+(``--camera-size`` of the server).
+
+The verdict is the executive's CPU seconds (user + system, all its
+threads, from ``/proc``) per frame read, sampled while the wait reads:
+in process that is rendering, encoding and recognizing a frame, over DDS
+receiving, encoding and recognizing it. Wall throughput over DDS depends
+on how the OS shares the two cores between two busy processes, which
+varies from round to round; CPU per frame read depends on it less
+(docs/benchmarks.md).
+
+After the rounds, at ``--rate 1`` for 60 s, this script subscribes to
 the camera topic itself and the latency of each frame is the wall time of
 its reading in the journal minus the wall time the frame reached this
 script (the journal's wall times are to the millisecond). Needs the
@@ -35,6 +45,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
@@ -77,15 +88,47 @@ def throughput(events: list[dict]) -> float:
     return (len(events) - 1) / wall_seconds(events)
 
 
-def run(recipe: Path, log: Path, *backend: str) -> list[dict]:
-    done = subprocess.run([*COOKBOT, "run", str(recipe), "--log", str(log), *backend], capture_output=True,
-                          text=True, env=ENV, timeout=900)
-    if done.returncode != 0:
-        sys.exit(f"{' '.join(backend)}: exit {done.returncode}: {done.stderr[-500:]}")
-    return readings(log)
+@dataclass(frozen=True)
+class Side:
+    """One run of the recipe: its readings and the executive's CPU seconds per frame read."""
+
+    readings: list[dict]
+    cpu_per_frame: float
 
 
-def served(recipe: Path, log: Path, rate: float) -> list[dict]:
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU seconds of a live process, all its threads (``/proc/PID/stat``, fields 14 and 15)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def run(recipe: Path, log: Path, *backend: str) -> Side:
+    """Run the recipe, noting every 50 ms how many readings its journal holds and the CPU the run has used."""
+    samples = []  # (readings so far, CPU seconds), while the run is alive
+    with tempfile.TemporaryFile("w+") as errors:
+        process = subprocess.Popen([*COOKBOT, "run", str(recipe), "--log", str(log), *backend],
+                                   stdout=subprocess.DEVNULL, stderr=errors, text=True, env=ENV)
+        deadline = time.monotonic() + 900
+        while process.poll() is None:
+            if time.monotonic() > deadline:
+                process.kill()
+                sys.exit(f"{' '.join(backend)}: still running after 900 s")
+            count = log.read_bytes().count(b'"event": "reading"') if log.exists() else 0
+            try:
+                samples.append((count, cpu_seconds(process.pid)))
+            except (FileNotFoundError, ProcessLookupError):  # it has just ended
+                break
+            time.sleep(0.05)
+        if process.wait() != 0:
+            errors.seek(0)
+            sys.exit(f"{' '.join(backend)}: exit {process.returncode}: {errors.read()[-500:]}")
+    events = readings(log)
+    within = [(n, cpu) for n, cpu in samples if 0 < n < len(events)]  # after the first reading, before the last
+    (n0, cpu0), (n1, cpu1) = within[0], within[-1]
+    return Side(events, (cpu1 - cpu0) / (n1 - n0))
+
+
+def served(recipe: Path, log: Path, rate: float) -> Side:
     server = subprocess.Popen([*COOKBOT, "sim", "serve", "--rate", str(rate), "--camera-size", str(CAMERA_SIZE)],
                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=ENV)
     try:
@@ -125,7 +168,7 @@ def main() -> None:
     args = parser.parse_args()
     if args.quick:
         args.rounds, args.seconds = 1, 10.0
-    sides = {"sim": [], "ros2": []}  # the readings of each round
+    sides: dict[str, list[Side]] = {"sim": [], "ros2": []}
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         recipe = write_recipe(folder / "watch.yaml", args.seconds)
@@ -133,18 +176,23 @@ def main() -> None:
         for k in range(args.rounds):
             sides["sim"].append(run(recipe, folder / f"sim{k}.jsonl", "--backend", "sim"))
             sides["ros2"].append(served(recipe, folder / f"ros{k}.jsonl", rate=1000.0))
-        events, arrived = arrivals_while(lambda: served(live, folder / "latency.jsonl", rate=1.0))
+        latency, arrived = arrivals_while(lambda: served(live, folder / "latency.jsonl", rate=1.0))
+    events = latency.readings
     wall = lambda e: datetime.fromisoformat(e["wall"].replace("Z", "+00:00")).timestamp()  # noqa: E731
     ages = [wall(e) - arrived[round(e["frame_time"], 3)] for e in events if round(e["frame_time"], 3) in arrived]
     print(f"watching water_boiling for {args.seconds:.0f} simulated s, {CAMERA_SIZE} x {CAMERA_SIZE} frames, "
           f"{args.rounds} rounds, {os.cpu_count()} cores, no GPU")
     for name, label in (("sim", "--backend sim (in process):     "), ("ros2", "--backend ros2 (sim serve, DDS):")):
-        rounds = sides[name]
-        print(f"  {label} {spread([throughput(r) for r in rounds], 'frames/s')} read, "
+        rounds = [side.readings for side in sides[name]]
+        print(f"  {label} {spread([1000 * side.cpu_per_frame for side in sides[name]], 'CPU ms')} per frame read, "
+              f"{spread([throughput(r) for r in rounds], 'frames/s')} read, "
               f"{spread([speed(r) for r in rounds], 'x')} real time, "
               f"{statistics.median(len(r) / args.seconds for r in rounds):.1f} of 10 frames per simulated s")
-    ratios = [throughput(a) / throughput(b) for a, b in zip(sides["sim"], sides["ros2"])]
-    print(f"  ratio of frames read per wall s, in process / over DDS: {spread(ratios, 'x')}")
+    pairs = list(zip(sides["sim"], sides["ros2"]))
+    print(f"  ratio of CPU per frame read, in process / over DDS: "
+          f"{spread([a.cpu_per_frame / b.cpu_per_frame for a, b in pairs], 'x')}")
+    print(f"  ratio of frames read per wall s, in process / over DDS: "
+          f"{spread([throughput(a.readings) / throughput(b.readings) for a, b in pairs], 'x')}")
     print(f"camera to reading over DDS at --rate 1: median {1000 * statistics.median(ages):.0f} ms, 90th percentile "
           f"{1000 * statistics.quantiles(ages, n=10)[-1]:.0f} ms ({len(ages)} of {len(events)} frames matched)")
 
