@@ -226,6 +226,32 @@ def test_the_file_keeps_the_baseline_and_the_recordings(tmp_path):
     assert "baseline.seconds" in str(err.value) and "baseline.follow" in str(err.value)
 
 
+def test_a_baseline_written_without_follow_moves_the_whole_scaling(tmp_path):
+    """A hand-written file may leave ``follow`` out: the scaling then moves with the baseline as a
+    whole (follow 1, as under other light), so a kitchen lifted by 0.2 reads as the calibration's did."""
+    path = tmp_path / "r.yaml"
+    baseline_spec(seconds=2.0, level=0.1, follow=0.5).save(path)
+    raw = yaml.safe_load(path.read_text())
+    del raw["baseline"]["follow"]
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    lifted = Recognizer(load_recognizer(path))
+    readings = [lifted.update_similarities(np.array([value + 0.2]), float(t))
+                for t, value in enumerate([0.1, 0.1, 0.1, 0.5, 0.9])]
+    assert [r.value for r in readings] == pytest.approx([0.1, 0.1, 0.1, 0.5, 0.9])
+
+
+def test_a_file_listing_a_single_calibration_recording_is_refused(tmp_path):
+    """One recording is named by ``calibration.source``; ``recordings`` lists several or is absent."""
+    spec = calibrate([kitchen((0.03, 0.03), 1), kitchen((0.02, 0.03), 2)], "all", source=["a.npz", "b.npz"])
+    path = tmp_path / "r.yaml"
+    spec.save(path)
+    raw = yaml.safe_load(path.read_text())
+    del raw["calibration"]["recordings"][1]
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    with pytest.raises(CookbotError, match="calibration.recordings"):
+        load_recognizer(path)
+
+
 def test_cli_calibrates_on_several_similarity_files(cookbot, tmp_path):
     for name, gains in (("a", (0.05, 0.03)), ("b", (0.015, 0.03))):
         save_similarities(tmp_path / f"{name}.npz", kitchen(gains, {"a": 1, "b": 2}[name]))
