@@ -15,7 +15,7 @@ from cookbot.perception.curves import (
     window_starts,
 )
 from cookbot.perception.optimize import GASettings
-from cookbot.perception.recognizer import Baseline, Recognizer, load_recognizer
+from cookbot.perception.recognizer import Baseline, Recognizer, RecognizerSpec, load_recognizer
 from cookbot.perception.sigmoid import fit_sigmoids
 from cookbot.perception.similarity import SimilarityData, save_similarities
 from cookbot.perception.synthetic import synthetic_similarities
@@ -240,16 +240,28 @@ def test_a_baseline_written_without_follow_moves_the_whole_scaling(tmp_path):
     assert [r.value for r in readings] == pytest.approx([0.1, 0.1, 0.1, 0.5, 0.9])
 
 
-def test_a_file_listing_a_single_calibration_recording_is_refused(tmp_path):
-    """One recording is named by ``calibration.source``; ``recordings`` lists several or is absent."""
+def two_recordings_as_written() -> dict:
+    """A recognizer calibrated on two recordings, as its file holds it."""
     spec = calibrate([kitchen((0.03, 0.03), 1), kitchen((0.02, 0.03), 2)], "all", source=["a.npz", "b.npz"])
-    path = tmp_path / "r.yaml"
-    spec.save(path)
-    raw = yaml.safe_load(path.read_text())
+    return spec.model_dump(mode="json")
+
+
+def test_a_file_listing_a_single_calibration_recording_is_refused():
+    """One recording is named by ``calibration.source``; ``recordings`` lists several or is absent."""
+    raw = two_recordings_as_written()
     del raw["calibration"]["recordings"][1]
-    path.write_text(yaml.safe_dump(raw, sort_keys=False))
-    with pytest.raises(CookbotError, match="calibration.recordings"):
-        load_recognizer(path)
+    with pytest.raises(ValueError, match="calibration.recordings"):
+        RecognizerSpec.model_validate(raw)
+
+
+@pytest.mark.parametrize("field, lowest, refused", [("E", 0.0, -0.5), ("frames", 2, 1)])
+def test_each_calibration_recording_field_has_its_lowest_value(field, lowest, refused):
+    raw = two_recordings_as_written()
+    raw["calibration"]["recordings"][0][field] = lowest
+    assert RecognizerSpec.model_validate(raw).calibration.recordings[0].model_dump()[field] == lowest
+    raw["calibration"]["recordings"][0][field] = refused
+    with pytest.raises(ValueError, match=f"recordings.0.{field}"):
+        RecognizerSpec.model_validate(raw)
 
 
 def test_cli_calibrates_on_several_similarity_files(cookbot, tmp_path):
