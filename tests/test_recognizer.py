@@ -224,6 +224,17 @@ def test_frames_dropped_online_do_not_stretch_the_window_past_its_seconds():
     assert readings[-1].average == 0.5  # frames at 2 s and 4 s; the one at 0 s is out of (1, 4]
 
 
+def test_a_camera_faster_than_the_calibration_averages_as_many_frames_as_it_did():
+    """Calibrated at 1 fps with a 1 s window (one frame): frames 0.5 s apart average one frame, not
+    the two of the last second, online as offline (where `window_starts` counts frames)."""
+    spec = exact_spec(fps=1.0).model_copy(update={"window_seconds": 1.0})
+    stamps, values = [0.0, 0.5, 1.0, 1.5], [0.0, 0.0, 1.0, 1.0]
+    recognizer = Recognizer(spec)
+    online = [recognizer.update_similarities(np.array([v]), t).average for t, v in zip(stamps, values)]
+    data = SimilarityData(np.array(values)[:, None], np.array([1.0]), np.array(stamps))
+    assert online == Recognizer(spec).replay(data)[1].tolist() == values
+
+
 def test_a_reading_is_frozen():
     reading = Recognizer(exact_spec()).update_similarities(np.array([0.5]), 0.0)
     with pytest.raises(AttributeError):

@@ -11,7 +11,7 @@ from conftest import exact_spec
 from cookbot.errors import CookbotError
 from cookbot.perception.calibration import calibrate, evaluate
 from cookbot.perception.curves import (
-    CalibrationCurves, SimilarityCurves, anchored_bounds, baseline_follow, moving_average,
+    EDGE_TOLERANCE, CalibrationCurves, SimilarityCurves, anchored_bounds, baseline_follow, moving_average,
     window_starts,
 )
 from cookbot.perception.optimize import GASettings
@@ -145,6 +145,17 @@ def test_a_baseline_shorter_than_a_frame_holds_the_first_frame_online_as_offline
     readings = [online.update_similarities(row, t) for row, t in zip(data.similarities, data.timestamps)]
     assert [r.done for r in readings] == done.tolist() == [False, True, True, True]
     assert [r.average for r in readings] == pytest.approx(averages) and averages == pytest.approx(0.9)
+
+
+def test_a_frame_at_the_baseline_s_end_is_after_it_online_as_offline():
+    """The baseline is ``[t0, t0 + seconds)``, its end blurred by EDGE_TOLERANCE as `baseline_frames`
+    has it: a frame at ``t0 + seconds - EDGE_TOLERANCE`` is past the baseline, and may fire."""
+    spec = baseline_spec(seconds=1.0, level=0.9, fps=None)
+    stamps = np.array([0.0, 1.0 - EDGE_TOLERANCE, 2.0])
+    data = SimilarityData(np.full((3, 1), 0.9), np.array([1.0]), stamps)
+    online = Recognizer(spec)
+    assert [online.update_similarities(row, t).done for row, t in zip(data.similarities, stamps)] == \
+        Recognizer(spec).replay(data)[2].tolist() == [False, True, True]
 
 
 @pytest.mark.parametrize("fps", [10.0, None])
