@@ -44,8 +44,11 @@ class Task:
 
 
 TASKS = {
+    # Water's curve tops out only at the rolling boil, so 0.8 of a 3 s average comes about 4 s early. A 6 s
+    # window was chosen among 3, 6, 9 and 12 s on seeds 105-114 and confirmed on the fresh seeds 115-124
+    # (docs/experiments.md); the calibration seeds alone would have picked 9 s, which transfers worse.
     "water boiling": Task("water_boiling", dict(object="water", container="pot", changed=["boiled", "boiling"],
-                                                unchanged=["unboiled", "not boiling"]), 3.0, 10.0),
+                                                unchanged=["unboiled", "not boiling"]), 3.0, 10.0, 6.0),
     "butter melting": Task("butter_melting", dict(object="butter", container="pan", changed=["melted"],
                                                   unchanged=["not melted", "solid"]), 3.0, 5.0),
     "egg frying": Task("egg_frying", dict(object="egg", container="pan", changed=["cooked", "fried"],
