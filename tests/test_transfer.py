@@ -192,6 +192,7 @@ def test_reset_starts_a_new_baseline():
 
 @pytest.mark.parametrize("change, message", [
     (lambda d: d["prompts"].__setitem__(0, "flames"), "prompts differ"),
+    (lambda d: d["prompts"].__setitem__(0, "water"), "prompts differ"),  # sorts after "steam"
     (lambda d: d.update(encoder="openclip:other"), "encoder differ"),
     (lambda d: d.update(roi=(0.0, 0.0, 0.5, 0.5)), "roi differ"),
 ])
@@ -218,8 +219,25 @@ def test_a_baseline_as_long_as_a_recording_is_refused():
     with pytest.raises(CookbotError, match="short.npz: the 60 s baseline is not shorter than the recording"):
         calibrate([kitchen((0.03, 0.03), 1, n_frames=700), kitchen((0.03, 0.03), 2)], baseline_seconds=60.0,
                   source=["long.npz", "short.npz"], settings=QUICK)
+    short = kitchen((0.03, 0.03), 2)
+    with pytest.raises(CookbotError, match=f"the {short.duration:g} s baseline is not shorter"):
+        calibrate([kitchen((0.03, 0.03), 1, n_frames=700), short], "all", baseline_seconds=short.duration)
     with pytest.raises(CookbotError, match="at least one recording"):
         calibrate([])
+
+
+def test_recordings_without_names_are_numbered_from_1():
+    spec = calibrate([kitchen((0.03, 0.03), 1), kitchen((0.02, 0.03), 2), kitchen((0.03, 0.02), 3)], "all")
+    assert [r.source for r in spec.calibration.recordings] == ["recording 1", "recording 2", "recording 3"]
+
+
+def test_the_file_keeps_the_recordings_frame_rate_only_where_they_share_one():
+    """A shared rate makes the window a frame count, as in the paper; recordings at different rates
+    leave it to the timestamps (``fps`` None)."""
+    slower = kitchen((0.02, 0.03), 2)
+    slower = SimilarityData.at_fps(slower.similarities, slower.polarity, 5.0, prompts=slower.prompts)
+    assert calibrate([kitchen((0.03, 0.03), 1), kitchen((0.02, 0.03), 2)], "all").fps == 10.0
+    assert calibrate([kitchen((0.03, 0.03), 1), slower], "all").fps is None
 
 
 def test_the_file_keeps_the_baseline_and_the_recordings(tmp_path):
