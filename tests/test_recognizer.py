@@ -284,6 +284,8 @@ def test_calibrate_names_the_recording_when_no_source_is_given():
     short = SimilarityData.at_fps(np.ones((10, 2)), np.array([1.0, -1.0]), fps=10.0)
     with pytest.raises(CookbotError, match=r"^recording: recording of 10 frames"):
         calibrate(short, "all")
+    with pytest.raises(CookbotError, match=r"^short.npz: recording of 10 frames"):
+        calibrate(short, "all", source="short.npz")
 
 
 def test_evaluate_refuses_more_prompts_or_another_encoder(spec, boiling):

@@ -207,6 +207,19 @@ def test_recordings_encoded_differently_are_refused_by_name(change, message):
     assert str(err.value).startswith("b.npz: ") and "a.npz" in str(err.value) and "\n" not in str(err.value)
 
 
+def test_recordings_encoded_alike_are_taken_however_their_fields_were_made():
+    """Equal, not identical: an encoder name and a crop read from two files are distinct objects."""
+    recordings = []
+    for seed in (1, 2):
+        data = kitchen((0.03, 0.03), seed)
+        recordings.append(SimilarityData(data.similarities, data.polarity, data.timestamps, data.fps,
+                                         prompts=data.prompts, encoder="".join(["openclip:", "cookbot-sim"]),
+                                         roi=tuple([0.0, 0.0, 0.5, 0.5])))
+    assert recordings[0].encoder is not recordings[1].encoder and recordings[0].roi is not recordings[1].roi
+    spec = calibrate(recordings, "all")
+    assert (spec.encoder, spec.roi) == ("openclip:cookbot-sim", (0.0, 0.0, 0.5, 0.5))
+
+
 def test_the_prompt_texts_come_from_any_recording_that_has_them():
     texts = kitchen((0.03, 0.03), 1)
     unnamed = SimilarityData(texts.similarities, texts.polarity, texts.timestamps, texts.fps, t_data=texts.t_data)
