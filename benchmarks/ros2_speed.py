@@ -124,6 +124,8 @@ def run(recipe: Path, log: Path, *backend: str) -> Side:
             sys.exit(f"{' '.join(backend)}: exit {process.returncode}: {errors.read()[-500:]}")
     events = readings(log)
     within = [(n, cpu) for n, cpu in samples if 0 < n < len(events)]  # after the first reading, before the last
+    if len(within) < 2 or within[0][0] == within[-1][0]:
+        sys.exit(f"{' '.join(backend)}: the wait read {len(events)} frames, too fast to sample; watch longer (--seconds)")
     (n0, cpu0), (n1, cpu1) = within[0], within[-1]
     return Side(events, (cpu1 - cpu0) / (n1 - n0))
 
