@@ -6,7 +6,9 @@ import pytest
 from deap import tools
 
 from cookbot.perception.curves import SimilarityCurves
-from cookbot.perception.optimize import GASettings, evolve, ga_toolbox, optimize_all, optimize_ga, optimize_one
+from cookbot.perception.optimize import (
+    GASettings, evolve, ga_toolbox, normalised, optimize_all, optimize_ga, optimize_one,
+)
 
 SMALL = GASettings(population=40, generations=15)
 
@@ -39,6 +41,11 @@ def test_one_is_the_best_single_prompt(boiling):
 
 def test_all_weights_every_prompt_equally():
     assert optimize_all(lambda w: w.sum(axis=1), 7).tolist() == [1.0] * 7
+
+
+def test_weights_are_normalised_to_sum_1_and_all_zeros_become_equal_weights():
+    assert normalised(np.array([0.0, 2.0, 6.0])).tolist() == [0.0, 0.25, 0.75]
+    assert normalised(np.zeros(4)).tolist() == [0.25] * 4
 
 
 def test_toolbox_registers_the_papers_operators():

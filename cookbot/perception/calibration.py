@@ -17,7 +17,7 @@ import numpy as np
 
 from cookbot.errors import CookbotError
 from cookbot.perception.curves import THRESHOLD, WINDOW_SECONDS, CalibrationCurves, check_window
-from cookbot.perception.optimize import GASettings, optimize_all, optimize_ga, optimize_one
+from cookbot.perception.optimize import GASettings, normalised, optimize_all, optimize_ga, optimize_one
 from cookbot.perception.recognizer import (
     Baseline, Calibration, CalibrationRecording, Recognizer, RecognizerSpec, SigmoidSummary, WeightedPrompt,
 )
@@ -46,9 +46,8 @@ def _summary(fit: SigmoidFit, score: float, data: SimilarityData) -> SigmoidSumm
 def _names(source: str | Sequence[str], count: int) -> list[str]:
     """What to call each recording in messages and in the file ("recording k" where none is given)."""
     given = [source] if isinstance(source, str) else list(source)
-    if count == 1:
-        return [given[0] if given and given[0] else "recording"]
-    return [given[k] if k < len(given) and given[k] else f"recording {k + 1}" for k in range(count)]
+    default = ["recording"] if count == 1 else [f"recording {k + 1}" for k in range(count)]
+    return [given[k] if k < len(given) and given[k] else default[k] for k in range(count)]
 
 
 def _check_alike(recordings: Sequence[SimilarityData], sources: Sequence[str]) -> None:
@@ -57,7 +56,7 @@ def _check_alike(recordings: Sequence[SimilarityData], sources: Sequence[str]) -
     first = recordings[0]
     for data, source in zip(recordings[1:], sources[1:]):
         differs = [what for what, same in (
-            ("prompts", data.n_prompts == first.n_prompts and np.array_equal(data.polarity, first.polarity)
+            ("prompts", np.array_equal(data.polarity, first.polarity)  # as many prompts, each of the same sign
              and (data.prompts is None or first.prompts is None or data.prompts == first.prompts)),
             ("encoder", data.encoder == first.encoder),
             ("roi", data.roi == first.roi)) if not same]
@@ -108,7 +107,7 @@ def calibrate(
         weights = optimize_all(curves.score, n_prompts)
     else:
         raise CookbotError(f"unknown optimisation method '{method}' (choose ga, one or all)")
-    weights = weights / weights.sum() if weights.sum() > 0 else np.full(n_prompts, 1.0 / n_prompts)
+    weights = normalised(weights)
     result = curves.evaluate(weights[None])
     if not result.a_max[0] > result.a_min[0]:
         raise CookbotError(f"{', '.join(sources)}: the weighted similarity is flat; nothing to calibrate on")

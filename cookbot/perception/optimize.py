@@ -117,3 +117,11 @@ def optimize_one(fitness: Fitness, n_prompts: int) -> np.ndarray:
 def optimize_all(fitness: Fitness, n_prompts: int) -> np.ndarray:
     """ALL: every prompt weighted equally, no optimisation."""
     return np.ones(n_prompts)
+
+
+def normalised(weights: np.ndarray) -> np.ndarray:
+    """``weights`` summing to 1, as a recognizer file stores them; equal weights where all are 0 (the
+    GA's best of a population that all scored 0 may be the zero vector)."""
+    weights = np.asarray(weights, dtype=np.float64)
+    total = weights.sum()
+    return weights / total if total > 0 else np.full(len(weights), 1.0 / len(weights))
