@@ -102,6 +102,49 @@ def test_graph_draws_states_transitions_and_the_safe_stop(tmp_path):
     assert result.returncode == 0 and result.stdout.strip() == dot
 
 
+def test_graph_draws_each_loop_its_bounds_and_each_recovery(tmp_path):
+    """A look can fail (the camera) where counting passes cannot; `max` with `until` is a bound that
+    ends as `on_timeout` says, `max` alone is the loop's end; an on_failure goes on (`recovered`)
+    or to the safe stop (`then: fail`); in dot, only the edges to the safe stop are dashed."""
+    recipe, water = tmp_path / "loops.yaml", Path(__file__).parents[1] / "weights" / "water_boiling.yaml"
+    recipe.write_text(f"name: loops\nencoder: openclip:cookbot-sim\nrecognizers: {{water_boiling: {water}}}\nsteps:\n"
+                      "  - repeat: {steps: [{robot: {do: stir, target: pan}}], until: water_boiling, max: 5,\n"
+                      "             on_timeout: continue}\n"
+                      "  - repeat: {steps: [{wait: 1s}], max: 3}\n"
+                      "  - repeat: {steps: [{wait: 2s}], until: water_boiling, timeout: 1h}\n"
+                      "    on_failure: {steps: [{stove: {burner: front_left, power: 'off'}}], then: continue}\n"
+                      "  - wait: 90min\n"
+                      "    on_failure: {steps: [{robot: {do: move, pose: ready}}], then: fail}\n")
+    machine = compile_recipe(load_recipe(recipe))
+    mermaid = graph(machine, "mermaid").splitlines()
+    states = dict(reversed(re.fullmatch(r'  state "(.*)" as (\w+)', line).groups()) for line in mermaid[2:]
+                  if line.startswith("  state "))
+    edges = {(states.get(a, a), states.get(b, b), text) for a, b, text in
+             (re.fullmatch(r"  (\S+) --> (\S+)(?:: (.*))?", line).groups() for line in mermaid if "-->" in line)}
+    assert ("[*]", "1. repeat until water_boiling (max 5)", None) in edges
+    assert {("water_boiling fired?", "safe_stop", "failed / aborted / preempted"),
+            ("water_boiling fired?", "2. repeat 3 times", "fired / max passes: continue"),
+            ("3 passes?", "3. repeat until water_boiling", "yes"),
+            ("water_boiling fired? [timeout 1h: abort]", "3. repeat until water_boiling (timeout 1h): on failure",
+             "timeout: abort"),
+            ("water_boiling fired? [timeout 1h: abort]", "4. wait 90min", "fired"),
+            ("3.on_failure.1. stove front_left off", "4. wait 90min", "recovered"),
+            ("4.on_failure.1. robot move to ready", "safe_stop", "recovered, then: fail"),
+            ("4. wait 90min", "[*]", "succeeded")} <= edges
+    assert {(b, text) for a, b, text in edges if a == "3 passes?"} == {  # counting passes cannot fail
+        ("2. repeat 3 times", "not yet"), ("3. repeat until water_boiling", "yes")}
+    arrows = [line for line in graph(machine, "dot").splitlines() if " -> " in line]
+    assert arrows[0] == "  start -> s0;" and all(("style=dashed" in line) == (" -> safe_stop " in line)
+                                                 for line in arrows)
+    assert '  s1 -> safe_stop [label="failed / aborted / preempted", style=dashed];' in arrows
+
+
+def test_a_steps_duration_is_written_in_its_largest_whole_unit():
+    cases = {0: "0s", 59: "59s", 60: "1min", 90: "90s", 3540: "59min", 3600: "1h", 5400: "90min", 7200: "2h",
+             3660: "61min", 1.5: "1.5s"}
+    assert {seconds: format_duration(float(seconds)) for seconds in cases} == cases
+
+
 def test_schema_is_json_schema_of_every_step_kind():
     schema = recipe_json_schema()
     text = json.dumps(schema)
