@@ -13,6 +13,8 @@
 # another; never the working tree, where others run tests), one mutant at a
 # time (one worker), against the test file(s) for that module in TESTS below;
 # PYTHONPATH points at the copy, so the CLI's subprocesses run the mutant too.
+# Of those tests, each mutant runs only the ones that execute the statement it
+# changes (tools/covering_tests.py maps them under coverage before each pass).
 # A mutant is killed when the tests fail or time out (TIMEOUT, default 120 s).
 # Operators that only make type errors on this code's floats and arrays (%, //, **,
 # shifts, ^ as replacements) are filtered out, to spend the time on the rest.
@@ -109,14 +111,18 @@ if not cookbot.__file__.startswith(os.environ["PYTHONPATH"]):
     sys.exit(f"the copy's tests would import cookbot from {cookbot.__file__}")
 EOF
 
-# write_config FILE MODULE TESTS: cosmic-ray's configuration for MODULE against TESTS.
+# write_config FILE MODULE TESTS: cosmic-ray's configuration for MODULE against TESTS,
+# which runs only the tests that execute a mutant's change (tools/covering_tests.py), as
+# mapped in FILE.map.json; it maps them first, and so stops if they fail on the unmutated code.
 write_config() {
+  python "$root/tools/covering_tests.py" map "${1%.toml}.map.json" "cookbot/$2" -- $3 > "${1%.toml}.map.log" ||
+    { tail -20 "${1%.toml}.map.log" >&2; echo "$2: the tests fail on the unmutated code" >&2; exit 1; }
   cat > "$1" <<EOF
 [cosmic-ray]
 module-path = "cookbot/$2"
 timeout = $timeout
 excluded-modules = []
-test-command = "python -m pytest -x -q -p no:cacheprovider $3"
+test-command = "python $root/tools/covering_tests.py run ${1%.toml}.map.json cookbot/$2 -- $3"
 
 [cosmic-ray.distributor]
 name = "local"
@@ -155,14 +161,13 @@ for module in "${modules[@]}"; do
   name=${module//\//.}
   name=${name%.py}
   config=$copy/$name.toml
+  echo "== cookbot/$module against $tests"
   write_config "$config" "$module" "$tests"
   fast=${FAST[$module]:-}
   [ -z "$fast" ] || write_config "$copy/$name.fast.toml" "$module" "$fast"
 
   session=$out/$name.sqlite
   source_hash=$(sha256sum "cookbot/$module" | cut -d' ' -f1)
-  echo "== cookbot/$module against $tests"
-  cosmic-ray baseline "$config" || { echo "$module: the tests fail on the unmutated code" >&2; exit 1; }
   if [ "${RECHECK:-}" = 1 ] || [ "${RESUME:-}" = 1 ]; then
     [ -f "$session" ] && [ "$(cat "$out/$name.source-sha256" 2>/dev/null)" = "$source_hash" ] || {
       echo "$module: no earlier run of this source to go on with" >&2; exit 2; }

@@ -1,0 +1,101 @@
+"""tools/covering_tests.py: which tests a mutant needs (the mutation run's test selection)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+spec = importlib.util.spec_from_file_location("covering_tests", ROOT / "tools" / "covering_tests.py")
+covering_tests = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(covering_tests)
+
+SOURCE = textwrap.dedent('''\
+    LIMIT = 3
+
+
+    def clamp(x, low=0):
+        if (x < low or
+                x > LIMIT):
+            return min(max(x, low), LIMIT)
+        return x
+
+
+    class Dial:
+        step = 1
+
+        def turn(self, x):
+            try:
+                return clamp(x + self.step)
+            except TypeError:
+                return None
+    ''')
+# Tests 0..3, and the lines each executed (as coverage records them: a statement at its first line).
+MAP = {"source": SOURCE, "tests": ["t::low", "t::high", "t::inside", "t::dial"],
+       "lines": {"4": [0, 1, 2, 3], "5": [0, 1, 2, 3], "7": [0, 1], "8": [2, 3],
+                 "14": [3], "15": [3], "16": [3]}}
+
+
+def mutate(old: str, new: str) -> str:
+    assert SOURCE.count(old) == 1
+    return SOURCE.replace(old, new)
+
+
+def test_a_change_in_a_function_body_runs_only_the_tests_that_executed_it():
+    assert covering_tests.select(MAP, mutate("return x\n", "return -x\n")) == ["t::inside", "t::dial"]
+    assert covering_tests.select(MAP, mutate("min(max(x, low), LIMIT)", "min(max(x, low), LIMIT + 1)")) == [
+        "t::low", "t::high"]
+    assert covering_tests.select(MAP, mutate("x + self.step", "x - self.step")) == ["t::dial"]
+
+
+def test_a_condition_s_continuation_line_counts_as_its_statement_s_first_line():
+    assert covering_tests.select(MAP, mutate("x > LIMIT", "x >= LIMIT")) == [
+        "t::low", "t::high", "t::inside", "t::dial"]
+
+
+def test_two_changed_statements_run_the_tests_of_either():
+    mutated = mutate("return x\n", "return -x\n").replace("x + self.step", "x - self.step")
+    assert covering_tests.select(MAP, mutated) == ["t::inside", "t::dial"]
+
+
+def test_changes_that_run_at_import_or_that_no_test_executed_run_every_test():
+    at_import = [("LIMIT = 3", "LIMIT = 4"), ("low=0", "low=1"), ("step = 1", "step = 2"),
+                 ("class Dial:", "class Dial(object):")]
+    for old, new in at_import:
+        assert covering_tests.select(MAP, mutate(old, new)) is None, old
+    # No test raised into the handler, so coverage cannot say who would reach it.
+    assert covering_tests.select(MAP, mutate("except TypeError", "except ValueError")) is None
+    assert covering_tests.select(MAP, mutate("return None", "return 0")) is None
+    assert covering_tests.select(MAP, SOURCE) is None  # cosmic-ray's baseline: no change
+
+
+def test_a_deleted_line_counts_as_a_change_of_that_line():
+    assert covering_tests.select(MAP, mutate("    return x\n", "")) == ["t::inside", "t::dial"]
+
+
+def test_the_map_names_each_test_that_executed_a_line_in_process_or_in_a_subprocess(tmp_path):
+    (tmp_path / "unit.py").write_text("def double(x):\n    return 2 * x\n\n\ndef halve(x):\n    return x / 2\n")
+    (tmp_path / "test_unit.py").write_text(textwrap.dedent('''\
+        import subprocess, sys
+        import unit
+
+        def test_double():
+            assert unit.double(2) == 4
+
+        def test_halve_in_a_subprocess():
+            code = "import unit; assert unit.halve(4) == 2"
+            subprocess.run([sys.executable, "-c", code], check=True, cwd=%r)
+        ''' % str(tmp_path)))
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "covering_tests.py"), "map", "map.json", "unit.py",
+                           "--", "test_unit.py"], cwd=tmp_path, capture_output=True, text=True,
+                          env={"PYTHONPATH": str(tmp_path), "PATH": "/usr/bin:/bin"})
+    assert done.returncode == 0, done.stdout + done.stderr
+    coverage_map = json.loads((tmp_path / "map.json").read_text())
+    tests = coverage_map["tests"]
+    assert tests == ["test_unit.py::test_double", "test_unit.py::test_halve_in_a_subprocess"]
+    assert coverage_map["lines"]["2"] == [0]
+    assert coverage_map["lines"]["6"] == [1]
