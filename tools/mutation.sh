@@ -17,7 +17,8 @@
 # changes (tools/covering_tests.py maps them under coverage before each pass).
 # A mutant is killed when the tests fail or time out (TIMEOUT, default 120 s).
 # Operators that only make type errors on this code's floats and arrays (%, //, **,
-# shifts, ^ as replacements) are filtered out, to spend the time on the rest.
+# shifts, ^ as replacements) are filtered out, to spend the time on the rest, and so
+# are the mutants of annotations that are never evaluated (tools/skip_annotations.py).
 #
 # Results go to $OUT (default /tmp/cookbot-mutation): per module the session
 # (MODULE.sqlite), its survivors with their diffs (MODULE.survivors.txt), and
@@ -182,6 +183,7 @@ for module in "${modules[@]}"; do
     echo "$source_hash" > "$out/$name.source-sha256"
     if [ -n "$fast" ]; then echo fast; else echo full; fi > "$out/$name.pass"
   fi
+  python "$root/tools/skip_annotations.py" "$session"  # also the pending mutants of a resumed session
   started=$(date +%s)
   # $name.pass says which pass a session is in, so that RESUME=1 goes on with it.
   if [ -n "$fast" ] && [ "$(cat "$out/$name.pass" 2>/dev/null)" != full ]; then
@@ -194,7 +196,6 @@ for module in "${modules[@]}"; do
   [ "$(cat "$out/$name.pass" 2>/dev/null)" = fast ] || run_exec "$config" "$session"
   cr-report --show-diff --surviving-only "$session" > "$out/$name.survivors.txt"
   python - "$session" "$module" "$(( $(date +%s) - started ))" >> "$out/summary.txt" <<'EOF'
-import re
 import sys
 from cosmic_ray.work_db import WorkDB, use_db
 from cosmic_ray.work_item import TestOutcome, WorkerOutcome
@@ -203,19 +204,10 @@ session, module, seconds = sys.argv[1:]
 with use_db(session, WorkDB.Mode.open) as db:
     done = list(db.completed_work_items)
     pending = db.num_work_items - db.num_results
-run = [(item, result) for item, result in done if result.worker_outcome != WorkerOutcome.SKIPPED]
-survivors = [(item, result) for item, result in run if result.test_outcome == TestOutcome.SURVIVED]
-# `X | None` in an annotation (a parameter's, a return's, an attribute's) is never evaluated under
-# `from __future__ import annotations`: its mutants are equivalent by construction, counted apart.
-annotation = re.compile(r"(:|->)\s*[\w.]+(\[[^\]]*\])?\s*\|\s*[\w.]+")
-annotations = [item for item, result in survivors if "BitOr" in item.mutations[0].operator_name
-               and any(line.startswith("-") and not line.startswith("---") and annotation.search(line)
-                       for line in (result.diff or "").splitlines())]
-killed = len(run) - len(survivors)
-score = 100 * killed / len(run) if run else float("nan")
-rest = len(run) - len(annotations)
-print(f"cookbot/{module}: {killed} killed, {len(survivors)} survived of {len(run)} ({score:.1f} %); "
-      f"without the {len(annotations)} annotation mutants {100 * killed / rest if rest else float('nan'):.1f} %; "
+run = [result for _, result in done if result.worker_outcome != WorkerOutcome.SKIPPED]
+survived = sum(result.test_outcome == TestOutcome.SURVIVED for result in run)
+score = 100 * (len(run) - survived) / len(run) if run else float("nan")
+print(f"cookbot/{module}: {len(run) - survived} killed, {survived} survived of {len(run)} ({score:.1f} %); "
       f"{len(done) - len(run)} filtered out, {seconds} s" + (f"; {pending} still pending" if pending else ""))
 EOF
   tail -1 "$out/summary.txt"
