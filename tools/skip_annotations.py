@@ -9,6 +9,8 @@ Class-level annotations are mutated as any code: pydantic and dataclasses
 read them.
 
     python tools/skip_annotations.py SESSION     (in the directory the session's paths are relative to)
+
+cosmic-ray is imported only to mark the session, so the rules are tested without it.
 """
 
 from __future__ import annotations
@@ -17,9 +19,6 @@ import ast
 import sys
 from functools import cache
 from pathlib import Path
-
-from cosmic_ray.tools.filters.filter_app import FilterApp
-from cosmic_ray.work_item import WorkerOutcome, WorkResult
 
 Position = tuple[int, int]  # line from 1, column in characters from 0: cosmic-ray's (parso's) positions
 
@@ -56,16 +55,21 @@ def in_annotation(path: Path, start: Position, end: Position) -> bool:
     return any(first <= tuple(start) and tuple(end) <= last for first, last in annotation_spans(path))
 
 
-class SkipAnnotations(FilterApp):
-    def description(self) -> str:
-        return __doc__
+def skip(session: str) -> int:
+    """Mark the session's pending mutants that lie wholly in such annotations as skipped; how many."""
+    from cosmic_ray.work_db import use_db
+    from cosmic_ray.work_item import WorkerOutcome, WorkResult
 
-    def filter(self, work_db, args) -> None:
-        skipped = WorkResult(worker_outcome=WorkerOutcome.SKIPPED)
-        for item in work_db.pending_work_items:
+    skipped = 0
+    with use_db(session) as db:
+        for item in db.pending_work_items:
             if all(in_annotation(m.module_path, m.start_pos, m.end_pos) for m in item.mutations):
-                work_db.set_result(item.job_id, skipped)
+                db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
+                skipped += 1
+    return skipped
 
 
 if __name__ == "__main__":
-    sys.exit(SkipAnnotations().main())
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    print(f"{skip(sys.argv[1])} annotation mutants skipped")

@@ -1,4 +1,5 @@
-"""tools/covering_tests.py: which tests a mutant needs (the mutation run's test selection)."""
+"""The mutation run's tools: which tests a mutant needs (tools/covering_tests.py) and which
+mutants are skipped as annotations never evaluated (tools/skip_annotations.py)."""
 
 from __future__ import annotations
 
@@ -10,9 +11,17 @@ import textwrap
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("covering_tests", ROOT / "tools" / "covering_tests.py")
-covering_tests = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(covering_tests)
+
+
+def load_tool(name: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "tools" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+covering_tests = load_tool("covering_tests")
+skip_annotations = load_tool("skip_annotations")
 
 SOURCE = textwrap.dedent('''\
     LIMIT = 3
@@ -99,3 +108,50 @@ def test_the_map_names_each_test_that_executed_a_line_in_process_or_in_a_subproc
     assert tests == ["test_unit.py::test_double", "test_unit.py::test_halve_in_a_subprocess"]
     assert coverage_map["lines"]["2"] == [0]
     assert coverage_map["lines"]["6"] == [1]
+
+
+ANNOTATED = textwrap.dedent('''\
+    from __future__ import annotations
+    from dataclasses import dataclass
+
+
+    @dataclass
+    class Reading:
+        average: float | None = None
+
+
+    def mean(values: list[float] | None, *, empty: float = 0.0) -> float | None:
+        total: float | int = sum(values or [])
+        return total / len(values) if values else empty
+    ''')
+
+
+def span(source: str, text: str, line: int) -> tuple[tuple[int, int], tuple[int, int]]:
+    """Where ``text`` lies on ``line`` (from 1), as cosmic-ray gives a mutation's position."""
+    column = source.splitlines()[line - 1].index(text)
+    return (line, column), (line, column + len(text))
+
+
+def test_only_annotations_that_are_never_evaluated_are_skipped(tmp_path):
+    module = tmp_path / "annotated.py"
+    module.write_text(ANNOTATED)
+    skipped = {("list[float] | None", 10), ("float | None", 10), ("float", 10), ("float | int", 11)}
+    evaluated = {("float | None", 7),  # a dataclass field: dataclasses and pydantic read these
+                 ("0.0", 10), ("values or []", 11), ("total / len(values)", 12)}
+    for text, line in skipped | evaluated:
+        assert skip_annotations.in_annotation(module, *span(ANNOTATED, text, line)) == ((text, line) in skipped), text
+
+
+def test_without_the_future_import_no_annotation_is_skipped(tmp_path):
+    module = tmp_path / "evaluated.py"
+    source = ANNOTATED.replace("from __future__ import annotations\n", "")
+    module.write_text(source)
+    assert not skip_annotations.in_annotation(module, *span(source, "list[float] | None", 9))
+
+
+def test_an_annotation_after_non_ascii_text_is_found_by_its_characters(tmp_path):
+    module = tmp_path / "accented.py"
+    source = "from __future__ import annotations\n\n\ndef f(é: int | None, ü: str | None) -> None:\n    pass\n"
+    module.write_text(source)
+    assert skip_annotations.in_annotation(module, *span(source, "str | None", 4))
+    assert not skip_annotations.in_annotation(module, *span(source, "pass", 5))
