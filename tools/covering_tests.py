@@ -11,7 +11,9 @@ survivor, which otherwise pays for every test).
         context (the CLI's subprocesses too: each test hands its context on
         through COVERAGE_PROCESS_CONFIG), and write MAP: MODULE's source, the
         tests in the order they ran, and for each line of MODULE the tests
-        that executed it.
+        that executed it. Tests that fail under coverage are named and mapped
+        as far as they ran; whether the tests pass is for cosmic-ray's
+        baseline, run without coverage, to say.
     covering_tests.py run MAP MODULE -- PYTEST_ARGS...
         Compare MODULE on disk (as cosmic-ray has mutated it) with MAP's
         source, and run pytest on the tests that executed the changed
@@ -47,6 +49,7 @@ class _TestContexts:
     def __init__(self, cov) -> None:
         self.cov = cov
         self.order: list[str] = []
+        self.failed: list[str] = []
 
     def pytest_runtest_protocol(self, item, nextitem):
         self.order.append(item.nodeid)
@@ -54,6 +57,10 @@ class _TestContexts:
         child = copy.copy(self.cov.config)
         child.context, child.parallel = item.nodeid, True
         os.environ["COVERAGE_PROCESS_CONFIG"] = child.serialize()  # read by coverage's .pth in children
+
+    def pytest_runtest_logreport(self, report) -> None:
+        if report.failed:
+            self.failed.append(report.nodeid)
 
 
 def build_map(module: Path, pytest_args: list[str]) -> dict:
@@ -71,8 +78,10 @@ def build_map(module: Path, pytest_args: list[str]) -> dict:
         finally:
             cov.stop()
             os.environ.pop("COVERAGE_PROCESS_CONFIG", None)
-        if status != 0:
-            sys.exit(f"the tests fail on the unmutated code (pytest exit {status})")
+        if plugin.failed:  # a time limit, say, that coverage's slower run missed: cosmic-ray's baseline decides
+            print(f"failed under coverage (mapped as far as they ran): {' '.join(plugin.failed)}", file=sys.stderr)
+        elif status != 0:
+            sys.exit(f"pytest exit {status}")
         cov.save()
         cov.combine(data_paths=[data])
         measured = cov.get_data()

@@ -114,10 +114,10 @@ EOF
 
 # write_config FILE MODULE TESTS: cosmic-ray's configuration for MODULE against TESTS,
 # which runs only the tests that execute a mutant's change (tools/covering_tests.py), as
-# mapped in FILE.map.json; it maps them first, and so stops if they fail on the unmutated code.
+# mapped in FILE.map.json; it maps them first.
 write_config() {
   python "$root/tools/covering_tests.py" map "${1%.toml}.map.json" "cookbot/$2" -- $3 > "${1%.toml}.map.log" ||
-    { tail -20 "${1%.toml}.map.log" >&2; echo "$2: the tests fail on the unmutated code" >&2; exit 1; }
+    { tail -20 "${1%.toml}.map.log" >&2; echo "$2: the tests could not be mapped" >&2; exit 1; }
   cat > "$1" <<EOF
 [cosmic-ray]
 module-path = "cookbot/$2"
@@ -167,6 +167,7 @@ for module in "${modules[@]}"; do
   fast=${FAST[$module]:-}
   [ -z "$fast" ] || write_config "$copy/$name.fast.toml" "$module" "$fast"
 
+  cosmic-ray baseline "$config" || { echo "$module: the tests fail on the unmutated code" >&2; exit 1; }
   session=$out/$name.sqlite
   source_hash=$(sha256sum "cookbot/$module" | cut -d' ' -f1)
   if [ "${RECHECK:-}" = 1 ] || [ "${RESUME:-}" = 1 ]; then
