@@ -3,3 +3,4 @@ name: on failure, nothing
 steps:
   - robot: {do: pick, object: spatula}
     on_failure: []
+  - wait: 1s
