@@ -262,6 +262,7 @@ steps:
   - robot: {do: move, pose: dance}
   - stove: {burner: all, power: off}
   - stove: {burner: aft, power: low}
+needs: [pot, wok, butter]
 """
 
 
@@ -279,7 +280,9 @@ def test_names_the_sim_does_not_have_are_refused_when_validated_for_it(tmp_path)
         f"{path}:4:48: the sim backend has no object 'wok' (known: broccoli_sieve, spatula, pot, pan)",
         f"{path}:5:23: the sim backend has no pose 'dance' (known: tuck, safe, home, ready)",
         f"{path}:7:13: the sim backend has no burner 'aft' (known: front_left, front_right, back_left, "
-        f"back_right)"]  # a name sorting before "all", which every burner stands for
+        f"back_right)",  # a name sorting before "all", which every burner stands for
+        f"{path}:8:14: the sim kitchen has no 'wok' to set out (it has: pot, pan, butter, egg, onion, broccoli, "
+        f"spatula)"]
     load_recipe(Path(__file__).parents[1] / "recipes" / "broccoli.yaml", VOCABULARY, "sim")
 
 
@@ -291,7 +294,7 @@ def test_run_on_the_sim_refuses_unknown_names_before_anything_moves(tmp_path):
     assert not (tmp_path / "run.jsonl").exists()
     checked = subprocess.run([sys.executable, "-m", "cookbot.cli", "validate", "names.yaml", "--backend", "sim"],
                              cwd=tmp_path, capture_output=True, text=True, timeout=60)
-    assert checked.returncode == 2 and len(checked.stderr.strip().splitlines()) == 4
+    assert checked.returncode == 2 and len(checked.stderr.strip().splitlines()) == 5
 
 
 def test_two_wait_untils_may_not_share_the_camera_in_parallel(tmp_path):
