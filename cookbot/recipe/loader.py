@@ -38,7 +38,7 @@ class LoadedRecipe:
     path: Path
     recipe: Recipe
     recognizers: dict[str, RecognizerSpec]
-    positions: dict[Location, tuple[int, int]] = field(repr=False)
+    positions: dict[Location, tuple[int, int]]
     #: Each parameter's value for this run: its default, or what ``--set`` gave.
     params: dict[str, str | int | float] = field(default_factory=dict)
 
