@@ -1,5 +1,7 @@
 """`cookbot report`: a run's journal drawn; what it shows read back from the SVG's elements and the PNG's pixels."""
 
+import json
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -9,6 +11,7 @@ import pytest
 
 from conftest import cooking_frames
 from test_runner import FiresAfter
+from cookbot.errors import CookbotError
 from cookbot.executive.journal import JournalFile
 from cookbot.executive.report import read_journal, summarize, truth_while_watched
 from cookbot.hal.operators import AutoOperator
@@ -115,3 +118,87 @@ def test_a_file_that_is_not_a_journal_is_one_line(tmp_path, text, message):
     result = report(tmp_path / "bad.jsonl", tmp_path / "out.png")
     assert result.returncode == 2 and message in result.stderr and len(result.stderr.splitlines()) == 1
     assert not (tmp_path / "out.png").exists()
+
+
+def write_journal(path: Path, events: list[dict]) -> Path:
+    path.write_text("".join(json.dumps(event) + "\n" for event in events))
+    return path
+
+
+def test_only_the_journal_s_last_run_is_read_even_one_that_wrote_a_single_line(tmp_path):
+    # Run ids are random hex: the last run's may sort before the earlier ones'.
+    earlier = [{"t": 0.0, "run": "f00d", "event": "run_started", "recipe": "first"},
+               {"t": 9.0, "run": "f00d", "event": "run_finished", "outcome": "succeeded"}]
+    last = [{"t": 0.0, "run": "0a1b", "event": "run_started", "recipe": "second"}]
+    events = read_journal(write_journal(tmp_path / "run.jsonl", earlier + last))
+    assert events == last
+    assert (summarize(events).recipe, summarize(events).outcome) == ("second", "running")
+
+
+def test_an_event_without_a_clock_time_is_not_a_journal_line(tmp_path):
+    path = write_journal(tmp_path / "run.jsonl", [{"t": 0.0, "event": "run_started"}, {"event": "run_finished"}])
+    with pytest.raises(CookbotError, match=r"run.jsonl:2:1: not a journal line \(an object with 'event' and 't'\)"):
+        read_journal(path)
+
+
+def stove(t: float, burner: str, power: str) -> dict:
+    return {"t": t, "event": "action", "device": "stove", "burner": burner, "power": power}
+
+
+def burner_bars(summary) -> list[tuple[str, float, float, str]]:
+    return [(bar.lane, bar.start, bar.end, bar.label) for bar in summary.bars if bar.lane.startswith("burner")]
+
+
+def test_all_off_ends_every_burner_that_is_on_and_a_burner_left_on_runs_to_the_end():
+    events = [{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high"),
+              stove(5.0, "back_right", "low"), stove(10.0, "all", "off"), stove(12.0, "front_right", "medium"),
+              {"t": 20.0, "event": "run_finished", "outcome": "succeeded"}]
+    assert burner_bars(summarize(events)) == [("burner front_left", 0.0, 10.0, "high"),
+                                              ("burner back_right", 5.0, 10.0, "low"),
+                                              ("burner front_right", 12.0, 20.0, "medium")]
+    # All to a power sets every burner the journal has named, those switched off before too.
+    events = [stove(0.0, "front_left", "high"), stove(4.0, "front_left", "off"), stove(10.0, "all", "low"),
+              {"t": 15.0, "event": "run_finished", "outcome": "succeeded"}]
+    assert burner_bars(summarize(events)) == [("burner front_left", 0.0, 4.0, "high"),
+                                              ("burner front_left", 10.0, 15.0, "low")]
+
+
+def test_a_stove_that_failed_to_stop_is_drawn_on_to_the_end_and_the_robot_s_stop_moves_no_arm():
+    events = [{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high"),
+              {"t": 1.0, "event": "step_started", "step": "2. robot stir pan", "kind": "robot"},
+              {"t": 1.0, "event": "action", "device": "robot", "do": "stir", "arm": "left"},
+              {"t": 5.0, "event": "safe_stop_started"},
+              {"t": 5.0, "event": "safe_stop", "device": "stove", "done": False, "reason": "no answer"},
+              {"t": 6.0, "event": "safe_stop", "device": "robot", "done": True},
+              {"t": 7.0, "event": "run_finished", "outcome": "aborted"}]
+    summary = summarize(events)
+    assert burner_bars(summary) == [("burner front_left", 0.0, 7.0, "high")]
+    assert [(bar.lane, bar.label, bar.outcome) for bar in summary.bars if not bar.lane.startswith("burner")] == [
+        ("arm left", "2. robot stir pan", "running")]
+    stopped = events[:5] + [{**events[5], "done": True, "t": 5.5}] + events[6:]
+    assert burner_bars(summarize(stopped)) == [("burner front_left", 0.0, 5.5, "high")]
+
+
+def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outcome_colour(tmp_path):
+    from cookbot.executive.report import draw
+
+    readings = [{"t": float(t), "event": "reading", "recognizer": name, "value": 0.1, "average": 0.1}
+                for name in ("water", "butter") for t in range(40)]
+    events = [{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high"),
+              {"t": 10.0, "event": "step_started", "step": "2. wait 20s", "kind": "wait"},
+              {"t": 30.0, "event": "step_finished", "step": "2. wait 20s", "outcome": "succeeded"},
+              stove(30.0, "front_left", "low"), *readings, {"t": 40.0, "event": "run_finished", "outcome": "failed"}]
+    root = ET.parse(draw(summarize(events), tmp_path / "run.svg")).getroot()
+    axes = [g for g in root.iter() if (g.get("id") or "").startswith("axes_")]
+    assert [g.get("id") for g in axes] == ["axes_1", "axes_2", "axes_3"]  # a panel per recognizer, the timeline
+    bars = [(g.get("id"), re.search(r"fill: (#\w+)", path.get("style")).group(1),
+             *map(float, re.findall(r"[-\d.]+", path.get("d"))[0:3:2]))
+            for g in axes[-1].iter() if (g.get("id") or "").startswith("lane:") for path in g.iter() if path.get("d")]
+    assert {bar[:2] for bar in bars} == {("lane:burner front_left", "#b03a2e"), ("lane:burner front_left", "#f5b7b1"),
+                                         ("lane:timer", "#4c9a5b")}
+    assert not any((g.get("id") or "").startswith("lane:") for panel in axes[:-1] for g in panel.iter())
+    (_, _, high_from, high_to), (_, _, low_from, low_to), (_, _, wait_from, wait_to) = sorted(
+        bars, key=lambda bar: (bar[0], bar[2]))
+    per_second = (high_to - high_from) / 30
+    assert high_to == pytest.approx(low_from) and (low_to - low_from) / per_second == pytest.approx(10, rel=1e-3)
+    assert ((wait_from - high_from) / per_second, (wait_to - wait_from) / per_second) == pytest.approx((10, 20), rel=1e-3)
