@@ -1,6 +1,7 @@
-# expect: 5:3: recognizer 'water_boiling' was calibrated with encoder 'openclip:ViT-B-32/openai', but this recipe uses 'openclip:ViT-B-32/laion2b_s34b_b79k'
+# expect: 6:3: recognizer 'water_boiling' was calibrated with encoder 'openclip:ViT-B-32/openai', but this recipe uses 'openclip:ViT-L-14/openai'
+# The recipe's encoder sorts after the recognizer's (encoder_mismatch_before.yaml: before).
 name: encoder mismatch
-encoder: openclip:ViT-B-32/laion2b_s34b_b79k
+encoder: openclip:ViT-L-14/openai
 recognizers:
   water_boiling: ok.yaml
 steps:

@@ -1,11 +1,12 @@
-# expect: 10:11: burner 'front_left' is also used by branch 1 of this parallel block; parallel branches may not share a burner
-# Only the shared burner clashes: branch 1 uses its own burner twice, branch 3 another burner.
+# expect: 12:11: burner 'front_right' is also used by branch 2 of this parallel block; parallel branches may not share a burner
+# Only the shared burner clashes: branch 1 uses its own burner twice (one that sorts before the others), and
+# branch 3 the burner of branch 2.
 name: shared burner
 steps:
   - parallel:
-      - - stove: {burner: front_left, power: high}
+      - - stove: {burner: back_left, power: high}
         - wait: 1min
-        - stove: {burner: front_left, power: low}
+        - stove: {burner: back_left, power: low}
+      - - stove: {burner: front_right, power: medium}
       - - wait: 30s
-        - stove: {burner: front_left, power: off}
-      - - stove: {burner: back_right, power: medium}
+        - stove: {burner: front_right, power: off}
