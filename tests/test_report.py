@@ -70,7 +70,7 @@ def test_the_summary_holds_each_recognizer_and_each_lane(run_journal):
     assert [b.label for b in summary.bars if b.lane == "timer"] == ["3.2.2. wait 30s"]
 
 
-def test_the_ground_truth_is_drawn_where_its_recognizer_watched():
+def test_the_ground_truth_is_drawn_where_its_recognizer_watched(tmp_path):
     events = [{"t": 0.0, "event": "run_started", "recipe": "r"},
               *({"t": float(t), "event": "reading", "recognizer": "water_boiling", "value": 0.1, "average": 0.1}
                 for t in range(0, 120)),
@@ -78,7 +78,7 @@ def test_the_ground_truth_is_drawn_where_its_recognizer_watched():
                 for t in range(400, 500)),
               {"t": 500.0, "event": "sim_truth", "boiling_since": 100.0, "butter_melted_at": 480.0, "bubbles": 1.0,
                "egg_set_at": None}]
-    summary = summarize(events)
+    summary = summarize(from_file(tmp_path, events))
     assert summary.truth == {"boiling_since": 100.0, "butter_melted_at": 480.0}
     assert truth_while_watched(summary, summary.series["water_boiling"]) == {"boiling_since": 100.0}
     assert truth_while_watched(summary, summary.series["butter_melted"]) == {"butter_melted_at": 480.0}
@@ -125,6 +125,11 @@ def write_journal(path: Path, events: list[dict]) -> Path:
     return path
 
 
+def from_file(folder: Path, events: list[dict]) -> list[dict]:
+    """``events`` as `cookbot report` reads them: from a journal file, their strings new objects, not literals."""
+    return read_journal(write_journal(folder / "journal.jsonl", events))
+
+
 def test_only_the_journal_s_last_run_is_read_even_one_that_wrote_a_single_line(tmp_path):
     # Run ids are random hex: the last run's may sort before the earlier ones'.
     earlier = [{"t": 0.0, "run": "f00d", "event": "run_started", "recipe": "first"},
@@ -149,21 +154,21 @@ def burner_bars(summary) -> list[tuple[str, float, float, str]]:
     return [(bar.lane, bar.start, bar.end, bar.label) for bar in summary.bars if bar.lane.startswith("burner")]
 
 
-def test_all_off_ends_every_burner_that_is_on_and_a_burner_left_on_runs_to_the_end():
+def test_all_off_ends_every_burner_that_is_on_and_a_burner_left_on_runs_to_the_end(tmp_path):
     events = [{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high"),
               stove(5.0, "back_right", "low"), stove(10.0, "all", "off"), stove(12.0, "front_right", "medium"),
               {"t": 20.0, "event": "run_finished", "outcome": "succeeded"}]
-    assert burner_bars(summarize(events)) == [("burner front_left", 0.0, 10.0, "high"),
+    assert burner_bars(summarize(from_file(tmp_path, events))) == [("burner front_left", 0.0, 10.0, "high"),
                                               ("burner back_right", 5.0, 10.0, "low"),
                                               ("burner front_right", 12.0, 20.0, "medium")]
     # All to a power sets every burner the journal has named, those switched off before too.
     events = [stove(0.0, "front_left", "high"), stove(4.0, "front_left", "off"), stove(10.0, "all", "low"),
               {"t": 15.0, "event": "run_finished", "outcome": "succeeded"}]
-    assert burner_bars(summarize(events)) == [("burner front_left", 0.0, 4.0, "high"),
+    assert burner_bars(summarize(from_file(tmp_path, events))) == [("burner front_left", 0.0, 4.0, "high"),
                                               ("burner front_left", 10.0, 15.0, "low")]
 
 
-def test_a_stove_that_failed_to_stop_is_drawn_on_to_the_end_and_the_robot_s_stop_moves_no_arm():
+def test_a_stove_that_failed_to_stop_is_drawn_on_to_the_end_and_the_robot_s_stop_moves_no_arm(tmp_path):
     events = [{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high"),
               {"t": 1.0, "event": "step_started", "step": "2. robot stir pan", "kind": "robot"},
               {"t": 1.0, "event": "action", "device": "robot", "do": "stir", "arm": "left"},
@@ -171,12 +176,12 @@ def test_a_stove_that_failed_to_stop_is_drawn_on_to_the_end_and_the_robot_s_stop
               {"t": 5.0, "event": "safe_stop", "device": "stove", "done": False, "reason": "no answer"},
               {"t": 6.0, "event": "safe_stop", "device": "robot", "done": True},
               {"t": 7.0, "event": "run_finished", "outcome": "aborted"}]
-    summary = summarize(events)
+    summary = summarize(from_file(tmp_path, events))
     assert burner_bars(summary) == [("burner front_left", 0.0, 7.0, "high")]
     assert [(bar.lane, bar.label, bar.outcome) for bar in summary.bars if not bar.lane.startswith("burner")] == [
         ("arm left", "2. robot stir pan", "running")]
     stopped = events[:5] + [{**events[5], "done": True, "t": 5.5}] + events[6:]
-    assert burner_bars(summarize(stopped)) == [("burner front_left", 0.0, 5.5, "high")]
+    assert burner_bars(summarize(from_file(tmp_path, stopped))) == [("burner front_left", 0.0, 5.5, "high")]
 
 
 def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outcome_colour(tmp_path):
@@ -202,3 +207,43 @@ def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outco
     per_second = (high_to - high_from) / 30
     assert high_to == pytest.approx(low_from) and (low_to - low_from) / per_second == pytest.approx(10, rel=1e-3)
     assert ((wait_from - high_from) / per_second, (wait_to - wait_from) / per_second) == pytest.approx((10, 20), rel=1e-3)
+
+
+def test_a_missing_journal_and_blank_lines(tmp_path):
+    with pytest.raises(CookbotError, match=r"nowhere.jsonl: no such journal file$"):
+        read_journal(tmp_path / "nowhere.jsonl")
+    path = tmp_path / "run.jsonl"
+    path.write_text('{"t": 0, "event": "run_started"}\n\n   \n{"t": 1, "event": "run_finished", "outcome": "failed"}\n')
+    assert [event["event"] for event in read_journal(path)] == ["run_started", "run_finished"]
+
+
+def test_a_recognizer_watched_beside_a_timer_moves_only_its_own_step_onto_the_camera_lane(tmp_path):
+    events = [{"t": 0.0, "event": "step_started", "step": "1.1.1. wait 1min", "kind": "wait"},
+              {"t": 0.0, "event": "step_started", "step": "1.2.1. wait until boiling", "kind": "wait_until"},
+              {"t": 0.0, "event": "watching", "recognizer": "boiling", "threshold": 0.8},
+              {"t": 60.0, "event": "step_finished", "step": "1.1.1. wait 1min", "outcome": "succeeded"},
+              {"t": 70.0, "event": "step_finished", "step": "1.2.1. wait until boiling", "outcome": "succeeded"}]
+    assert [(bar.lane, bar.label) for bar in summarize(from_file(tmp_path, events)).bars] == [
+        ("timer", "1.1.1. wait 1min"), ("camera", "1.2.1. wait until boiling")]
+
+
+def test_the_ground_truth_s_margin_is_a_tenth_of_the_watch_and_30_s_either_side(tmp_path):
+    # Watched from 100 s to 200 s: the margin is 40 s, so truth from 60 s to 240 s is shown, both ends included.
+    events = [*({"t": float(t), "event": "reading", "recognizer": "w", "value": 0.5, "average": 0.5}
+                for t in range(100, 201)),
+              {"t": 201.0, "event": "sim_truth", "a_at": 60.0, "b_at": 59.5, "c_at": 240.0, "d_at": 240.5}]
+    summary = summarize(from_file(tmp_path, events))
+    assert truth_while_watched(summary, summary.series["w"]) == {"a_at": 60.0, "c_at": 240.0}
+
+
+def test_a_report_that_cannot_be_written_is_one_line(tmp_path):
+    from cookbot.executive.report import draw
+
+    summary = summarize([{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high")])
+    with pytest.raises(CookbotError, match=r"nowhere/run.png: cannot write the report \(No such file or directory\)$"):
+        draw(summary, tmp_path / "nowhere" / "run.png")
+    lanes = [stove(0.0, f"burner_{i}", "low") for i in range(1500)]  # 675 in tall at 100 dpi
+    with pytest.raises(CookbotError, match=r"run.png: 0 recognizers and 1500 lanes are too many to draw in one "
+                                           r"picture$"):
+        draw(summarize(lanes), tmp_path / "run.png")
+    assert not (tmp_path / "run.png").exists()

@@ -24,6 +24,8 @@ _COLOURS = {"succeeded": "#4c9a5b", "failed": "#c0392b", "aborted": "#e67e22", "
             "cancelled": "#95a5a6", "running": "#95a5a6"}
 #: What `draw` writes, by the file's suffix.
 FORMATS = (".png", ".svg", ".pdf")
+#: The tallest picture `draw` makes, in pixels (matplotlib's own limit is far beyond what memory holds).
+_MOST_PIXELS = 2 ** 16
 #: Burner levels as shades of red on the timeline.
 _HEAT = {"low": "#f5b7b1", "medium": "#ec7063", "high": "#b03a2e"}
 
@@ -184,6 +186,9 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
 
     lanes = summary.lanes
     heights = [2.2] * len(summary.series) + [max(0.45 * len(lanes), 1.0)]
+    if (sum(heights) + 0.8) * dpi > _MOST_PIXELS:  # a hostile journal's million lanes would exhaust memory
+        raise CookbotError(f"{out}: {len(summary.series)} recognizers and {len(lanes)} lanes are too many to draw "
+                           f"in one picture")
     figure, axes = plt.subplots(len(heights), 1, figsize=(12, sum(heights) + 0.8), sharex=True, squeeze=False,
                                 gridspec_kw={"height_ratios": heights})
     axes = [row[0] for row in axes]
@@ -217,7 +222,7 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
     figure.tight_layout()
     try:
         figure.savefig(out, dpi=dpi)
-    except (OSError, ValueError) as err:
+    except OSError as err:
         raise CookbotError(f"{out}: cannot write the report ({getattr(err, 'strerror', None) or err})") from None
     finally:
         plt.close(figure)
