@@ -5,7 +5,9 @@ from hypothesis import strategies as st
 
 from cookbot.perception.curves import SimilarityCurves, moving_average
 from cookbot.perception.optimize import optimize_one
-from cookbot.perception.sigmoid import SigmoidFit, fit_sigmoid_scipy, fit_sigmoids, frame_index, sigmoid
+from cookbot.perception.sigmoid import (
+    SigmoidFit, fit_sigmoid_scipy, fit_sigmoids, frame_index, initial_guess, logit, sigmoid,
+)
 from cookbot.perception.similarity import SimilarityData
 from cookbot.perception.synthetic import SHAPES, synthetic_similarities
 
@@ -140,6 +142,46 @@ def test_reference_reports_an_exhausted_budget_as_a_failed_fit():
     y = sigmoid(frame_index(500), 0.02, 300.0)
     fit = fit_sigmoid_scipy(y, max_evaluations=1)
     assert not fit.ok and float(fit.score(0.8)) == 0.0
+    assert (float(fit.alpha), float(fit.beta), float(fit.sigma), fit.n_frames) == (0.0, 0.0, np.inf, 500)
+
+
+def test_the_reference_starts_from_the_papers_slope_and_the_recordings_middle():
+    # The curve that start describes is fitted in one evaluation; from anywhere else TRF needs about ten.
+    for n_frames in (200, 301):
+        fit = fit_sigmoid_scipy(sigmoid(frame_index(n_frames), 0.1, n_frames / 2), max_evaluations=1)
+        assert bool(fit.ok) and (float(fit.alpha), float(fit.beta)) == (0.1, n_frames / 2)
+
+
+def test_the_references_sigma_is_the_root_mean_squared_residual():
+    t = frame_index(300)
+    y = np.clip(sigmoid(t, 0.05, 140.0) + np.random.default_rng(3).normal(0, 0.05, t.size), 0, 1)
+    fit = fit_sigmoid_scipy(y)
+    residual = y - 1 / (1 + np.exp(-float(fit.alpha) * (t - float(fit.beta))))
+    assert float(fit.sigma) == pytest.approx(np.sqrt(np.mean(residual ** 2)), rel=1e-9) and 0.04 < fit.sigma < 0.06
+
+
+def test_margin_is_the_least_distance_of_the_centre_and_the_crossing_from_either_end():
+    # T = 101 frames; the crossing of 0.8 lies logit(0.8) / 0.1 = 13.86 frames after beta, of 0.2 as far before.
+    step = logit(0.8) / 0.1
+    fit = SigmoidFit(np.full(2, 0.1), np.array([21.0, 81.0]), np.full(2, 0.1), np.full(2, True), 101)
+    assert fit.margin(0.8).tolist() == pytest.approx([20 / 100, (101 - 81 - step) / 100], rel=1e-12)  # beta - 1; T - crossing
+    assert fit.margin(0.2).tolist() == pytest.approx([(21 - step - 1) / 100, 20 / 100], rel=1e-12)  # crossing - 1; T - beta
+    one_frame = SigmoidFit(np.float64(1.0), np.float64(1.0), np.float64(0.1), np.bool_(True), 1)
+    assert float(one_frame.margin(0.5)) == 0.0 and bool(one_frame.inside(0.5))
+
+
+def test_the_start_is_read_off_each_curves_areas():
+    t = frame_index(100)
+    curves = np.stack([sigmoid(t, 0.2, 50.0), np.zeros(100), np.ones(100), (t > 50).astype(float)])
+    alpha, beta = initial_guess(curves, t)
+    assert (alpha[0], beta[0]) == (pytest.approx(0.2, rel=1e-3), pytest.approx(50.0, abs=1e-3))
+    # Never rising, risen from the first frame, a step: centres clipped to the frames, the steepest start 1.
+    assert beta[1:].tolist() == [100.0, 1.0, 50.5] and alpha[1:].tolist() == [1.0, 1.0, 1.0]
+    # Every other frame: the areas are twice the sums.
+    alpha, beta = initial_guess(curves[:1, ::2], t[::2])
+    assert (alpha[0], beta[0]) == (pytest.approx(0.2, rel=1e-2), pytest.approx(50.0, abs=1e-2))
+    alpha, beta = initial_guess(np.array([[0.2, 0.9]]), np.array([1.0, 3.0]))
+    assert (float(alpha[0]), float(beta[0])) == (1.0, pytest.approx(1.8))
 
 
 #: An individual of a GA population on the paper-sized synthetic matrix whose
