@@ -261,6 +261,33 @@ def test_a_clean_sigmoid_needs_few_full_evaluations(monkeypatch, n_frames):
     assert evaluated[np.float32] <= 5 * len(curves), evaluated
 
 
+def test_noisy_curves_are_fitted_within_the_evaluation_budget_the_ga_is_timed_with(monkeypatch):
+    """On 200 noisy, smoothed curves of every shape that changes (1200 frames, a 30-frame average, as
+    calibration scales them) the fit evaluates each curve on all its frames 28.2 times on average (the
+    restarts of doubtful fits included) and on the coarse sample 10.9 times; the budget allows 5 % more
+    (without the Newton step's early finish it is 30.2): the GA's speed rests on this count."""
+    import cookbot.perception.sigmoid as module
+
+    evaluated = {np.float64: 0, np.float32: 0}
+    real = module._derivatives
+
+    def counted(curves, basis, alpha, beta):
+        evaluated[curves.dtype.type] += len(curves)
+        return real(curves, basis, alpha, beta)
+
+    rng = np.random.default_rng(16)
+    x = np.linspace(0.0, 1.0, 1200)
+    shapes = sorted(set(CURVE_SHAPES) - {"noise"})
+    curves = []
+    for name, p, noise in zip(rng.choice(shapes, 200), rng.uniform(0.2, 0.8, 200), rng.uniform(0.05, 0.4, 200)):
+        y = moving_average(CURVE_SHAPES[name](x, p) + rng.normal(0, noise, x.size), np.maximum(np.arange(x.size) - 29, 0))
+        curves.append((y - y.min()) / (y.max() - y.min()))
+    monkeypatch.setattr(module, "_derivatives", counted)
+    fit_sigmoids(np.array(curves))
+    assert evaluated[np.float64] <= 1.05 * 28.2 * len(curves), evaluated
+    assert evaluated[np.float32] <= 1.05 * 10.9 * len(curves), evaluated
+
+
 def test_three_iterations_fit_a_clean_sigmoid():
     """On a curve too short for the coarse fit the start is `initial_guess` itself, so three
     Levenberg-Marquardt iterations are enough (from the paper's start they leave alpha 60 % off)."""
