@@ -187,15 +187,20 @@ def test_a_stove_that_failed_to_stop_is_drawn_on_to_the_end_and_the_robot_s_stop
 def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outcome_colour(tmp_path):
     from cookbot.executive.report import draw
 
-    readings = [{"t": float(t), "event": "reading", "recognizer": name, "value": 0.1, "average": 0.1}
-                for name in ("water", "butter") for t in range(40)]
+    # A reading without a value (a frame the camera dropped) is a gap: 30 of water's 40 have one.
+    readings = [{"t": float(t), "event": "reading", "recognizer": name, "value": None if t % 4 == 0 else 0.1,
+                 "average": 0.1} for name in ("water", "butter") for t in range(40)]
     events = [{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high"),
               {"t": 10.0, "event": "step_started", "step": "2. wait 20s", "kind": "wait"},
               {"t": 30.0, "event": "step_finished", "step": "2. wait 20s", "outcome": "succeeded"},
-              stove(30.0, "front_left", "low"), *readings, {"t": 40.0, "event": "run_finished", "outcome": "failed"}]
+              stove(30.0, "front_left", "low"), *readings, {"t": 40.0, "event": "sim_truth", "boiling_since": 20.0},
+              {"t": 40.0, "event": "run_finished", "outcome": "failed"}]
     root = ET.parse(draw(summarize(events), tmp_path / "run.svg")).getroot()
     axes = [g for g in root.iter() if (g.get("id") or "").startswith("axes_")]
     assert [g.get("id") for g in axes] == ["axes_1", "axes_2", "axes_3"]  # a panel per recognizer, the timeline
+    group = {g.get("id"): g for g in root.iter() if g.get("id")}
+    assert len([use for use in group["value:water"].iter() if use.tag.endswith("use")]) == 30
+    assert {"truth:water:boiling_since", "truth:butter:boiling_since"} <= group.keys()
     bars = [(g.get("id"), re.search(r"fill: (#\w+)", path.get("style")).group(1),
              *map(float, re.findall(r"[-\d.]+", path.get("d"))[0:3:2]))
             for g in axes[-1].iter() if (g.get("id") or "").startswith("lane:") for path in g.iter() if path.get("d")]
@@ -207,6 +212,9 @@ def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outco
     per_second = (high_to - high_from) / 30
     assert high_to == pytest.approx(low_from) and (low_to - low_from) / per_second == pytest.approx(10, rel=1e-3)
     assert ((wait_from - high_from) / per_second, (wait_to - wait_from) / per_second) == pytest.approx((10, 20), rel=1e-3)
+    rows = {lane: float(re.findall(r"[-\d.]+", path.get("d"))[1]) for lane, g in group.items() if lane.startswith("lane:")
+            for path in g.iter() if path.get("d")}
+    assert rows["lane:burner front_left"] < rows["lane:timer"]  # lanes top down in their order: burners above the timer
 
 
 def test_a_missing_journal_and_blank_lines(tmp_path):
