@@ -261,9 +261,38 @@ def test_a_clean_sigmoid_needs_few_full_evaluations(monkeypatch, n_frames):
     assert evaluated[np.float32] <= 5 * len(curves), evaluated
 
 
+def _noisy_batch() -> np.ndarray:
+    """200 noisy curves of every shape that changes, 1200 frames, smoothed by a 30-frame average and
+    min-max scaled, as calibration fits them."""
+    rng = np.random.default_rng(16)
+    x = np.linspace(0.0, 1.0, 1200)
+    shapes = sorted(set(CURVE_SHAPES) - {"noise"})
+    curves = []
+    for name, p, noise in zip(rng.choice(shapes, 200), rng.uniform(0.2, 0.8, 200), rng.uniform(0.05, 0.4, 200)):
+        y = moving_average(CURVE_SHAPES[name](x, p) + rng.normal(0, noise, x.size), np.maximum(np.arange(x.size) - 29, 0))
+        curves.append((y - y.min()) / (y.max() - y.min()))
+    return np.array(curves)
+
+
+def test_each_fit_ends_where_no_nearby_point_is_better():
+    """A fit stops at a minimum, not a step short of it: moving either parameter by 1e-5 or 1e-4 of
+    itself lowers no curve's squared error by more than 1e-9 of it (today's worst is 3e-10; taking
+    the Newton step's early finish backwards gives 4e-6)."""
+    curves = _noisy_batch()
+    fit = fit_sigmoids(curves)
+    t = frame_index(curves.shape[1])
+
+    def sse(alpha, beta):
+        return ((curves - sigmoid(t, alpha[:, None], beta[:, None])) ** 2).sum(axis=1)
+
+    at_fit = sse(fit.alpha, fit.beta)
+    for d in (1e-5, 1e-4):
+        for da, db in ((1 + d, 1), (1 - d, 1), (1, 1 + d), (1, 1 - d)):
+            assert np.all(at_fit - sse(fit.alpha * da, fit.beta * db) <= 1e-9 * at_fit), (d, da, db)
+
+
 def test_noisy_curves_are_fitted_within_the_evaluation_budget_the_ga_is_timed_with(monkeypatch):
-    """On 200 noisy, smoothed curves of every shape that changes (1200 frames, a 30-frame average, as
-    calibration scales them) the fit evaluates each curve on all its frames 28.2 times on average (the
+    """On `_noisy_batch` the fit evaluates each curve on all its frames 28.2 times on average (the
     restarts of doubtful fits included) and on the coarse sample 10.9 times; the budget allows 5 % more
     (without the Newton step's early finish it is 30.2): the GA's speed rests on this count."""
     import cookbot.perception.sigmoid as module
@@ -275,15 +304,9 @@ def test_noisy_curves_are_fitted_within_the_evaluation_budget_the_ga_is_timed_wi
         evaluated[curves.dtype.type] += len(curves)
         return real(curves, basis, alpha, beta)
 
-    rng = np.random.default_rng(16)
-    x = np.linspace(0.0, 1.0, 1200)
-    shapes = sorted(set(CURVE_SHAPES) - {"noise"})
-    curves = []
-    for name, p, noise in zip(rng.choice(shapes, 200), rng.uniform(0.2, 0.8, 200), rng.uniform(0.05, 0.4, 200)):
-        y = moving_average(CURVE_SHAPES[name](x, p) + rng.normal(0, noise, x.size), np.maximum(np.arange(x.size) - 29, 0))
-        curves.append((y - y.min()) / (y.max() - y.min()))
+    curves = _noisy_batch()
     monkeypatch.setattr(module, "_derivatives", counted)
-    fit_sigmoids(np.array(curves))
+    fit_sigmoids(curves)
     assert evaluated[np.float64] <= 1.05 * 28.2 * len(curves), evaluated
     assert evaluated[np.float32] <= 1.05 * 10.9 * len(curves), evaluated
 
