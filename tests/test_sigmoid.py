@@ -261,6 +261,29 @@ def test_a_clean_sigmoid_needs_few_full_evaluations(monkeypatch, n_frames):
     assert evaluated[np.float32] <= 5 * len(curves), evaluated
 
 
+def test_a_fit_is_doubted_on_each_of_its_five_signs_and_only_past_their_bounds():
+    """`_doubtful` (which sends a fit to the restarts) at and just past each bound: steeper than 0.5 per
+    frame, a rise under a half over the recording, an error over half the curve's variance; and alpha on
+    0 or a centre off frames 1..T, each of which also leaves a rise of at most a half."""
+    from scipy.optimize import brentq
+
+    from cookbot.perception.sigmoid import _doubtful
+
+    n = 100
+    y = sigmoid(frame_index(n), 0.1, 50.0)
+    variance = float(np.sum(y * y) - np.sum(y) ** 2 / n)
+    half_rise = brentq(lambda a: sigmoid(n, a, 50.0) - sigmoid(1, a, 50.0) - 0.5, 1e-4, 0.1)
+    cases = [  # (alpha, beta, sse), doubted?
+        ((0.1, 50.0, 0.0), False), ((0.0, 50.0, 0.0), True), ((0.1, 0.999, 0.0), True), ((0.1, 100.001, 0.0), True),
+        ((0.5, 50.0, 0.0), False), ((0.5001, 50.0, 0.0), True),
+        ((half_rise * 1.0001, 50.0, 0.0), False), ((half_rise * 0.9999, 50.0, 0.0), True),
+        ((0.1, 50.0, 0.5 * variance), False), ((0.1, 50.0, 0.5001 * variance), True),
+    ]
+    alpha, beta, sse = (np.array(column) for column in zip(*(fit for fit, _ in cases)))
+    doubted = [expected for _, expected in cases]
+    assert _doubtful(np.tile(y, (len(cases), 1)), alpha, beta, sse).tolist() == doubted
+
+
 def _noisy_batch() -> np.ndarray:
     """200 noisy curves of every shape that changes, 1200 frames, smoothed by a 30-frame average and
     min-max scaled, as calibration fits them."""
