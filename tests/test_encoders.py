@@ -69,10 +69,43 @@ def test_offline_pretrained_tag_is_one_clear_line(tmp_path):
     ("openclip:NoSuchNet/openai", "unknown OpenCLIP architecture 'NoSuchNet'"),
     ("openclip:/nowhere/config.json/x.pt", "no such OpenCLIP model config"),
     ("clip:ViT-B-32", "unknown encoder 'clip:ViT-B-32'"),
+    ("zzz:ViT-B-32", "unknown encoder 'zzz:ViT-B-32'"),  # a backend name sorting after both
 ])
 def test_bad_specs_are_named(spec, message):
     with pytest.raises(CookbotError, match=message):
         load_encoder(spec)
+
+
+@pytest.mark.parametrize("spec, expected", [
+    ("imagebind", "imagebind:huge"), ("imagebind:huge", "imagebind:huge"),
+    ("openclip:ViT-B-32/openai", "openclip:ViT-B-32/openai"), ("openclip:ViT-B-32", "openclip:ViT-B-32/random"),
+])
+def test_an_encoder_id_is_read_off_its_spec_without_loading_it(spec, expected):
+    from cookbot.perception.encoders import encoder_id
+
+    assert encoder_id(spec) == expected
+
+
+@pytest.mark.parametrize("spec", ["openclip:", "openclip", "clip:ViT-B-32/openai", "zzz:ViT-B-32/openai", "huge"])
+def test_an_encoder_id_of_an_unknown_spec_is_refused(spec):
+    from cookbot.perception.encoders import encoder_id
+
+    with pytest.raises(CookbotError, match=f"unknown encoder '{spec}'"):
+        encoder_id(spec)
+
+
+def test_a_checkpoint_is_found_beside_the_recipe_and_named_by_its_content(tmp_path):
+    import hashlib
+
+    from cookbot.perception.encoders import encoder_id, split_openclip_spec
+
+    (tmp_path / "net.json").write_text("{}")
+    (tmp_path / "net.pt").write_bytes(b"weights" * 300_000)  # 2.1 MB: more than one block of the digest
+    digest = hashlib.sha256((tmp_path / "net.pt").read_bytes()).hexdigest()[:16]
+    assert split_openclip_spec("net.json/net.pt", tmp_path) == (str(tmp_path / "net.json"), str(tmp_path / "net.pt"))
+    assert split_openclip_spec("net.json/other.pt", tmp_path) == (str(tmp_path / "net.json"), "other.pt")
+    assert split_openclip_spec("ViT-B-32/openai", tmp_path) == ("ViT-B-32", "openai")
+    assert encoder_id("openclip:net.json/net.pt", tmp_path) == f"openclip:net/sha256-{digest}"
 
 
 def test_imagebind_absent_says_how_to_install():
