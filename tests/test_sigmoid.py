@@ -37,11 +37,14 @@ def test_a_fit_that_changes_outside_the_recording_scores_zero():
 
 
 def _within_reference(fit: SigmoidFit, k: int, y: np.ndarray) -> bool:
-    """The fit is on the paper's bounds, and its squared error at most 0.1 % above scipy's
-    (issue 16), when scipy's fit succeeds at all."""
+    """The fit is on the paper's bounds, its sigma is the error of its parameters (to 1e-7; the Newton
+    step's early finish reports a predicted error), and that squared error at most 0.1 % above
+    scipy's (issue 16), when scipy's fit succeeds at all."""
     reference = fit_sigmoid_scipy(y)
     on_bounds = fit.alpha[k] >= 0 and fit.beta[k] >= 0
-    return on_bounds and (not reference.ok or fit.sigma[k] ** 2 <= reference.sigma ** 2 * (1 + 1e-3))
+    sigma = np.sqrt(np.mean((y - sigmoid(frame_index(y.size), fit.alpha[k], fit.beta[k])) ** 2))
+    reported = abs(fit.sigma[k] - sigma) <= 1e-7 * sigma + 1e-12
+    return on_bounds and reported and (not reference.ok or sigma ** 2 <= reference.sigma ** 2 * (1 + 1e-3))
 
 
 #: The shapes a scaled similarity curve takes, as functions of the normalised time x in [0, 1].
@@ -168,6 +171,8 @@ def test_margin_is_the_least_distance_of_the_centre_and_the_crossing_from_either
     assert fit.margin(0.2).tolist() == pytest.approx([(21 - step - 1) / 100, 20 / 100], rel=1e-12)  # crossing - 1; T - beta
     one_frame = SigmoidFit(np.float64(1.0), np.float64(1.0), np.float64(0.1), np.bool_(True), 1)
     assert float(one_frame.margin(0.5)) == 0.0 and bool(one_frame.inside(0.5))
+    two_frames = SigmoidFit(np.float64(1.0), np.float64(1.5), np.float64(0.1), np.bool_(True), 2)
+    assert float(two_frames.margin(0.5)) == 0.5  # half a frame from either end, of the one frame between them
 
 
 def test_the_start_is_read_off_each_curves_areas():
