@@ -155,6 +155,12 @@ def test_the_reference_starts_from_the_papers_slope_and_the_recordings_middle():
         assert bool(fit.ok) and (float(fit.alpha), float(fit.beta)) == (0.1, n_frames / 2)
 
 
+def test_the_reference_is_bounded_at_zero_not_beyond():
+    # A change centred half a frame before the first: beta = 0.5 lies inside the paper's bounds.
+    fit = fit_sigmoid_scipy(sigmoid(frame_index(200), 0.05, 0.5))
+    assert bool(fit.ok) and (float(fit.alpha), float(fit.beta)) == (pytest.approx(0.05), pytest.approx(0.5))
+
+
 def test_the_references_sigma_is_the_root_mean_squared_residual():
     t = frame_index(300)
     y = np.clip(sigmoid(t, 0.05, 140.0) + np.random.default_rng(3).normal(0, 0.05, t.size), 0, 1)
