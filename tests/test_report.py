@@ -137,7 +137,8 @@ def test_only_the_journal_s_last_run_is_read_even_one_that_wrote_a_single_line(t
     last = [{"t": 0.0, "run": "0a1b", "event": "run_started", "recipe": "second"}]
     events = read_journal(write_journal(tmp_path / "run.jsonl", earlier + last))
     assert events == last
-    assert (summarize(events).recipe, summarize(events).outcome) == ("second", "running")
+    assert (summarize(events).recipe, summarize(events).outcome, summarize(events).end) == ("second", "running", 0.0)
+    assert summarize([{"t": 0.5, "event": "run_started", "recipe": "r"}]).end == 0.5
 
 
 def test_an_event_without_a_clock_time_is_not_a_journal_line(tmp_path):
@@ -180,6 +181,14 @@ def test_a_stove_that_failed_to_stop_is_drawn_on_to_the_end_and_the_robot_s_stop
     assert burner_bars(summary) == [("burner front_left", 0.0, 7.0, "high")]
     assert [(bar.lane, bar.label, bar.outcome) for bar in summary.bars if not bar.lane.startswith("burner")] == [
         ("arm left", "2. robot stir pan", "running")]
+    # Beside a timer opened first, the robot's action names the arm of its own step, the last opened;
+    # a burner switched while both run is drawn too.
+    beside = [events[0], {"t": 0.5, "event": "step_started", "step": "1. wait 1min", "kind": "wait"}, *events[2:4],
+              stove(3.0, "back_left", "low"), *events[4:]]
+    summary = summarize(from_file(tmp_path, beside))
+    assert [(bar.lane, bar.label) for bar in summary.bars if not bar.lane.startswith("burner")] == [
+        ("timer", "1. wait 1min"), ("arm left", "2. robot stir pan")]
+    assert burner_bars(summary) == [("burner back_left", 3.0, 7.0, "low")]
     stopped = events[:5] + [{**events[5], "done": True, "t": 5.5}] + events[6:]
     assert burner_bars(summarize(from_file(tmp_path, stopped))) == [("burner front_left", 0.0, 5.5, "high")]
 
@@ -220,6 +229,11 @@ def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outco
 def test_a_missing_journal_and_blank_lines(tmp_path):
     with pytest.raises(CookbotError, match=r"nowhere.jsonl: no such journal file$"):
         read_journal(tmp_path / "nowhere.jsonl")
+    with pytest.raises(CookbotError, match=r"folder: cannot read the journal \(Is a directory\)$"):
+        read_journal(tmp_path.joinpath("folder").mkdir() or tmp_path / "folder")
+    (tmp_path / "latin1.jsonl").write_bytes(b'{"t": 0, "event": "run_started", "recipe": "caf\xe9"}\n')
+    with pytest.raises(CookbotError, match=r"latin1.jsonl: cannot read the journal \('utf-8' codec can't decode"):
+        read_journal(tmp_path / "latin1.jsonl")
     path = tmp_path / "run.jsonl"
     path.write_text('{"t": 0, "event": "run_started"}\n\n   \n{"t": 1, "event": "run_finished", "outcome": "failed"}\n')
     assert [event["event"] for event in read_journal(path)] == ["run_started", "run_finished"]
