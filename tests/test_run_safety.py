@@ -312,8 +312,10 @@ def test_each_stop_signal_interrupts_a_long_sim_wait_and_stops_safely(kitchen, t
     assert 0 < cancelled - started < DAY  # cut short, not simulated to its end
     stops = [e for e in events if e["event"] == "safe_stop"]
     assert [(e["device"], e["done"]) for e in stops] == [("stove", True), ("robot", True)]
-    truth = [e for e in events if e["event"] == "sim_truth"][-1]
-    assert set(truth["burners"].values()) == {"off"} and events.index(truth) > events.index(stops[-1])
+    # By position, not `events.index`: a periodic truth within the same millisecond equals the last one.
+    last_truth = max(i for i, e in enumerate(events) if e["event"] == "sim_truth")
+    last_stop = max(i for i, e in enumerate(events) if e["event"] == "safe_stop")
+    assert set(events[last_truth]["burners"].values()) == {"off"} and last_truth > last_stop
     assert events[-1]["outcome"] == "preempted" and events[-1]["reason"] == f"stopped by {signum.name}"
     assert "days: preempted at t =" in out
 
