@@ -179,17 +179,18 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
     out = Path(out)
     if out.suffix.lower() not in FORMATS:
         raise CookbotError(f"{out}: a report is {', '.join(FORMATS)}; name the file with one of these")
+    lanes = summary.lanes
+    heights = [2.2] * len(summary.series) + [max(0.45 * len(lanes), 1.0)]
+    height = sum(heights) + 0.8  # in; the title's 0.8
+    if height * dpi > _MOST_PIXELS:  # a hostile journal's million lanes would exhaust memory
+        raise CookbotError(f"{out}: {len(summary.series)} recognizers and {len(lanes)} lanes are too many to draw "
+                           f"in one picture")
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    lanes = summary.lanes
-    heights = [2.2] * len(summary.series) + [max(0.45 * len(lanes), 1.0)]
-    if (sum(heights) + 0.8) * dpi > _MOST_PIXELS:  # a hostile journal's million lanes would exhaust memory
-        raise CookbotError(f"{out}: {len(summary.series)} recognizers and {len(lanes)} lanes are too many to draw "
-                           f"in one picture")
-    figure, axes = plt.subplots(len(heights), 1, figsize=(12, sum(heights) + 0.8), sharex=True, squeeze=False,
+    figure, axes = plt.subplots(len(heights), 1, figsize=(12, height), sharex=True, squeeze=False,
                                 gridspec_kw={"height_ratios": heights})
     axes = [row[0] for row in axes]
     figure.suptitle(f"{summary.recipe}: {summary.outcome} at t = {summary.end:.1f} s", fontsize=11)
