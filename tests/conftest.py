@@ -1,8 +1,16 @@
+import os
 import sys
 
 import pytest
+from hypothesis import settings
 
 from cookbot.perception.synthetic import synthetic_similarities
+
+# Property tests draw the same examples on every run, so CI and a mutation run's baseline cannot
+# fail by chance on an example no run before met; HYPOTHESIS_PROFILE=explore draws new ones.
+settings.register_profile("fixed", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "fixed"))
 
 
 @pytest.fixture(scope="session")

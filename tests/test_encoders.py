@@ -108,6 +108,20 @@ def test_a_checkpoint_is_found_beside_the_recipe_and_named_by_its_content(tmp_pa
     assert encoder_id("openclip:net.json/net.pt", tmp_path) == f"openclip:net/sha256-{digest}"
 
 
+def test_an_unknown_imagebind_variant_is_named_before_the_package_is_needed():
+    with pytest.raises(CookbotError, match="unknown ImageBind variant 'xl' \\(only 'huge' exists\\)"):
+        load_encoder("imagebind:xl")
+
+
+def test_the_imagebind_encoder_reports_the_id_its_spec_gives():
+    # The id a calibration records must be the one the loaded encoder reports (its model is not needed).
+    from cookbot.perception.encoders import encoder_id
+    from cookbot.perception.encoders.imagebind import ImageBindEncoder
+
+    encoder = ImageBindEncoder(model=None, device="cpu", batch_size=4)
+    assert (encoder.id, encoder.image_size, encoder.batch_size) == (encoder_id("imagebind"), 224, 4)
+
+
 def test_imagebind_absent_says_how_to_install():
     try:
         import imagebind  # noqa: F401

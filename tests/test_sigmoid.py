@@ -39,12 +39,14 @@ def test_a_fit_that_changes_outside_the_recording_scores_zero():
 def _within_reference(fit: SigmoidFit, k: int, y: np.ndarray) -> bool:
     """The fit is on the paper's bounds, its sigma is the error of its parameters (to 1e-7; the Newton
     step's early finish reports a predicted error), and that squared error at most 0.1 % above
-    scipy's (issue 16), when scipy's fit succeeds at all."""
+    scipy's (issue 16), when scipy's fit succeeds at all, or both fits within 1e-5 rms (a step
+    between two frames fits ever better as alpha grows; where either fit stops means nothing)."""
     reference = fit_sigmoid_scipy(y)
     on_bounds = fit.alpha[k] >= 0 and fit.beta[k] >= 0
     sigma = np.sqrt(np.mean((y - sigmoid(frame_index(y.size), fit.alpha[k], fit.beta[k])) ** 2))
     reported = abs(fit.sigma[k] - sigma) <= 1e-7 * sigma + 1e-12
-    return on_bounds and reported and (not reference.ok or sigma ** 2 <= reference.sigma ** 2 * (1 + 1e-3))
+    return on_bounds and reported and (
+        not reference.ok or sigma ** 2 <= reference.sigma ** 2 * (1 + 1e-3) or max(sigma, reference.sigma) <= 1e-5)
 
 
 #: The shapes a scaled similarity curve takes, as functions of the normalised time x in [0, 1].
@@ -62,15 +64,9 @@ CURVE_SHAPES = {
 }
 
 
-@st.composite
-def scaled_curves(draw) -> np.ndarray:
+def scaled_curve(shape: str, n_frames: int, parameter: float, noise: float, window: int, seed: int) -> np.ndarray:
     """A curve as calibration fits it: a shape plus noise, a trailing average, min-max scaled."""
-    shape = draw(st.sampled_from(sorted(CURVE_SHAPES)))
-    n_frames = draw(st.integers(20, 3000))
-    parameter = draw(st.floats(0.0, 1.0))
-    noise = draw(st.floats(0.0, 0.5)) if shape != "noise" else 1.0
-    window = draw(st.integers(1, 40))
-    rng = np.random.default_rng(draw(st.integers(0, 2 ** 32 - 1)))
+    rng = np.random.default_rng(seed)
     x = np.linspace(0.0, 1.0, n_frames)
     y = CURVE_SHAPES[shape](x, parameter) + rng.normal(0.0, noise, n_frames)
     y = moving_average(y, np.maximum(np.arange(n_frames) - window + 1, 0))
@@ -78,11 +74,39 @@ def scaled_curves(draw) -> np.ndarray:
     return (y - y.min()) / span if span > 0 else np.zeros(n_frames)
 
 
+@st.composite
+def scaled_curves(draw) -> np.ndarray:
+    shape = draw(st.sampled_from(sorted(CURVE_SHAPES)))
+    n_frames = draw(st.integers(20, 3000))
+    parameter = draw(st.floats(0.0, 1.0))
+    noise = draw(st.floats(0.0, 0.5)) if shape != "noise" else 1.0
+    return scaled_curve(shape, n_frames, parameter, noise, draw(st.integers(1, 40)), draw(st.integers(0, 2 ** 32 - 1)))
+
+
 @settings(max_examples=300, deadline=None)
 @given(curve=scaled_curves())
 def test_fit_is_never_worse_than_the_reference(curve):
     fit = fit_sigmoids(curve)
     assert _within_reference(fit, 0, curve), (fit.alpha, fit.beta, fit.sigma, fit_sigmoid_scipy(curve))
+
+
+@pytest.mark.parametrize("curve", [
+    # Steps from a plateau that no sigmoid reaches (a level near 0.46, then 1): a gentle and a steep
+    # valley, and the first fit in the gentle one, 2 % to 4 % worse than scipy's, was not doubted.
+    ("step", 764, 0.5448413160577761, 0.4739240339025287, 29, 3433962085),
+    ("step", 463, 0.444132646819587, 0.37853730354385284, 15, 1195601959),
+    # A near step (alpha 16 per frame): a step of 1e-3 of alpha moved the sigmoid's argument by 0.24
+    # at the last frame, and the Newton step's early finish reported sigma 3e-7 off.
+    ("late", 20, 0.999999999906399, 0.0, 1, 0),
+    # A noisy rise: the mirror case, the first fit in the steeper valley, 1.7 % worse than scipy's.
+    ("rising", 256, 0.9618975333276837, 0.3143568716038688, 21, 3271853286),
+    # A step at the last frame: both fits exact to 1e-6 rms, scipy's 15 times closer.
+    ("step", 2788, 0.9999999999, 0.0, 1, 0),
+], ids=["step-764", "step-463", "near-step-20", "rising-256", "last-frame-step"])
+def test_fits_that_property_runs_found_worse_than_the_reference(curve):
+    y = scaled_curve(*curve)
+    fit = fit_sigmoids(y)
+    assert _within_reference(fit, 0, y), (fit.alpha, fit.beta, fit.sigma, fit_sigmoid_scipy(y))
 
 
 def test_batched_fit_of_a_mixed_batch_is_never_worse_than_the_reference():
@@ -326,8 +350,8 @@ def test_each_fit_ends_where_no_nearby_point_is_better():
 
 
 def test_noisy_curves_are_fitted_within_the_evaluation_budget_the_ga_is_timed_with(monkeypatch):
-    """On `_noisy_batch` the fit evaluates each curve on all its frames 28.2 times on average (the
-    restarts of doubtful fits included) and on the coarse sample 10.9 times; the budget allows 5 % more
+    """On `_noisy_batch` the fit evaluates each curve on all its frames 28.3 times on average (the
+    restarts of doubtful fits included) and on the coarse sample 11.0 times; the budget allows 5 % more
     (without the Newton step's early finish it is 30.2): the GA's speed rests on this count."""
     import cookbot.perception.sigmoid as module
 
@@ -341,8 +365,8 @@ def test_noisy_curves_are_fitted_within_the_evaluation_budget_the_ga_is_timed_wi
     curves = _noisy_batch()
     monkeypatch.setattr(module, "_derivatives", counted)
     fit_sigmoids(curves)
-    assert evaluated[np.float64] <= 1.05 * 28.2 * len(curves), evaluated
-    assert evaluated[np.float32] <= 1.05 * 10.9 * len(curves), evaluated
+    assert evaluated[np.float64] <= 1.05 * 28.3 * len(curves), evaluated
+    assert evaluated[np.float32] <= 1.05 * 11.0 * len(curves), evaluated
 
 
 def test_three_iterations_fit_a_clean_sigmoid():

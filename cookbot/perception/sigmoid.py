@@ -226,10 +226,12 @@ def fit_sigmoids(
     Projected Levenberg-Marquardt started from `_coarse_fit`; each curve
     stops when a step improves its squared error by less than ``tolerance``
     relative, or moves each parameter by less than ``step_tolerance``
-    relative; only unfinished curves are evaluated again. A fit that
-    `_doubtful` flags may sit in one of the objective's poor local minima
-    (its flat valleys and step-like plateaus, where the gradient vanishes); it
-    is refitted from `_restarts` and keeps the best fit found.
+    relative; only unfinished curves are evaluated again. A fit that a much
+    steeper or gentler sigmoid at its centre beats (`_other_valley`) is
+    refitted from there. A fit that `_doubtful` flags may sit in one of the
+    objective's poor local minima (its flat valleys and step-like plateaus,
+    where the gradient vanishes); it is refitted from `_restarts` and keeps
+    the best fit found.
     """
     curves = np.atleast_2d(np.asarray(curves, dtype=np.float64))
     n_frames = curves.shape[1]
@@ -237,6 +239,13 @@ def fit_sigmoids(
     options = dict(max_iterations=max_iterations, tolerance=tolerance, step_tolerance=step_tolerance)
     alpha, beta = _coarse_fit(curves, t)
     alpha, beta, sse = _levenberg_marquardt(curves, t, alpha, beta, **options)
+    other_alpha, other = _other_valley(curves, t, alpha, beta)
+    other = np.flatnonzero(other)
+    if other.size:
+        # Refitted from the other valley's slope, kept where it ends better.
+        a, b, e = _levenberg_marquardt(curves[other], t, other_alpha[other], beta[other], **options)
+        better = e < sse[other]
+        alpha[other[better]], beta[other[better]], sse[other[better]] = a[better], b[better], e[better]
     doubtful = np.flatnonzero(_doubtful(curves, alpha, beta, sse))
     if doubtful.size:
         # Every restart of every doubtful curve in one batch, then each curve's best fit.
@@ -265,6 +274,35 @@ def _doubtful(curves: np.ndarray, alpha: np.ndarray, beta: np.ndarray, sse: np.n
     variance = np.einsum("ij,ij->i", curves, curves) - curves.sum(axis=1) ** 2 / n_frames
     return ((alpha <= 0) | (beta < 1) | (beta > n_frames) | (alpha > _STEEPEST) | (rise < 0.5)
             | (sse > 0.5 * variance))
+
+
+#: The slopes, as multiples of a fit's, that `_other_valley` tries at the fit's centre, and on
+#: about how many frames.
+_SLOPE_FACTORS = np.array([1 / 16, 1 / 4, 4.0, 16.0])
+_PROBE_POINTS = 100
+
+
+def _other_valley(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray,
+                  beta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The best of the `_SLOPE_FACTORS` slopes at each fit's centre, and whether its
+    sigmoid fits the curve better than the fit, judged on a sample of frames.
+
+    A step from a plateau that no sigmoid reaches (a level of 0.46, then 1) has
+    two valleys, a gentle slope across the plateau and a steep one at the step,
+    and a noisy rise can have them too; a fit ends in the one its start leads
+    to even where the other is lower, and nothing about it looks doubtful.
+    The five errors on `_PROBE_POINTS` of the frames, in float32 and with
+    ``2 r = 2 y - 1 - tanh(alpha (t - beta) / 2)``, cost a tenth of a full
+    evaluation of a long curve.
+    """
+    stride = max(1, curves.shape[1] // _PROBE_POINTS)
+    levels = (2 * curves[:, ::stride] - 1).astype(np.float32)
+    half_offsets = ((t[::stride] - beta[:, None]) / 2).astype(np.float32)
+    slopes = np.concatenate([[1.0], _SLOPE_FACTORS])[:, None] * alpha  # the fit's own slope first
+    residuals = levels - np.tanh(slopes[:, :, None].astype(np.float32) * half_offsets)
+    errors = np.einsum("kij,kij->ki", residuals, residuals)
+    best, curve = 1 + np.argmin(errors[1:], axis=0), np.arange(len(curves))
+    return slopes[best, curve], errors[best, curve] < errors[0]
 
 
 #: The steepest slope (per frame) a fit may end on before `_doubtful` doubts it.
@@ -376,15 +414,18 @@ def _levenberg_marquardt(
             a, b = alpha[active], beta[active]
             step_a, step_b = _damped_step(current, damping[active], scale[:, active], a, b)
             # Near the optimum the Newton step's predicted gain is exact up to
-            # cubic terms: once it is below ``newton_tolerance`` of the error and
-            # the step below 1e-3 of each parameter (so the remaining error is
-            # of order 1e-6), take the step and its predicted error unevaluated.
+            # cubic terms: once it is below ``newton_tolerance`` of the error, the
+            # step below 1e-3 of each parameter and its change of the sigmoid's
+            # argument below 1e-2 at every frame (so the remaining error is of
+            # order 1e-6), take the step and its predicted error unevaluated.
             h11, h12, h22 = current[1:4]
             predicted = 2 * (current[6] * step_a + current[7] * step_b) - (
                 h11 * step_a ** 2 + 2 * h12 * step_a * step_b + h22 * step_b ** 2)
+            reach = np.maximum(b - t[0], t[-1] - b)  # the frame farthest from the centre
             settled = ((h11 > 0) & (h11 * h22 > h12 ** 2) & (predicted >= 0)
                        & (predicted <= newton_tolerance * current[0])
-                       & (np.abs(step_a) <= 1e-3 * a) & (np.abs(step_b) <= 1e-3 * b))
+                       & (np.abs(step_a) <= 1e-3 * a) & (np.abs(step_b) <= 1e-3 * b)
+                       & (np.abs(step_a) * reach + a * np.abs(step_b) <= 1e-2))
             if settled.any():
                 final = active[settled]
                 alpha[final] = a[settled] + step_a[settled]

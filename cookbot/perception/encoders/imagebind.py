@@ -18,6 +18,8 @@ class ImageBindEncoder:
 
     @classmethod
     def from_spec(cls, variant: str, device: str | None = None, batch_size: int = 16) -> ImageBindEncoder:
+        if variant != "huge":  # before the import: a typo is named whether or not the package is there
+            raise CookbotError(f"unknown ImageBind variant '{variant}' (only 'huge' exists)")
         try:
             import torch
             from imagebind.models import imagebind_model
@@ -26,8 +28,6 @@ class ImageBindEncoder:
                 "the ImageBind encoder needs the imagebind package: pip install "
                 "'imagebind @ git+https://github.com/facebookresearch/ImageBind' (it downloads its weights "
                 "on first use)") from None
-        if variant != "huge":
-            raise CookbotError(f"unknown ImageBind variant '{variant}' (only 'huge' exists)")
         device = device or ("cuda" if torch.cuda.is_available() else "cpu")
         try:
             model = imagebind_model.imagebind_huge(pretrained=True).eval().to(device)
