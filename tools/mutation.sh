@@ -35,6 +35,11 @@
 # for the mutants that a quick one already kills. RECHECK=1 sends the survivors
 # through both passes too.
 #
+# SINCE=REV2 runs only the mutants on lines that changed from REV2 to REV (a new
+# session; cosmic-ray's line filter skips the rest): after a change to a module
+# that a whole run has scored, its changed lines are scored again at a fraction
+# of the cost.
+#
 # BUDGET=SECONDS stops a run after that many seconds (whatever mutant is under
 # test then stays pending); RESUME=1 goes on with the pending mutants of the
 # last run of that source instead of starting again. The summary line says how
@@ -181,6 +186,14 @@ for module in "${modules[@]}"; do
     rm -f "$session"
     cosmic-ray init "$config" "$session"
     cr-filter-operators "$session" "$config"
+    if [ -n "${SINCE:-}" ]; then
+      # The new side of each hunk of the diff, as cosmic-ray's line ranges ("first-last").
+      ranges=$(git -C "$root" diff -U0 "$SINCE" "$rev" -- "cookbot/$module" |
+        sed -nE 's/^@@ -[0-9,]+ \+([0-9]+)(,([0-9]+))? @@.*/\1 \3/p' |
+        awk '{ n = ($2 == "") ? 1 : $2; if (n > 0) printf "\"%d-%d\", ", $1, $1 + n - 1 }')
+      printf '\n[cosmic-ray.filters.line-filter]\nlines = { "cookbot/%s" = [%s] }\n' "$module" "$ranges" >> "$config"
+      cr-filter-lines --config "$config" "$session"
+    fi
     echo "$source_hash" > "$out/$name.source-sha256"
     if [ -n "$fast" ]; then echo fast; else echo full; fi > "$out/$name.pass"
   fi
