@@ -412,7 +412,7 @@ def _levenberg_marquardt(
         for _ in range(max_iterations):
             current = state[:, active]
             a, b = alpha[active], beta[active]
-            step_a, step_b = _damped_step(current, damping[active], scale[:, active], a, b)
+            step_a, step_b = _damped_step(current, damping[active], scale[:, active], b)
             # Near the optimum the Newton step's predicted gain is exact up to
             # cubic terms: once it is below ``newton_tolerance`` of the error, the
             # step below 1e-3 of each parameter and its change of the sigmoid's
@@ -462,9 +462,9 @@ def _levenberg_marquardt(
     return alpha, beta, state[0]
 
 
-def _damped_step(state: np.ndarray, damping: np.ndarray, scale: np.ndarray, a: np.ndarray,
+def _damped_step(state: np.ndarray, damping: np.ndarray, scale: np.ndarray,
                  b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The damped Newton step of each curve, a parameter held on its bound when the step pushes it out.
+    """The damped Newton step of each curve, ``beta`` held on its bound when the step pushes it out.
 
     Where the exact Hessian is not positive definite (far from the optimum, or
     along the curved valleys of noisy curves), the damping is raised past its
@@ -480,12 +480,12 @@ def _damped_step(state: np.ndarray, damping: np.ndarray, scale: np.ndarray, a: n
     det = d11 * d22 - h12 * h12
     step_a = (r1 * d22 - h12 * r2) / det
     step_b = (d11 * r2 - h12 * r1) / det
-    # A parameter on its bound that the step pushes further out stays there,
-    # and the other is solved alone (an active-set step).
-    hold_a = (a <= 0) & (step_a < 0)
-    hold_b = (b <= 0) & (step_b < 0)
-    step_a = np.where(hold_a, 0.0, np.where(hold_b, r1 / d11, step_a))
-    step_b = np.where(hold_b, 0.0, np.where(hold_a, r2 / d22, step_b))
+    # beta on its bound 0 that the step pushes further out stays there, and alpha
+    # is solved alone (an active-set step). alpha never reaches its bound: every
+    # start is above it, and `_levenberg_marquardt` stops a step half way to it.
+    hold = (b <= 0) & (step_b < 0)
+    step_a = np.where(hold, r1 / d11, step_a)
+    step_b = np.where(hold, 0.0, step_b)
     singular = ~(np.isfinite(step_a) & np.isfinite(step_b))
     step_a[singular] = step_b[singular] = 0.0
     return step_a, step_b
