@@ -93,6 +93,59 @@ def test_region_of_interest_crops_before_encoding(encoder, recording):
         RegionOfInterest(0.5, 0, 0.4, 1)
 
 
+def test_a_region_of_interest_of_five_numbers_is_one_error():
+    with pytest.raises(CookbotError, match="'0,0,1,1,1' must be four numbers"):
+        RegionOfInterest.parse("0,0,1,1,1")
+
+
+@pytest.mark.parametrize("box, shape", [
+    ((0.5, 0.5, 0.501, 0.501), (1, 1)),  # thinner than a pixel: still one row and one column
+    ((0.0, 0.0, 0.004, 1.0), (100, 1)),
+    ((0.0, 0.996, 1.0, 1.0), (1, 200)),  # at the bottom edge (the first row was past the last)
+    ((0.998, 0.0, 1.0, 1.0), (100, 1)),  # at the right edge
+    ((0.25, 0.1, 0.75, 0.2), (10, 100)),
+])
+def test_a_region_of_interest_keeps_at_least_one_pixel_each_way(box, shape):
+    image = np.arange(100 * 200 * 3, dtype=np.uint32).reshape(100, 200, 3)
+    crop = RegionOfInterest(*box).crop(image)
+    top, left = min(round(box[1] * 100), 99), min(round(box[0] * 200), 199)
+    assert crop.shape[:2] == shape and np.array_equal(crop[0, 0], image[top, left])
+
+
+def test_the_cache_returns_every_key_of_a_long_lookup(tmp_path):
+    # Lookups go to SQLite in chunks (its limit on a statement's variables); none may be dropped.
+    cache = EmbeddingCache(tmp_path / "cache.sqlite")
+    vectors = {f"frame-{i}": np.full(2, i, np.float32) for i in range(1201)}
+    cache.put("ns", vectors)
+    found = cache.get("ns", list(vectors))
+    assert found.keys() == vectors.keys() and all(np.array_equal(found[k], v) for k, v in vectors.items())
+
+
+def test_the_default_cache_is_under_the_home_directory_or_cookbot_cache(tmp_path, monkeypatch):
+    from cookbot.perception.encoding import default_cache_path
+
+    monkeypatch.delenv("COOKBOT_CACHE", raising=False)
+    monkeypatch.setenv("HOME", str(tmp_path))
+    assert default_cache_path() == tmp_path / ".cache" / "cookbot" / "embeddings.sqlite"
+    monkeypatch.setenv("COOKBOT_CACHE", str(tmp_path / "elsewhere"))
+    assert default_cache_path() == tmp_path / "elsewhere" / "embeddings.sqlite"
+
+
+def test_frames_are_encoded_in_chunks_of_64_and_progress_counts_them(encoder, tmp_path):
+    write_folder(cooking_frames(150, size=16), tmp_path / "long", fps=10.0)
+    done = []
+    timestamps, _ = embed_recording(open_recording(tmp_path / "long"), encoder, progress=done.append)
+    assert done == [64, 64, 22] and len(timestamps) == 150 and encoder.images_seen == 150
+
+
+def test_two_usable_frames_are_enough_and_one_is_not(encoder, tmp_path):
+    write_folder(cooking_frames(2), tmp_path / "two", fps=10.0)
+    assert encode_recording(open_recording(tmp_path / "two"), PROMPTS, encoder).n_frames == 2
+    (tmp_path / "two" / "frame_000001.png").write_bytes(b"junk")
+    with pytest.raises(CookbotError, match="needs at least two usable frames, found 1"):
+        encode_recording(open_recording(tmp_path / "two"), PROMPTS, encoder)
+
+
 def test_skipped_frames_leave_timestamps_to_the_window(encoder, recording, capsys):
     (recording.path / "frame_000004.png").write_bytes(b"junk")
     data = encode_recording(recording, PROMPTS, encoder)

@@ -88,10 +88,10 @@ class EmbeddingCache:
 class RegionOfInterest:
     """A crop box in normalised image coordinates (0..1), applied before encoding."""
 
-    left: float = 0.0
-    top: float = 0.0
-    right: float = 1.0
-    bottom: float = 1.0
+    left: float
+    top: float
+    right: float
+    bottom: float
 
     def __post_init__(self) -> None:
         try:
@@ -114,9 +114,10 @@ class RegionOfInterest:
         return [self.left, self.top, self.right, self.bottom]
 
     def crop(self, image: np.ndarray) -> np.ndarray:
+        """The box's pixels: at least one row and one column, however thin the box, even at an edge."""
         height, width = image.shape[:2]
-        top, bottom = round(self.top * height), max(round(self.bottom * height), round(self.top * height) + 1)
-        left, right = round(self.left * width), max(round(self.right * width), round(self.left * width) + 1)
+        top, left = min(round(self.top * height), height - 1), min(round(self.left * width), width - 1)
+        bottom, right = max(round(self.bottom * height), top + 1), max(round(self.right * width), left + 1)
         return image[top:bottom, left:right]
 
 
@@ -175,8 +176,6 @@ def embed_recording(
     if cache:
         cache.check_size(vectors)
     return np.array(stamps), np.stack(vectors).astype(np.float32)
-
-
 
 
 def embed_texts(encoder: Encoder, texts: Sequence[str], cache: EmbeddingCache | None = None) -> np.ndarray:
