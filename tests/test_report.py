@@ -196,9 +196,10 @@ def test_a_stove_that_failed_to_stop_is_drawn_on_to_the_end_and_the_robot_s_stop
 def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outcome_colour(tmp_path):
     from cookbot.executive.report import draw
 
-    # A reading without a value (a frame the camera dropped) is a gap: 30 of water's 40 have one.
+    # A reading without a value (a frame the camera dropped) is a gap: 30 of water's 40 have one, and
+    # its average, without a value at 0, 10, 20 and 30 s, is four lines.
     readings = [{"t": float(t), "event": "reading", "recognizer": name, "value": None if t % 4 == 0 else 0.1,
-                 "average": 0.1} for name in ("water", "butter") for t in range(40)]
+                 "average": None if t % 10 == 0 else 0.1} for name in ("water", "butter") for t in range(40)]
     events = [{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high"),
               {"t": 10.0, "event": "step_started", "step": "2. wait 20s", "kind": "wait"},
               {"t": 30.0, "event": "step_finished", "step": "2. wait 20s", "outcome": "succeeded"},
@@ -209,6 +210,8 @@ def test_the_svg_puts_each_bar_on_the_timeline_by_its_times_in_its_heat_or_outco
     assert [g.get("id") for g in axes] == ["axes_1", "axes_2", "axes_3"]  # a panel per recognizer, the timeline
     group = {g.get("id"): g for g in root.iter() if g.get("id")}
     assert len([use for use in group["value:water"].iter() if use.tag.endswith("use")]) == 30
+    average = [path.get("d") for path in group["average:water"].iter() if path.get("d")]
+    assert len(average) == 1 and average[0].count("M") == 4 and average[0].count("L") == 4 * 8
     assert {"truth:water:boiling_since", "truth:butter:boiling_since"} <= group.keys()
     bars = [(g.get("id"), re.search(r"fill: (#\w+)", path.get("style")).group(1),
              *map(float, re.findall(r"[-\d.]+", path.get("d"))[0:3:2]))

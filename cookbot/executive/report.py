@@ -174,6 +174,11 @@ def truth_while_watched(summary: RunSummary, s: Series) -> dict[str, float]:
     return {key: t for key, t in summary.truth.items() if start - margin <= t <= stop + margin}
 
 
+def _gaps(values: list[float | None]) -> list[float]:
+    """A reading without a value (a dropped frame) as NaN, which matplotlib draws as a gap."""
+    return [math.nan if v is None else v for v in values]
+
+
 def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
     """Draw ``summary`` into ``out`` (PNG, SVG or PDF, by its suffix) and return it."""
     out = Path(out)
@@ -195,10 +200,9 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
     axes = [row[0] for row in axes]
     figure.suptitle(f"{summary.recipe}: {summary.outcome} at t = {summary.end:.1f} s", fontsize=11)
     for ax, (name, s) in zip(axes, summary.series.items()):
-        nan = [math.nan if v is None else v for v in s.values]
-        ax.plot(s.times, nan, ".", markersize=2, color="#85c1e9", label="value", gid=f"value:{name}")
-        ax.plot(s.times, [math.nan if v is None else v for v in s.averages], "-", color="#1f618d", linewidth=1.4,
-                label="average", gid=f"average:{name}")
+        ax.plot(s.times, _gaps(s.values), ".", markersize=2, color="#85c1e9", label="value", gid=f"value:{name}")
+        ax.plot(s.times, _gaps(s.averages), "-", color="#1f618d", linewidth=1.4, label="average",
+                gid=f"average:{name}")
         if s.threshold is not None:
             ax.axhline(s.threshold, color="#7d3c98", linestyle="--", linewidth=1, label=f"threshold {s.threshold:g}",
                        gid=f"threshold:{name}")
