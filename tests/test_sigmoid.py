@@ -369,6 +369,19 @@ def test_noisy_curves_are_fitted_within_the_evaluation_budget_the_ga_is_timed_wi
     assert evaluated[np.float32] <= 1.05 * 11.0 * len(curves), evaluated
 
 
+def test_a_refit_from_the_other_valley_is_kept_only_where_it_ends_better(monkeypatch):
+    """Offered, for every curve, a start at 10^4 times its fit's slope (a saturated step, from which
+    Levenberg-Marquardt stalls on the plateau), the fit keeps its first result (with no fit doubted,
+    so that the restarts cannot mend a wrongly kept refit)."""
+    import cookbot.perception.sigmoid as module
+
+    curves, alpha, beta = _clean_batch(300)
+    monkeypatch.setattr(module, "_other_valley", lambda curves, t, a, b: (a * 1e4, np.ones(len(a), bool)))
+    monkeypatch.setattr(module, "_doubtful", lambda curves, a, b, sse: np.zeros(len(a), bool))
+    fit = fit_sigmoids(curves)
+    assert fit.alpha == pytest.approx(alpha, rel=1e-9) and fit.beta == pytest.approx(beta, rel=1e-9)
+
+
 def test_three_iterations_fit_a_clean_sigmoid():
     """On a curve too short for the coarse fit the start is `initial_guess` itself, so three
     Levenberg-Marquardt iterations are enough (from the paper's start they leave alpha 60 % off)."""
