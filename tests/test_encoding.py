@@ -93,9 +93,16 @@ def test_region_of_interest_crops_before_encoding(encoder, recording):
         RegionOfInterest(0.5, 0, 0.4, 1)
 
 
-def test_a_region_of_interest_of_five_numbers_is_one_error():
-    with pytest.raises(CookbotError, match="'0,0,1,1,1' must be four numbers"):
-        RegionOfInterest.parse("0,0,1,1,1")
+@pytest.mark.parametrize("text", ["0,0,1,1,1", "left,top,1,1", ""])
+def test_a_region_of_interest_not_of_four_numbers_is_one_error(text):
+    with pytest.raises(CookbotError, match=f"'{text}' must be four numbers"):
+        RegionOfInterest.parse(text)
+
+
+def test_the_cache_makes_its_folders(tmp_path):
+    cache = EmbeddingCache(tmp_path / "a" / "b" / "embeddings.sqlite")
+    cache.put("ns", {"k": np.ones(2, np.float32)})
+    assert list(cache.get("ns", ["k"])) == ["k"] and (tmp_path / "a" / "b" / "embeddings.sqlite").is_file()
 
 
 @pytest.mark.parametrize("box, shape", [
