@@ -2,6 +2,7 @@
 journal, safe stop."""
 
 import json
+import time
 
 import pytest
 
@@ -10,9 +11,10 @@ from cookbot.executive.behaviours import MOTION_POLL, StoveAction, Wait
 from cookbot.hal.clocks import VirtualClock, WallClock
 from cookbot.executive.composites import Fallback, Parallel, Repeat, Retry, Sequence, TimeLimit
 from cookbot.executive.journal import Journal
-from cookbot.executive.run import execute, run, safe_stop
+from cookbot.executive.run import SAFE_POSE_SECONDS, execute, run, safe_stop, settle
 from cookbot.executive.state import Context, Outcome, State
-from cookbot.hal import HardwareFault
+from cookbot.hal import HardwareFault, MotionStatus
+from cookbot.hal.motions import PlannedMotion
 from cookbot.hal.replay import ReplayRobot, ReplayStove
 
 
@@ -122,6 +124,42 @@ def test_safe_stop_tries_the_arms_even_when_the_stove_fails(ctx):
     safe_stop(ctx.backend, ctx.journal)
     stops = [(e["device"], e["done"]) for e in ctx.journal.events if e["event"] == "safe_stop"]
     assert stops == [("stove", False), ("robot", True)]
+
+
+def stuck_motion(closed: list, clock) -> PlannedMotion:
+    """A motion whose plan never ends (a controller that never answers); ``closed`` gets the clock time
+    at which it is cancelled."""
+    def plan():
+        try:
+            while True:
+                yield
+        finally:
+            closed.append(clock.now())
+
+    return PlannedMotion(plan())
+
+
+def test_a_motion_that_never_ends_is_cancelled_at_its_clock_deadline(ctx):
+    # On a virtual clock the deadline is the clock's: reached at once, not after as much wall time.
+    closed, start, wall = [], ctx.now(), time.monotonic()
+    motion = stuck_motion(closed, ctx.backend.clock)
+    with pytest.raises(HardwareFault, match="the robot's motion did not end within 7 s"):
+        settle(ctx.backend, motion, 7.0)
+    assert motion.status is MotionStatus.CANCELLED and closed == [start + 7.0]
+    assert time.monotonic() - wall < 3.5
+
+
+def test_safe_stop_gives_up_on_a_safe_pose_that_never_ends_after_the_burners_are_off(ctx):
+    closed = []
+    ctx.backend.stove.set_power("front_left", "high")
+    ctx.backend.robot.safe_pose = lambda: stuck_motion(closed, ctx.backend.clock)
+    start = ctx.now()
+    safe_stop(ctx.backend, ctx.journal)
+    stops = [(e["device"], e["t"] - start, e["done"], e.get("reason")) for e in ctx.journal.events
+             if e["event"] == "safe_stop"]
+    assert stops == [("stove", 0.0, True, None),
+                     ("robot", SAFE_POSE_SECONDS, False, f"the robot's motion did not end within {SAFE_POSE_SECONDS:g} s")]
+    assert set(ctx.backend.stove.power.values()) == {"off"} and closed == [start + SAFE_POSE_SECONDS]
 
 
 def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
