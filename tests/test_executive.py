@@ -126,6 +126,16 @@ def test_safe_stop_tries_the_arms_even_when_the_stove_fails(ctx):
     assert stops == [("stove", False), ("robot", True)]
 
 
+def test_run_started_names_the_recipe_backend_and_only_the_params_given(ctx, tmp_path):
+    run(Sequence("root", []), ctx, "soup.yaml", params={"burner": "back_left", "blanch": 120.0})
+    other = Context(ctx.backend, Journal(ctx.backend.clock, tmp_path / "other.jsonl"))
+    run(Sequence("root", []), other, "soup.yaml")
+    started = [next(e for e in c.journal.events if e["event"] == "run_started") for c in (ctx, other)]
+    assert [(e["recipe"], e["backend"], e.get("params")) for e in started] == [
+        ("soup.yaml", "test", {"burner": "back_left", "blanch": 120.0}), ("soup.yaml", "test", None)]
+    assert "params" not in started[1]
+
+
 def stuck_motion(closed: list, clock) -> PlannedMotion:
     """A motion whose plan never ends (a controller that never answers); ``closed`` gets the clock time
     at which it is cancelled."""
