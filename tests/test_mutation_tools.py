@@ -1,5 +1,6 @@
-"""The mutation run's tools: which tests a mutant needs (tools/covering_tests.py) and which
-mutants are skipped as annotations never evaluated (tools/skip_annotations.py)."""
+"""The mutation run's tools: which tests a mutant needs (tools/covering_tests.py), which
+mutants are skipped as annotations never evaluated (tools/skip_annotations.py), and the
+recheck of a session's survivors against a changed working tree (tools/recheck_survivors.py)."""
 
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ def load_tool(name: str):
 
 covering_tests = load_tool("covering_tests")
 skip_annotations = load_tool("skip_annotations")
+recheck_survivors = load_tool("recheck_survivors")
 
 SOURCE = textwrap.dedent('''\
     LIMIT = 3
@@ -155,3 +157,42 @@ def test_an_annotation_after_non_ascii_text_is_found_by_its_characters(tmp_path)
     module.write_text(source)
     assert skip_annotations.in_annotation(module, *span(source, "str | None", 4))
     assert not skip_annotations.in_annotation(module, *span(source, "pass", 5))
+
+
+def _diff(old: str, new: str, path: str = "pkg/m.py") -> str:
+    import difflib
+
+    return "".join(difflib.unified_diff(old.splitlines(True), new.splitlines(True), f"a/{path}", f"b/{path}"))
+
+
+def test_a_survivor_is_rechecked_on_the_changed_source_and_the_source_restored(tmp_path, monkeypatch):
+    import sqlite3
+
+    mutated_at = "def limit(x):\n    return min(x, 3)\n\n\ndef scale(x):\n    return 2 * x\n"
+    today = "# moved down a line\n" + mutated_at  # lines moved: the diffs still apply
+    (tmp_path / "pkg").mkdir()
+    (tmp_path / "pkg" / "m.py").write_text(today)
+    limit = _diff(mutated_at, mutated_at.replace("min(x, 3)", "min(x, 4)"))
+    scale = _diff(mutated_at, mutated_at.replace("2 * x", "2 + x"))
+    gone = _diff(mutated_at.replace("2 * x", "x + x"), mutated_at.replace("2 * x", "x - x"))  # code since changed
+    session = tmp_path / "session.sqlite"
+    with sqlite3.connect(session) as db:
+        db.execute("CREATE TABLE mutation_specs (job_id TEXT, start_pos_row INTEGER)")
+        db.execute("CREATE TABLE work_results (job_id TEXT, test_outcome TEXT, diff TEXT)")
+        for job, row, outcome, diff in (("a", 6, "SURVIVED", scale), ("b", 2, "SURVIVED", limit),
+                                        ("c", 6, "SURVIVED", gone), ("d", 2, "KILLED", limit)):
+            db.execute("INSERT INTO mutation_specs VALUES (?, ?)", (job, row))
+            db.execute("INSERT INTO work_results VALUES (?, ?, ?)", (job, outcome, "--- mutation diff ---\n" + diff))
+    found = recheck_survivors.survivors(session)
+    assert [row for row, _ in found] == [2, 6, 6] and found[0][1] == limit  # survivors only, by line
+    monkeypatch.chdir(tmp_path)
+    seen = []
+
+    def tests_fail() -> bool:  # a test of limit() only
+        seen.append((tmp_path / "pkg" / "m.py").read_text())
+        return "min(x, 3)" not in seen[-1]
+
+    assert [recheck_survivors.recheck(diff, tests_fail) for _, diff in found] == ["killed", "SURVIVED", "stale"]
+    assert seen == [today.replace("min(x, 3)", "min(x, 4)"), today.replace("2 * x", "2 + x")]
+    assert (tmp_path / "pkg" / "m.py").read_text() == today
+    assert recheck_survivors.change(limit) == "- return min(x, 3) || + return min(x, 4)"
