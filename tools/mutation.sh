@@ -26,7 +26,8 @@
 #
 # RECHECK=1 tools/mutation.sh MODULE... runs only the survivors of the last run
 # again, against the tests of REV (after adding tests that should kill them);
-# the module's source must be the one that run mutated.
+# the module's source must be the one that run mutated (after it has changed,
+# tools/recheck_survivors.py SESSION -- TESTS does the same on the working tree).
 #
 # A module in FAST (below) is run in two passes: every mutant against FAST's
 # quicker selection of its tests, then the survivors of that pass against all
