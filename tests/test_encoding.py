@@ -107,6 +107,7 @@ def test_the_cache_makes_its_folders(tmp_path):
 
 @pytest.mark.parametrize("box, shape", [
     ((0.5, 0.5, 0.501, 0.501), (1, 1)),  # thinner than a pixel: still one row and one column
+    ((0.505, 0.51, 0.5051, 0.5101), (1, 1)),  # the same from an odd row and column (51, 101)
     ((0.0, 0.0, 0.004, 1.0), (100, 1)),
     ((0.0, 0.996, 1.0, 1.0), (1, 200)),  # at the bottom edge (the first row was past the last)
     ((0.998, 0.0, 1.0, 1.0), (100, 1)),  # at the right edge
