@@ -170,11 +170,13 @@ def test_a_survivor_is_rechecked_on_the_changed_source_and_the_source_restored(t
 
     mutated_at = "def limit(x):\n    return min(x, 3)\n\n\ndef scale(x):\n    return 2 * x\n"
     today = "# moved down a line\n" + mutated_at  # lines moved: the diffs still apply
-    (tmp_path / "pkg").mkdir()
-    (tmp_path / "pkg" / "m.py").write_text(today)
     limit = _diff(mutated_at, mutated_at.replace("min(x, 3)", "min(x, 4)"))
     scale = _diff(mutated_at, mutated_at.replace("2 * x", "2 + x"))
     gone = _diff(mutated_at.replace("2 * x", "x + x"), mutated_at.replace("2 * x", "x - x"))  # code since changed
+    # The line above limit's changed since (its context), the changed line itself did not: found alone.
+    today = today.replace("def limit(x):", "def limit(x: int):")
+    (tmp_path / "pkg").mkdir()
+    (tmp_path / "pkg" / "m.py").write_text(today)
     session = tmp_path / "session.sqlite"
     with sqlite3.connect(session) as db:
         db.execute("CREATE TABLE mutation_specs (job_id TEXT, start_pos_row INTEGER)")

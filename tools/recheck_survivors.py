@@ -35,36 +35,43 @@ def survivors(session: str | Path) -> list[tuple[int, str]]:
         return [(row, diff.split("--- mutation diff ---\n", 1)[-1]) for row, diff in db.execute(_SURVIVORS)]
 
 
-def _hunks(diff: str) -> tuple[Path, list[tuple[str, str]]]:
-    """The file a unified diff changes, and each hunk's text before and after (context included)."""
+def _hunks(diff: str) -> tuple[Path, list[list[tuple[str, str]]]]:
+    """The file a unified diff changes, and for each hunk its text before and after: first with its
+    context lines, then its changed lines alone."""
     path, hunks = None, []
     for line in diff.splitlines(keepends=True):
         if line.startswith("+++ "):
             path = Path(line[4:].strip().removeprefix("b/"))
         elif line.startswith("@@"):
-            hunks.append(["", ""])
+            hunks.append(["", "", "", ""])  # before and after, with context and without
         elif hunks and line[:1] in " -+":
-            kind, text = line[0], line[1:]
-            if kind != "+":  # context or removed: the text before
-                hunks[-1][0] += text
-            if kind != "-":  # context or added: the text after
-                hunks[-1][1] += text
-    return path, [(before, after) for before, after in hunks]
+            kind, text, hunk = line[0], line[1:], hunks[-1]
+            if kind != "+":
+                hunk[0] += text
+            if kind != "-":
+                hunk[1] += text
+            if kind == "-":
+                hunk[2] += text
+            if kind == "+":
+                hunk[3] += text
+    return path, [[(h[0], h[1]), (h[2], h[3])] for h in hunks]
 
 
 def recheck(diff: str, tests_fail: Callable[[], bool]) -> str:
     """``killed``, ``SURVIVED`` or ``stale``: the outcome of ``tests_fail()`` with ``diff`` applied.
 
-    Each hunk is found by its text, wherever its lines have moved to; a hunk
-    found nowhere, or more than once, makes the diff stale.
+    Each hunk is found by its text with its context, or else by its changed
+    lines alone, wherever they have moved to; a hunk found neither way exactly
+    once makes the diff stale (its code has changed).
     """
     path, hunks = _hunks(diff)
     original = path.read_text()
     mutated = original
-    for before, after in hunks:
-        if mutated.count(before) != 1:
+    for forms in hunks:
+        found = next(((before, after) for before, after in forms if before and mutated.count(before) == 1), None)
+        if found is None:
             return "stale"
-        mutated = mutated.replace(before, after)
+        mutated = mutated.replace(*found)
     path.write_text(mutated)
     try:
         return "killed" if tests_fail() else "SURVIVED"
