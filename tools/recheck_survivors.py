@@ -17,6 +17,7 @@ meanwhile: the tests import the mutated file.
 
 from __future__ import annotations
 
+import signal
 import sqlite3
 import subprocess
 import sys
@@ -90,6 +91,7 @@ def main(argv: list[str]) -> int:
         print(USAGE, file=sys.stderr)
         return 2
     session, tests = argv[0], argv[2:]
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))  # restore the file on a kill too
 
     def tests_fail() -> bool:
         run = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
