@@ -2,6 +2,8 @@
 journal, safe stop."""
 
 import json
+import os
+import signal
 import time
 
 import pytest
@@ -127,13 +129,42 @@ def test_safe_stop_tries_the_arms_even_when_the_stove_fails(ctx):
 
 
 def test_run_started_names_the_recipe_backend_and_only_the_params_given(ctx, tmp_path):
-    run(Sequence("root", []), ctx, "soup.yaml", params={"burner": "back_left", "blanch": 120.0})
+    assert run(Sequence("root", []), ctx, "soup.yaml", params={"burner": "back_left", "blanch": 120.0}) == (
+        Outcome.SUCCEEDED, None, None)
+    assert "reason" not in ctx.journal.events[-1] and ctx.journal.events[-1]["outcome"] == "succeeded"
     other = Context(ctx.backend, Journal(ctx.backend.clock, tmp_path / "other.jsonl"))
     run(Sequence("root", []), other, "soup.yaml")
     started = [next(e for e in c.journal.events if e["event"] == "run_started") for c in (ctx, other)]
     assert [(e["recipe"], e["backend"], e.get("params")) for e in started] == [
         ("soup.yaml", "test", {"burner": "back_left", "blanch": 120.0}), ("soup.yaml", "test", None)]
     assert "params" not in started[1]
+
+
+class EndsAs(State):
+    """Does ``also`` (a signal, the journal lost) in its first tick and ends with ``outcome`` in the same tick."""
+
+    def __init__(self, outcome, also):
+        super().__init__("1. step")
+        self.outcome, self.also = outcome, also
+
+    def tick(self, ctx):
+        self.also(ctx)
+        return self.outcome
+
+
+@pytest.mark.parametrize("outcome", [Outcome.SUCCEEDED, Outcome.ABORTED, Outcome.FAILED])
+def test_a_run_that_ends_as_a_stop_signal_arrives_keeps_its_outcome_and_exit(ctx, outcome):
+    # The signal lands after the last tick has decided the run: no signal number (the CLI's exit
+    # status 128 + signum) is reported for a run that was not stopped by it.
+    ending = run(EndsAs(outcome, lambda ctx: os.kill(os.getpid(), signal.SIGTERM)), ctx, "soup.yaml")
+    assert ending == (outcome, None, None)  # nor a reason that names the signal
+
+
+@pytest.mark.parametrize("outcome", [Outcome.SUCCEEDED, Outcome.ABORTED])
+def test_a_run_that_ends_as_its_journal_is_lost_keeps_its_outcome(ctx, outcome):
+    ending = run(EndsAs(outcome, lambda ctx: ctx.journal.path.unlink()), ctx, "soup.yaml")
+    assert ending.outcome is outcome and ctx.journal.failure
+    assert ending.reason is None or "cannot write the journal" not in ending.reason
 
 
 def stuck_motion(closed: list, clock) -> PlannedMotion:
