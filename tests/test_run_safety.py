@@ -24,6 +24,7 @@ import pytest
 import yaml
 
 from conftest import cooking_frames
+from cookbot.errors import CookbotError
 from cookbot.executive.behaviours import StoveAction, Wait
 from cookbot.hal.clocks import VirtualClock
 from cookbot.executive.journal import Journal, JournalFile
@@ -158,6 +159,18 @@ def test_a_second_run_on_the_same_journal_is_refused_before_it_starts(kitchen, t
     assert first.returncode == 130
     events = journal(log)
     assert len({e["run"] for e in events}) == 1 and events[-1]["outcome"] == "preempted"
+
+
+def test_a_journal_file_is_free_for_the_next_run_once_closed_and_closing_twice_is_harmless(tmp_path):
+    first = JournalFile(tmp_path / "run.jsonl")
+    with pytest.raises(CookbotError, match="another cookbot run is writing it"):
+        JournalFile(tmp_path / "run.jsonl")  # held: its lock is per open file, so this process too is refused
+    first.close()
+    first.close()
+    second = JournalFile(tmp_path / "run.jsonl")
+    second.write('{"event": "run_started"}\n')
+    second.close()
+    assert (tmp_path / "run.jsonl").read_text() == '{"event": "run_started"}\n'
 
 
 def test_a_closed_stdout_does_not_turn_success_into_failure(kitchen, tmp_path):
