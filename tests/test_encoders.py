@@ -108,9 +108,10 @@ def test_a_checkpoint_is_found_beside_the_recipe_and_named_by_its_content(tmp_pa
     assert encoder_id("openclip:net.json/net.pt", tmp_path) == f"openclip:net/sha256-{digest}"
 
 
-def test_an_unknown_imagebind_variant_is_named_before_the_package_is_needed():
-    with pytest.raises(CookbotError, match="unknown ImageBind variant 'xl' \\(only 'huge' exists\\)"):
-        load_encoder("imagebind:xl")
+@pytest.mark.parametrize("variant", ["xl", "base"])  # sorting after "huge" and before it
+def test_an_unknown_imagebind_variant_is_named_before_the_package_is_needed(variant):
+    with pytest.raises(CookbotError, match=f"unknown ImageBind variant '{variant}' \\(only 'huge' exists\\)"):
+        load_encoder(f"imagebind:{variant}")
 
 
 def test_the_imagebind_encoder_reports_the_id_its_spec_gives():

@@ -173,6 +173,18 @@ def test_a_journal_file_is_free_for_the_next_run_once_closed_and_closing_twice_i
     assert (tmp_path / "run.jsonl").read_text() == '{"event": "run_started"}\n'
 
 
+def test_a_journal_is_readable_by_all_and_its_times_are_to_the_microsecond(tmp_path):
+    previous = os.umask(0o022)
+    try:
+        journal = Journal(VirtualClock(), tmp_path / "run.jsonl")
+    finally:
+        os.umask(previous)
+    journal.emit("run_started", t=1.23456789)
+    journal.emit("run_finished", outcome="succeeded")
+    assert os.stat(tmp_path / "run.jsonl").st_mode & 0o777 == 0o644
+    assert [e["t"] for e in map(json.loads, (tmp_path / "run.jsonl").read_text().splitlines())] == [1.234568, 0.0]
+
+
 def test_a_closed_stdout_does_not_turn_success_into_failure(kitchen, tmp_path):
     root, hour, _ = kitchen
     log = tmp_path / "piped.jsonl"
