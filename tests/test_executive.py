@@ -140,6 +140,13 @@ def test_run_started_names_the_recipe_backend_and_only_the_params_given(ctx, tmp
     assert "params" not in started[1]
 
 
+def test_a_run_that_recovers_from_a_failed_step_succeeds_without_its_reason(ctx):
+    root = Fallback("root", StoveAction("bad", "nowhere", "high"), StoveAction("on", "back_left", "low"))
+    assert run(root, ctx, "soup.yaml") == (Outcome.SUCCEEDED, None, None)
+    assert any("no burner 'nowhere'" in e.get("reason", "") for e in ctx.journal.events)  # the step's failure is kept
+    assert "reason" not in ctx.journal.events[-1]
+
+
 class EndsAs(State):
     """Does ``also`` (a signal, the journal lost) in its first tick and ends with ``outcome`` in the same tick."""
 
