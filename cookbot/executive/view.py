@@ -76,7 +76,7 @@ class LiveView:
         table = Table(box=None, show_header=False, title=f"{self.root.label}  t = {self.ctx.now():.1f} s")
         for state in _running_leaves(self.root):
             info = state.progress(self.ctx)
-            bar = ProgressBar(total=1.0, completed=info.get("fraction", 0.0), width=30) if "fraction" in info else ""
+            bar = ProgressBar(total=1.0, completed=info["fraction"], width=30) if "fraction" in info else ""
             value = f"{info['value']:.2f}" if "value" in info else ""
             eta = f"ETA {info['eta']:.0f} s" if info.get("eta") is not None else ""
             table.add_row(state.label, bar, value, eta)
