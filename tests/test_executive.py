@@ -147,6 +147,15 @@ def test_a_run_that_recovers_from_a_failed_step_succeeds_without_its_reason(ctx)
     assert "reason" not in ctx.journal.events[-1]
 
 
+def test_a_step_that_asks_for_no_wake_up_is_polled_as_the_clock_runs(ctx):
+    class UntilOneSecond(State):  # never calls wake_at
+        def tick(self, ctx):
+            return Outcome.SUCCEEDED if ctx.now() >= 1.0 else None
+
+    assert execute(UntilOneSecond("poll"), ctx, lambda: False) is Outcome.SUCCEEDED
+    assert ctx.now() == pytest.approx(1.0, abs=0.2)
+
+
 class EndsAs(State):
     """Does ``also`` (a signal, the journal lost) in its first tick and ends with ``outcome`` in the same tick."""
 

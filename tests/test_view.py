@@ -42,7 +42,7 @@ def test_the_plain_view_prints_one_timed_line_per_notable_event_and_groups_only_
 def test_the_plain_view_shows_a_reading_every_ten_seconds_with_its_eta():
     stream = io.StringIO()
     view = PlainView(stream)
-    for t in range(0, 31, 2):
+    for t in range(0, 31):
         view({"event": "reading", "t": float(t), "recognizer": "water", "average": t / 40,
               "eta": None if t < 20 else 40.0 - t})
     assert stream.getvalue().splitlines() == [
