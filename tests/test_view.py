@@ -24,6 +24,8 @@ EVENTS = [  # (event, the plain view's line or None)
     ({"event": "step_finished", "step": "soup", "kind": "time_limit", "outcome": "aborted"}, "aborted   soup"),
     ({"event": "recognized", "recognizer": "water_boiling", "average": 0.8125}, "fired     water_boiling (average 0.81)"),
     ({"event": "operator_asked", "message": "Is the lid off?"}, "ask       Is the lid off?"),
+    ({"event": "timeout", "step": "3. wait until boiling", "after": 600}, "timeout  step=3. wait until boiling, after=600"),
+    ({"event": "step_cancelled", "step": "4. stir"}, "step_cancelled  step=4. stir"),
     ({"event": "safe_stop", "device": "stove", "done": True}, "safe_stop  device=stove, done=True"),
     ({"event": "run_finished", "outcome": "failed", "reason": "arm stuck"},
      "run_finished  outcome=failed, reason=arm stuck"),
