@@ -156,6 +156,15 @@ def test_a_step_that_asks_for_no_wake_up_is_polled_as_the_clock_runs(ctx):
     assert ctx.now() == pytest.approx(1.0, abs=0.2)
 
 
+def test_every_journal_line_goes_to_each_listener_as_written(tmp_path):
+    heard, also = [], []
+    journal = Journal(VirtualClock(), tmp_path / "run.jsonl", listeners=[heard.append, also.append])
+    journal.emit("run_started", recipe="soup.yaml")
+    journal.emit("run_finished", outcome="succeeded")
+    written = [json.loads(line) for line in (tmp_path / "run.jsonl").read_text().splitlines()]
+    assert heard == also == written and [e["event"] for e in heard] == ["run_started", "run_finished"]
+
+
 class EndsAs(State):
     """Does ``also`` (a signal, the journal lost) in its first tick and ends with ``outcome`` in the same tick."""
 
