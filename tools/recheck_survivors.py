@@ -11,12 +11,14 @@ that no longer applies is *stale*: its code has changed, and a
     python tools/recheck_survivors.py SESSION -- PYTEST_ARGS...   (from the repository root)
 
 Prints one line per survivor (killed, SURVIVED or stale, its line and
-change) and the counts. Nothing else may change the working tree
+change) and the counts. Tests that run past ``TIMEOUT`` seconds (120 unless
+set) kill the mutant, as in ``tools/mutation.sh``. Nothing else may change the working tree
 meanwhile: the tests import the mutated file.
 """
 
 from __future__ import annotations
 
+import os
 import signal
 import sqlite3
 import subprocess
@@ -93,9 +95,12 @@ def main(argv: list[str]) -> int:
     session, tests = argv[0], argv[2:]
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))  # restore the file on a kill too
 
-    def tests_fail() -> bool:
+    def tests_fail() -> bool:  # a hang is a kill, as in cosmic-ray: past TIMEOUT seconds (default 120)
         run = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
-        return subprocess.run(run, capture_output=True).returncode != 0
+        try:
+            return subprocess.run(run, capture_output=True, timeout=float(os.environ.get("TIMEOUT", 120))).returncode != 0
+        except subprocess.TimeoutExpired:
+            return True
 
     counts: Counter[str] = Counter()
     for row, diff in survivors(session):
