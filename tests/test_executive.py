@@ -228,6 +228,29 @@ def test_safe_stop_gives_up_on_a_safe_pose_that_never_ends_after_the_burners_are
     assert set(ctx.backend.stove.power.values()) == {"off"} and closed == [start + SAFE_POSE_SECONDS]
 
 
+def test_safe_stop_reports_a_safe_pose_that_fails_with_the_robot_s_reason(ctx):
+    from cookbot.hal.motions import Finished
+
+    ctx.backend.robot.safe_pose = lambda: Finished("the left arm is blocked")
+    safe_stop(ctx.backend, ctx.journal)
+    assert [(e["device"], e["done"], e.get("reason")) for e in ctx.journal.events if e["event"] == "safe_stop"] == [
+        ("stove", True, None), ("robot", False, "the left arm is blocked")]
+
+
+def test_a_motion_on_a_clock_that_has_stopped_is_given_up_after_as_much_wall_time(ctx):
+    class StoppedClock:  # time no longer passes (a sim that has died): the wall deadline must end the wait
+        def now(self):
+            return 5.0
+
+        def sleep_until(self, t):
+            time.sleep(0.01)
+
+    ctx.backend.clock, closed, wall = StoppedClock(), [], time.monotonic()
+    with pytest.raises(HardwareFault, match="did not end within 0.3 s"):
+        settle(ctx.backend, stuck_motion(closed, ctx.backend.clock), 0.3)
+    assert 0.3 <= time.monotonic() - wall < 3 and closed == [5.0]
+
+
 def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
     class Buggy(State):
         def tick(self, ctx):
