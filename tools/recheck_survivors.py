@@ -12,8 +12,8 @@ that no longer applies is *stale*: its code has changed, and a
 
 Prints one line per survivor (killed, SURVIVED or stale, its line and
 change) and the counts. Tests that run past ``TIMEOUT`` seconds (120 unless
-set) kill the mutant, as in ``tools/mutation.sh``. Nothing else may change the working tree
-meanwhile: the tests import the mutated file.
+set) kill the mutant, as in ``tools/mutation.sh``. Nothing else may change
+the working tree meanwhile: the tests import the mutated file.
 """
 
 from __future__ import annotations
@@ -46,18 +46,14 @@ def _hunks(diff: str) -> tuple[Path, list[list[tuple[str, str]]]]:
         if line.startswith("+++ "):
             path = Path(line[4:].strip().removeprefix("b/"))
         elif line.startswith("@@"):
-            hunks.append(["", "", "", ""])  # before and after, with context and without
-        elif hunks and line[:1] in " -+":
-            kind, text, hunk = line[0], line[1:], hunks[-1]
-            if kind != "+":
-                hunk[0] += text
-            if kind != "-":
-                hunk[1] += text
-            if kind == "-":
-                hunk[2] += text
-            if kind == "+":
-                hunk[3] += text
-    return path, [[(h[0], h[1]), (h[2], h[3])] for h in hunks]
+            hunks.append([])
+        elif hunks and line[:1] in (" ", "-", "+"):
+            hunks[-1].append((line[0], line[1:]))
+
+    def text(hunk: list[tuple[str, str]], kinds: str) -> str:
+        return "".join(line for kind, line in hunk if kind in kinds)
+
+    return path, [[(text(h, " -"), text(h, " +")), (text(h, "-"), text(h, "+"))] for h in hunks]
 
 
 def recheck(diff: str, tests_fail: Callable[[], bool]) -> str:
@@ -85,7 +81,7 @@ def recheck(diff: str, tests_fail: Callable[[], bool]) -> str:
 def change(diff: str) -> str:
     """The diff's removed and added lines, on one line."""
     return " || ".join(f"{line[0]} {line[1:].strip()}" for line in diff.splitlines()
-                       if line[:1] in "+-" and not line.startswith(("+++", "---")))
+                       if line.startswith(("+", "-")) and not line.startswith(("+++", "---")))
 
 
 def main(argv: list[str]) -> int:
@@ -93,12 +89,16 @@ def main(argv: list[str]) -> int:
         print(USAGE, file=sys.stderr)
         return 2
     session, tests = argv[0], argv[2:]
+    if not Path(session).is_file():
+        print(f"recheck_survivors: {session}: no such mutation session", file=sys.stderr)
+        return 2
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))  # restore the file on a kill too
 
-    def tests_fail() -> bool:  # a hang is a kill, as in cosmic-ray: past TIMEOUT seconds (default 120)
+    def tests_fail() -> bool:  # a hang is a kill, as in cosmic-ray
         run = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+        timeout = float(os.environ.get("TIMEOUT", 120))
         try:
-            return subprocess.run(run, capture_output=True, timeout=float(os.environ.get("TIMEOUT", 120))).returncode != 0
+            return subprocess.run(run, capture_output=True, timeout=timeout).returncode != 0
         except subprocess.TimeoutExpired:
             return True
 

@@ -239,8 +239,8 @@ def fit_sigmoids(
     options = dict(max_iterations=max_iterations, tolerance=tolerance, step_tolerance=step_tolerance)
     alpha, beta = _coarse_fit(curves, t)
     alpha, beta, sse = _levenberg_marquardt(curves, t, alpha, beta, **options)
-    other_alpha, other = _other_valley(curves, t, alpha, beta)
-    other = np.flatnonzero(other)
+    other_alpha, beaten = _other_valley(curves, t, alpha, beta)
+    other = np.flatnonzero(beaten)
     if other.size:
         # Refitted from the other valley's slope, kept where it ends better.
         a, b, e = _levenberg_marquardt(curves[other], t, other_alpha[other], beta[other], **options)
