@@ -61,7 +61,7 @@ declare -A TESTS=(
   [perception/optimize.py]="tests/test_optimize.py"
   [perception/sigmoid.py]="tests/test_sigmoid.py"
   [perception/similarity.py]="tests/test_similarity.py"
-  [perception/synthetic.py]="tests/test_sigmoid.py tests/test_recognizer.py"
+  [perception/synthetic.py]="tests/test_synthetic.py tests/test_sigmoid.py tests/test_recognizer.py"
   [perception/prompts.py]="tests/test_prompts.py"
   [perception/watcher.py]="tests/test_watcher.py tests/test_behaviours.py"
   [perception/encoding.py]="tests/test_encoding.py"
@@ -83,7 +83,8 @@ declare -A TESTS=(
 )
 # Module -> a quicker selection of TESTS for the first pass (see above): test_sigmoid.py
 # without its slowest property test (300 hypothesis examples, 7 of its 11 s);
-# test_recipes.py without the tests that start the CLI in a subprocess (7 of its 9 s).
+# test_recipes.py without the tests that start the CLI in a subprocess (7 of its 9 s);
+# synthetic.py's own tests (1 s) before the recognition tests that use its data.
 recipes=tests/test_recipes.py
 recipes_in_process="$recipes --deselect $recipes::test_validate_prints_every_error_as_file_line_column_and_exits_2 \
 --deselect $recipes::test_a_valid_recipe_gets_a_one_line_summary \
@@ -92,6 +93,7 @@ recipes_in_process="$recipes --deselect $recipes::test_validate_prints_every_err
 --deselect $recipes::test_validate_run_and_graph_take_set_from_the_command_line"
 declare -A FAST=(
   [perception/sigmoid.py]="tests/test_sigmoid.py --deselect tests/test_sigmoid.py::test_fit_is_never_worse_than_the_reference"
+  [perception/synthetic.py]="tests/test_synthetic.py"
   [executive/graph.py]="$recipes_in_process"
   [recipe/compiler.py]="$recipes_in_process"
 )

@@ -53,7 +53,7 @@ def synthetic_similarities(
     informative = prompts_rng.choice(n_prompts, size=max(n_prompts // 6, 1), replace=False)
     gain[informative] = prompts_rng.uniform(0.02, 0.05, informative.size)
     others = np.setdiff1d(np.arange(n_prompts), informative)
-    drifting = prompts_rng.choice(others, size=min(n_prompts // 5, others.size), replace=False)
+    drifting = prompts_rng.choice(others, size=n_prompts // 5, replace=False)
     base = prompts_rng.uniform(0.18, 0.28, n_prompts)
     rng = np.random.default_rng([prompt_seed, seed])
     state = progress(np.arange(n_frames) / max(n_frames - 1, 1))
