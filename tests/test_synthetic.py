@@ -53,8 +53,27 @@ def test_frames_prompts_rate_and_the_end_of_the_change_are_as_asked():
     data.validate()
 
 
+def test_the_defaults_are_a_late_change_over_3000_frames_of_50_prompts_at_10_fps():
+    data = synthetic_similarities()
+    assert data.similarities.shape == (3000, 50) and data.fps == 10.0
+    assert data.t_data == pytest.approx(0.9 * 2999 / 10.0)
+    assert np.array_equal(data.similarities, synthetic_similarities("late", seed=0, prompt_seed=0).similarities)
+
+
 def test_one_frame_is_the_state_before_the_change():
-    assert synthetic_similarities("gradual", n_frames=1, n_prompts=3).similarities.shape == (1, 3)
+    data = synthetic_similarities("gradual", n_frames=1, n_prompts=3)
+    assert data.similarities.shape == (1, 3) and np.all(np.isfinite(data.similarities))
+
+
+def test_the_first_frame_is_the_start_of_the_shape_and_the_last_its_end():
+    # Each prompt's gain (its similarity's rise from state 0 to 1) from two-frame recordings,
+    # then the mean rise of the responders at each frame of an 11-frame late change, over it.
+    two = _recordings(400, n_frames=2).mean(axis=0)
+    gain = two[1] - two[0]
+    responders = np.abs(gain) > 0.012
+    eleven = _recordings(400, "late", n_frames=11).mean(axis=0)
+    progress = ((eleven - eleven[0])[:, responders] / gain[responders]).mean(axis=1)
+    assert progress == pytest.approx(SHAPES["late"][0](np.arange(11) / 10), abs=0.03)
 
 
 def test_seed_draws_a_new_recording_and_prompt_seed_a_new_prompt_set():
