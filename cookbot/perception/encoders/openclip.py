@@ -101,8 +101,6 @@ class OpenClipEncoder:
         try:
             model, _, preprocess = open_clip.create_model_and_transforms(
                 arch, pretrained=pretrained, precision=precision, device=device)
-        except CookbotError:
-            raise
         except Exception as err:  # hub and network failures come in many types
             if pretrained is not None and not Path(pretrained).is_file():
                 raise CookbotError(_offline_help(arch, weights)) from None
