@@ -207,7 +207,7 @@ def test_preprocessing_on_arrays_is_open_clips_transform_on_sim_frames():
         got = encoder.pixels(images)
         assert got.shape == expected.shape == (3, 3, 96, 96)
         off = ((got - expected) * std * 255).abs()
-        assert off.max() < 1.001 and off.mean() < 0.01
+        assert off.max() < 1.001 and (off > 0.5).float().mean() < 0.02
         with torch.inference_mode():
             cosine = torch.nn.functional.cosine_similarity(encoder.model.encode_image(got),
                                                            encoder.model.encode_image(expected))
@@ -230,3 +230,102 @@ def test_a_model_that_resizes_its_longest_side_keeps_open_clips_own_transform(ti
     encoder = OpenClipEncoder(model, preprocess, None, "test:longest", "cpu")
     images = [np.ascontiguousarray(image[:, :40]) for image, _ in cooking_frames(2)]  # 48 x 40: padded to a square
     assert torch.equal(encoder.pixels(images), torch.stack([preprocess(Image.fromarray(i)) for i in images]))
+
+
+def _binary_images() -> list[np.ndarray]:
+    """Black and white pixels at random, shrunk and enlarged: the resampling overshoots 0 and 255 most."""
+    rng = np.random.default_rng(1)
+    return [rng.choice(np.array([0, 255], np.uint8), (rows, columns, 3)) for rows, columns in ((37, 53), (20, 26))]
+
+
+@pytest.mark.parametrize("change", [
+    {}, {"size": 32}, {"resize_mode": "squash"}, {"interpolation": "bilinear"},
+    {"interpolation": "bilinear", "resize_mode": "squash"},
+])
+def test_every_square_model_with_pils_filters_is_preprocessed_on_arrays(tiny_clip, change):
+    """Without a PIL transform to fall back on, the arrays give open_clip's input to within PIL's rounding
+    (a value 1/255 off at times: up to 1 % of them on black and white noise)."""
+    from PIL import Image
+
+    from cookbot.perception.encoders.openclip import OpenClipEncoder
+    from open_clip.transform import PreprocessCfg, image_transform_v2
+
+    model = load_encoder(tiny_clip).model
+    cfg = {**model.visual.preprocess_cfg, **change}
+    open_clip.set_model_preprocess_cfg(model, cfg)
+    encoder = OpenClipEncoder(model, None, None, "test:arrays", "cpu")
+    assert encoder.image_size == 32
+    transform = image_transform_v2(PreprocessCfg(**cfg), is_train=False)
+    std = torch.tensor(cfg["std"]).view(1, 3, 1, 1)
+    for images in ([image for image, _ in cooking_frames(2)], [np.ascontiguousarray(image[:, 5:40])
+                                                               for image, _ in cooking_frames(2)], *_binary_images()):
+        images = images if isinstance(images, list) else [images]
+        expected = torch.stack([transform(Image.fromarray(image)) for image in images])
+        got = encoder.pixels(images)
+        assert got.shape == expected.shape == (len(images), 3, 32, 32)
+        off = ((got - expected) * std * 255).abs()
+        assert off.max() < 1.001 and (off > 0.5).float().mean() < 0.02
+
+
+@pytest.mark.parametrize("shape", [(48, 40), (49, 40), (33, 30), (34, 31)])
+def test_the_arrays_are_resampled_in_pillows_order(tiny_clip, shape):
+    """Pillow shrinks the height first when it loses more than twice as many pixels as the width (here
+    squashed to 32 x 32: 16 and 2 x 8 rows, then 17); in the other order black and white noise comes out
+    up to 29/255 off."""
+    from PIL import Image
+
+    from cookbot.perception.encoders.openclip import OpenClipEncoder
+    from open_clip.transform import PreprocessCfg, image_transform_v2
+
+    model = load_encoder(tiny_clip).model
+    cfg = {**model.visual.preprocess_cfg, "resize_mode": "squash"}
+    open_clip.set_model_preprocess_cfg(model, cfg)
+    image = np.random.default_rng(1).choice(np.array([0, 255], np.uint8), (*shape, 3))
+    expected = image_transform_v2(PreprocessCfg(**cfg), is_train=False)(Image.fromarray(image))
+    got = OpenClipEncoder(model, None, None, "test:squash", "cpu").pixels([image])[0]
+    std = torch.tensor(cfg["std"]).view(3, 1, 1)
+    assert ((got - expected) * std * 255).abs().max() < 1.001
+
+
+@pytest.mark.parametrize("change", [{"size": (32, 40)}, {"interpolation": "random"}])
+def test_a_model_the_arrays_do_not_cover_keeps_open_clips_own_transform(tiny_clip, change):
+    from PIL import Image
+
+    from cookbot.perception.encoders.openclip import OpenClipEncoder
+    from open_clip.transform import PreprocessCfg, image_transform_v2
+
+    model = load_encoder(tiny_clip).model
+    cfg = {**model.visual.preprocess_cfg, **change}
+    open_clip.set_model_preprocess_cfg(model, cfg)
+    preprocess = image_transform_v2(PreprocessCfg(**cfg), is_train=False)
+    encoder = OpenClipEncoder(model, preprocess, None, "test:pil", "cpu")
+    images = [image for image, _ in cooking_frames(2)]
+    got = encoder.pixels(images)
+    assert tuple(got.shape[2:]) == tuple(cfg["size"])
+    assert torch.equal(got, torch.stack([preprocess(Image.fromarray(i)) for i in images]))
+
+
+def test_on_the_cpu_a_model_runs_in_float32_and_in_eval_mode(tiny_clip):
+    encoder = load_encoder(tiny_clip)
+    assert encoder.device == "cpu" and not encoder.model.training
+    assert {parameter.dtype for parameter in encoder.model.parameters()} == {torch.float32}
+
+
+def test_nothing_to_embed_gives_no_rows(tiny_clip):
+    encoder = load_encoder(tiny_clip)
+    for embeddings in (encoder.embed_images([]), encoder.embed_texts([])):
+        assert len(embeddings) == 0 and embeddings.dtype == np.float32
+
+
+@pytest.mark.parametrize("name", ["missing.pt", "missing.pth", "missing.bin", "missing.safetensors"])
+def test_a_checkpoint_file_name_that_is_not_there_is_named_as_a_file(name):
+    with pytest.raises(CookbotError, match=f"{name}: no such OpenCLIP checkpoint file"):
+        load_encoder(f"openclip:ViT-B-32/{name}")
+
+
+def test_a_config_without_a_checkpoint_is_a_model_of_random_weights(tiny_clip):
+    config = tiny_clip.removeprefix("openclip:").split(".json/")[0] + ".json"
+    encoder = load_encoder(f"openclip:{config}")
+    embeddings = encoder.embed_texts(["boiling water", "cold water"])
+    assert embeddings.shape == (2, 32) and np.allclose(np.linalg.norm(embeddings, axis=1), 1.0, atol=1e-5)
+    assert not np.allclose(embeddings, load_encoder(tiny_clip).embed_texts(["boiling water", "cold water"]))

@@ -154,11 +154,12 @@ class OpenClipEncoder:
             rows, columns = side, int(side * width / short)
         else:
             rows, columns = int(side * height / short), side
-        # Two passes rounding to 8 bits after each, as PIL's resampler (which may take them in the other order:
-        # on camera frames, whole or cropped, that moves no pixel by more than 1/255).
         if (rows, columns) != (height, width):
-            x = (x @ self._matrix(width, columns).T).add_(0.5).floor_().clamp_(0, 255)
-            x = (self._matrix(height, rows) @ x).add_(0.5).floor_().clamp_(0, 255)
+            # Two passes rounding to 8 bits after each, in Pillow's order: the vertical first when the height
+            # shrinks by more than twice as many pixels as the width (the other order moves pixels by up to 8/255).
+            across = lambda image: _to_8_bits(image @ self._matrix(width, columns).T)
+            down = lambda image: _to_8_bits(self._matrix(height, rows) @ image)
+            x = across(down(x)) if height - rows > max(2 * (width - columns), 0) else down(across(x))
         top, left = int(round((rows - side) / 2.0)), int(round((columns - side) / 2.0))
         return x[:, :, top:top + side, left:left + side].mul_(self._scale).add_(self._shift)
 
@@ -171,6 +172,11 @@ class OpenClipEncoder:
     def embed_texts(self, texts: Sequence[str]) -> np.ndarray:
         batches = (self.tokenizer(list(texts[s:s + self.batch_size])) for s in range(0, len(texts), self.batch_size))
         return self._encode(batches, self.model.encode_text)
+
+
+def _to_8_bits(pixels):
+    """Round to the nearest of 0..255 in place, as PIL's resampler stores each pass."""
+    return pixels.add_(0.5).floor_().clamp_(0, 255)
 
 
 def _load_failure(err: Exception) -> str:
