@@ -64,7 +64,7 @@ def test_offline_pretrained_tag_is_one_clear_line(tmp_path):
 
 
 @pytest.mark.parametrize("spec, message", [
-    ("openclip:ViT-B-32/no_such_tag", "no pretrained tag 'no_such_tag' for ViT-B-32"),
+    ("openclip:ViT-B-32/no_such_tag", r"no pretrained tag 'no_such_tag' for ViT-B-32 \(known: [^)]*\bopenai\b"),
     ("openclip:ViT-B-32/missing/checkpoint.pt", "no such OpenCLIP checkpoint file"),
     ("openclip:NoSuchNet/openai", "unknown OpenCLIP architecture 'NoSuchNet'"),
     ("openclip:/nowhere/config.json/x.pt", "no such OpenCLIP model config"),
@@ -301,7 +301,7 @@ def test_a_model_the_arrays_do_not_cover_keeps_open_clips_own_transform(tiny_cli
     encoder = OpenClipEncoder(model, preprocess, None, "test:pil", "cpu")
     images = [image for image, _ in cooking_frames(2)]
     got = encoder.pixels(images)
-    assert tuple(got.shape[2:]) == tuple(cfg["size"])
+    assert tuple(got.shape[2:]) == tuple(cfg["size"]) and encoder.image_size == max(cfg["size"])
     assert torch.equal(got, torch.stack([preprocess(Image.fromarray(i)) for i in images]))
 
 
@@ -329,3 +329,14 @@ def test_a_config_without_a_checkpoint_is_a_model_of_random_weights(tiny_clip):
     embeddings = encoder.embed_texts(["boiling water", "cold water"])
     assert embeddings.shape == (2, 32) and np.allclose(np.linalg.norm(embeddings, axis=1), 1.0, atol=1e-5)
     assert not np.allclose(embeddings, load_encoder(tiny_clip).embed_texts(["boiling water", "cold water"]))
+
+
+def test_a_model_without_pretrained_tags_says_it_knows_none(tiny_clip):
+    with pytest.raises(CookbotError, match=r"no pretrained tag 'openai' for cookbot-test-tiny \(known: none\)"):
+        load_encoder("openclip:cookbot-test-tiny/openai")
+
+
+def test_texts_go_through_in_batches_and_come_back_in_order(tiny_clip):
+    texts = [f"a pot of water, {minutes} minutes on the stove" for minutes in range(7)]
+    one_by_one = np.concatenate([load_encoder(tiny_clip).embed_texts([text]) for text in texts])
+    assert np.allclose(load_encoder(tiny_clip, batch_size=3).embed_texts(texts), one_by_one, atol=1e-6)

@@ -19,11 +19,12 @@ def _offline_help(arch: str, tag: str) -> str:
             f"cache here and set HF_HOME to it, or name a local file: openclip:{arch}/path/to/checkpoint.pt")
 
 
-#: PIL's resampling filters (Resample.c): each one's support in input pixels at scale 1, and its kernel of |x|.
+#: PIL's resampling filters (Resample.c): each one's kernel of |x| in input pixels at scale 1, zero outside
+#: its support (2 and 1), where PIL's bounds on the input pixels of a sample lie.
 _FILTERS = {
-    "bicubic": (2.0, lambda x: np.where(x < 1, (1.5 * x - 2.5) * x * x + 1,
-                                        np.where(x < 2, ((-0.5 * x + 2.5) * x - 4) * x + 2, 0.0))),
-    "bilinear": (1.0, lambda x: np.maximum(1 - x, 0.0)),
+    "bicubic": lambda x: np.where(x < 1, (1.5 * x - 2.5) * x * x + 1,
+                                  np.where(x < 2, ((-0.5 * x + 2.5) * x - 4) * x + 2, 0.0)),
+    "bilinear": lambda x: np.maximum(1 - x, 0.0),
 }
 
 
@@ -31,18 +32,12 @@ def resize_matrix(n_in: int, n_out: int, interpolation: str) -> np.ndarray:
     """The (n_out, n_in) float32 matrix that PIL's resize applies along one axis.
 
     As PIL does: the filter is stretched by the scale when shrinking (its
-    antialiasing), each output sample takes the input pixels PIL's bounds
-    give it, and its weights are normalised to sum to one.
+    antialiasing), and each output sample's weights are normalised to sum to one.
     """
-    support, kernel = _FILTERS[interpolation]
     scale = n_in / n_out
     stretch = max(scale, 1.0)
     centres = (np.arange(n_out) + 0.5) * scale
-    first = np.maximum((centres - support * stretch + 0.5).astype(int), 0)
-    last = np.minimum((centres + support * stretch + 0.5).astype(int), n_in)
-    pixels = np.arange(n_in)
-    inside = (pixels >= first[:, None]) & (pixels < last[:, None])
-    weights = np.where(inside, kernel(np.abs(pixels - centres[:, None] + 0.5) / stretch), 0.0)
+    weights = _FILTERS[interpolation](np.abs(np.arange(n_in) - centres[:, None] + 0.5) / stretch)
     return (weights / weights.sum(axis=1, keepdims=True)).astype(np.float32)
 
 
@@ -63,8 +58,8 @@ class OpenClipEncoder:
         self.id, self.device, self.batch_size = id, device, batch_size
         cfg = self._cfg = model.visual.preprocess_cfg
         size = (cfg["size"], cfg["size"]) if isinstance(cfg["size"], int) else tuple(cfg["size"])
-        #: The side of the (square) images the model takes.
-        self.image_size: int = size[0]
+        #: The side of the square camera frames that fill the model's input: its longer side.
+        self.image_size: int = max(size)
         self._on_arrays = (size[0] == size[1] and cfg["resize_mode"] in ("shortest", "squash")
                            and cfg["interpolation"] in _FILTERS)
         # ToTensor's / 255 and Normalize in one multiply-add
