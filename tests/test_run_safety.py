@@ -28,9 +28,9 @@ from cookbot.errors import CookbotError
 from cookbot.executive.behaviours import StoveAction, Wait
 from cookbot.hal.clocks import VirtualClock
 from cookbot.executive.journal import Journal, JournalFile
-from cookbot.executive.run import run
+from cookbot.executive.run import STOP_SIGNALS, run
 from cookbot.executive.state import Context, Outcome, State
-from cookbot.executive.composites import Sequence
+from cookbot.executive.composites import Parallel, Sequence
 from cookbot.hal.replay import ReplayRobot, ReplayStove
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -237,6 +237,34 @@ def test_a_wait_that_is_not_finite_fails_the_run_instead_of_spinning(tmp_path, w
     ending = run(Sequence("root", [StoveAction("on", "front_left", "high"), Wait("wait", wait)]), ctx, "r.yaml")
     assert ending.outcome is Outcome.FAILED and "every wait must be finite" in ending.reason
     assert set(backend.stove.power.values()) == {"off"} and math.isfinite(backend.clock.now())
+
+
+@pytest.mark.parametrize("first, second", [(float("nan"), float("inf")), (float("inf"), float("nan"))])
+def test_of_two_waits_that_are_not_finite_the_first_is_named(tmp_path, first, second):
+    backend = Backend()
+    ctx = Context(backend, Journal(backend.clock, tmp_path / "j.jsonl"))
+    ending = run(Parallel("both", [Wait("one", first), Wait("two", second)]), ctx, "r.yaml")
+    assert f"wait until t = {first}:" in ending.reason
+
+
+class TwoSignals(State):
+    """Sends the process SIGTERM and then SIGINT within one tick, as a user pressing Ctrl-C after a kill would."""
+
+    def tick(self, ctx):
+        os.kill(os.getpid(), signal.SIGTERM)
+        os.kill(os.getpid(), signal.SIGINT)
+        return Outcome.SUCCEEDED
+
+
+def test_the_first_of_two_stop_signals_stops_the_run_and_the_handlers_are_given_back(tmp_path):
+    before = {s: signal.getsignal(s) for s in STOP_SIGNALS}
+    backend = Backend()
+    ctx = Context(backend, Journal(backend.clock, tmp_path / "j.jsonl"))
+    ending = run(Sequence("root", [StoveAction("on", "front_left", "high"), TwoSignals("kill"), Wait("wait", 60.0)]),
+                 ctx, "r.yaml")
+    assert ending.outcome is Outcome.PREEMPTED and ending.signum == signal.SIGTERM
+    assert ending.reason == "stopped by SIGTERM" and set(backend.stove.power.values()) == {"off"}
+    assert {s: signal.getsignal(s) for s in STOP_SIGNALS} == before  # Ctrl-C interrupts the caller again
 
 
 def test_dev_full_as_the_journal_gives_one_error_line_and_a_safe_stop(kitchen):
