@@ -233,9 +233,11 @@ def test_a_model_that_resizes_its_longest_side_keeps_open_clips_own_transform(ti
 
 
 def _binary_images() -> list[np.ndarray]:
-    """Black and white pixels at random, shrunk and enlarged: the resampling overshoots 0 and 255 most."""
+    """Black and white pixels at random, shrunk, enlarged and in a tall strip (cropped 40 rows from the
+    top): the resampling overshoots 0 and 255 most."""
     rng = np.random.default_rng(1)
-    return [rng.choice(np.array([0, 255], np.uint8), (rows, columns, 3)) for rows, columns in ((37, 53), (20, 26))]
+    return [rng.choice(np.array([0, 255], np.uint8), (rows, columns, 3))
+            for rows, columns in ((37, 53), (20, 26), (70, 20))]
 
 
 @pytest.mark.parametrize("change", [
