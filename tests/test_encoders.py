@@ -289,7 +289,7 @@ def test_the_arrays_are_resampled_in_pillows_order(tiny_clip, shape):
     assert ((got - expected) * std * 255).abs().max() < 1.001
 
 
-@pytest.mark.parametrize("change", [{"size": (32, 40)}, {"interpolation": "random"}])
+@pytest.mark.parametrize("change", [{"size": (32, 40)}, {"size": (40, 32)}, {"interpolation": "random"}])
 def test_a_model_the_arrays_do_not_cover_keeps_open_clips_own_transform(tiny_clip, change):
     from PIL import Image
 
