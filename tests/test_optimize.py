@@ -45,7 +45,16 @@ def test_all_weights_every_prompt_equally():
 
 def test_weights_are_normalised_to_sum_1_and_all_zeros_become_equal_weights():
     assert normalised(np.array([0.0, 2.0, 6.0])).tolist() == [0.0, 0.25, 0.75]
+    assert normalised(np.array([0.1, 0.3])) == pytest.approx([0.25, 0.75])  # a sum below 1 is scaled up
     assert normalised(np.zeros(4)).tolist() == [0.25] * 4
+
+
+def test_evolve_and_optimize_ga_start_from_the_same_seed_by_default():
+    def fitness(weights):
+        return weights[:, 0] - weights[:, 1]
+
+    *_, last = evolve(fitness, 3, SMALL)
+    assert last.tolist() == optimize_ga(fitness, 3, SMALL).tolist() == optimize_ga(fitness, 3, SMALL, seed=0).tolist()
 
 
 def test_toolbox_registers_the_papers_operators():
