@@ -323,6 +323,19 @@ def test_graph_labels_are_escaped_so_a_name_cannot_inject_into_dot_or_mermaid(tm
     assert "sie#quot;ve ]; injected" in states[0] and "a#35;b" in states[1]
 
 
+def test_a_parameter_is_read_as_its_type_at_the_edges_of_its_range():
+    from cookbot.recipe.schema import param_value
+
+    assert param_value("duration", "0s") == 0 and param_value("duration", "24h") == 86400
+    for value in ("-1s", "24h 1s"):
+        with pytest.raises(ValueError, match="a duration is 0 to 24 h"):
+            param_value("duration", value)
+    assert param_value("number", 2.5) == 2.5 and param_value("number", "2.5") == 2.5
+    assert param_value("integer", "8") == 8 and isinstance(param_value("number", 8), float)
+    with pytest.raises(ValueError, match="an integer parameter takes a whole number"):
+        param_value("integer", 2.5)
+
+
 def test_a_long_duration_is_read_to_its_end():
     assert parse_duration("1s " * 300) == 300.0  # positions past 256, where `is` and `==` part for ints
 
@@ -335,6 +348,9 @@ def test_a_long_duration_is_read_to_its_end():
     ([{"stove": {"burner": "", "power": "off"}}], "burner"),
     ([{"wait_until": {"recognizer": "w", "look_at": ""}}], "look_at"),
     ([{"wait_until": {"recognizer": "w", "timeout": 0}}], "timeout"),
+    ([{"repeat": {"steps": [], "max": 2}}], "steps"),
+    ([{"repeat": {"steps": [{"wait": 1}], "until": "w", "look_at": ""}}], "look_at"),
+    ([{"wait": 1, "on_failure": {"steps": []}}], "steps"),
     ([], "steps"),
 ])
 def test_each_step_is_checked_for_its_smallest_form(steps, message):
@@ -348,8 +364,12 @@ def test_the_smallest_forms_are_accepted():
     recipe = Recipe.model_validate({"name": "r", "steps": [
         {"sequence": [{"wait": 1}]}, {"parallel": [[{"wait": 1}], [{"wait": 2}]]},
         {"wait_until": {"recognizer": "w"}}, {"stove": {"burner": "a", "power": "off"}},
-        {"wait_until": {"recognizer": "w", "look_at": "a", "timeout": 0.5}}]})
-    assert len(recipe.steps) == 5 and recipe.steps[4].wait_until.timeout == 0.5
+        {"wait_until": {"recognizer": "w", "look_at": "a", "timeout": 0.5}},
+        {"repeat": {"steps": [{"wait": 1}], "until": "w", "look_at": "a"}, "on_failure": {"steps": [{"wait": 1}]}}]})
+    assert len(recipe.steps) == 6 and recipe.steps[4].wait_until.timeout == 0.5
+    assert recipe.steps[5].repeat.look_at == "a" and len(recipe.steps[5].on_failure.steps) == 1
+    with pytest.raises(ValueError, match="needs"):
+        Recipe.model_validate({"name": "r", "needs": ["pot", ""], "steps": [{"wait": 1}]})
     timeout = recipe_json_schema()["$defs"]["WaitUntilCommand"]["properties"]["timeout"]["anyOf"]
     assert {"type": "number", "exclusiveMinimum": 0, "maximum": 86400} in timeout  # what editors see
 
