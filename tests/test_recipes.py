@@ -334,6 +334,10 @@ def test_a_parameter_is_read_as_its_type_at_the_edges_of_its_range():
     assert param_value("integer", "8") == 8 and isinstance(param_value("number", 8), float)
     with pytest.raises(ValueError, match="an integer parameter takes a whole number"):
         param_value("integer", 2.5)
+    with pytest.raises(ValueError, match=r"^an integer parameter takes a whole number \(got 'many'\)$"):
+        param_value("integer", "many")
+    with pytest.raises(ValueError, match=r"^a number parameter takes a number \(got 'many'\)$"):
+        param_value("number", "many")
 
 
 def test_a_long_duration_is_read_to_its_end():
@@ -349,6 +353,9 @@ def test_a_long_duration_is_read_to_its_end():
     ([{"wait_until": {"recognizer": "w", "look_at": ""}}], "look_at"),
     ([{"wait_until": {"recognizer": "w", "timeout": 0}}], "timeout"),
     ([{"repeat": {"steps": [], "max": 2}}], "steps"),
+    ([{"repeat": {"steps": [{"wait": 1}], "until": ""}}], "until"),
+    ([{"repeat": {"steps": [{"wait": 1}], "max": 2, "look_at": "a", "read": "during"}}], "'look_at' goes with 'until'"),
+    ([{"retry": {"attempts": 2, "steps": []}}], "steps"),
     ([{"repeat": {"steps": [{"wait": 1}], "until": "w", "look_at": ""}}], "look_at"),
     ([{"wait": 1, "on_failure": {"steps": []}}], "steps"),
     ([], "steps"),
@@ -368,6 +375,7 @@ def test_the_smallest_forms_are_accepted():
         {"repeat": {"steps": [{"wait": 1}], "until": "w", "look_at": "a"}, "on_failure": {"steps": [{"wait": 1}]}}]})
     assert len(recipe.steps) == 6 and recipe.steps[4].wait_until.timeout == 0.5
     assert recipe.steps[5].repeat.look_at == "a" and len(recipe.steps[5].on_failure.steps) == 1
+    assert Recipe.model_validate({"name": "r", "needs": ["a"], "steps": [{"wait": 1}]}).needs == ["a"]
     with pytest.raises(ValueError, match="needs"):
         Recipe.model_validate({"name": "r", "needs": ["pot", ""], "steps": [{"wait": 1}]})
     timeout = recipe_json_schema()["$defs"]["WaitUntilCommand"]["properties"]["timeout"]["anyOf"]
