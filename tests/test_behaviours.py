@@ -474,6 +474,35 @@ def test_confirm_asks_the_operator_and_journals_the_answer(ctx):
     assert [(e["answer"], e["by"]) for e in events(ctx, "operator_answered")] == [("yes", "test")]
 
 
+class AnswersYesAfter:
+    """An operator who says yes ``seconds`` of clock time after each question."""
+
+    name = "slow"
+
+    def __init__(self, clock, seconds):
+        self.clock, self.seconds = clock, seconds
+
+    def ask(self, message):
+        operator = self
+
+        class Later:
+            at = self.clock.now() + self.seconds
+
+            @property
+            def answer(self):
+                return True if operator.clock.now() >= self.at else None
+
+        return Later()
+
+
+def test_confirm_notices_a_late_answer_within_a_tenth_of_a_second_and_journals_how_long_it_took(ctx):
+    ctx.backend.clock.sleep_until(7.0)
+    ctx.operator = AnswersYesAfter(ctx.backend.clock, 2.5)
+    outcome, times = drive(Confirm("confirm egg", "Put the egg in the pan"), ctx)
+    assert outcome is Outcome.SUCCEEDED and 9.5 <= times[-1] < 9.6
+    assert [e["after"] for e in events(ctx, "operator_answered")] == [pytest.approx(times[-1] - 7.0, abs=1e-3)]
+
+
 def test_confirm_answered_no_fails_the_step_and_with_no_operator_it_cannot_run(ctx):
     ctx.operator = Says(False)
     state = Confirm("confirm egg", "Put the egg in the pan")
