@@ -150,11 +150,13 @@ class OpenClipEncoder:
         else:
             rows, columns = int(side * height / short), side
         if (rows, columns) != (height, width):
+            across, down = self._matrix(width, columns).T, self._matrix(height, rows)
             # Two passes rounding to 8 bits after each, in Pillow's order: the vertical first when the height
             # shrinks by more than twice as many pixels as the width (the other order moves pixels by up to 8/255).
-            across = lambda image: _to_8_bits(image @ self._matrix(width, columns).T)
-            down = lambda image: _to_8_bits(self._matrix(height, rows) @ image)
-            x = across(down(x)) if height - rows > max(2 * (width - columns), 0) else down(across(x))
+            if height - rows > max(2 * (width - columns), 0):
+                x = _to_8_bits(_to_8_bits(down @ x) @ across)
+            else:
+                x = _to_8_bits(down @ _to_8_bits(x @ across))
         top, left = int(round((rows - side) / 2.0)), int(round((columns - side) / 2.0))
         return x[:, :, top:top + side, left:left + side].mul_(self._scale).add_(self._shift)
 
