@@ -259,9 +259,9 @@ def test_every_square_model_with_pils_filters_is_preprocessed_on_arrays(tiny_cli
     assert encoder.image_size == 32
     transform = image_transform_v2(PreprocessCfg(**cfg), is_train=False)
     std = torch.tensor(cfg["std"]).view(1, 3, 1, 1)
-    for images in ([image for image, _ in cooking_frames(2)], [np.ascontiguousarray(image[:, 5:40])
-                                                               for image, _ in cooking_frames(2)], *_binary_images()):
-        images = images if isinstance(images, list) else [images]
+    frames = [image for image, _ in cooking_frames(2)]
+    crops = [np.ascontiguousarray(image[:, 5:40]) for image in frames]
+    for images in (frames, crops, *([noise] for noise in _binary_images())):
         expected = torch.stack([transform(Image.fromarray(image)) for image in images])
         got = encoder.pixels(images)
         assert got.shape == expected.shape == (len(images), 3, 32, 32)
