@@ -475,24 +475,20 @@ def test_confirm_asks_the_operator_and_journals_the_answer(ctx):
 
 
 class AnswersYesAfter:
-    """An operator who says yes ``seconds`` of clock time after each question."""
+    """An operator who says yes ``seconds`` of clock time after each question (itself the pending answer)."""
 
     name = "slow"
 
     def __init__(self, clock, seconds):
-        self.clock, self.seconds = clock, seconds
+        self.clock, self.seconds, self.at = clock, seconds, None
 
     def ask(self, message):
-        operator = self
+        self.at = self.clock.now() + self.seconds
+        return self
 
-        class Later:
-            at = self.clock.now() + self.seconds
-
-            @property
-            def answer(self):
-                return True if operator.clock.now() >= self.at else None
-
-        return Later()
+    @property
+    def answer(self):
+        return True if self.clock.now() >= self.at else None
 
 
 def test_confirm_notices_a_late_answer_within_a_tenth_of_a_second_and_journals_how_long_it_took(ctx):

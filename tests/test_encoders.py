@@ -217,19 +217,20 @@ def test_preprocessing_on_arrays_is_open_clips_transform_on_sim_frames():
                        atol=1e-6)
 
 
-def test_a_model_that_resizes_its_longest_side_keeps_open_clips_own_transform(tiny_clip):
-    from PIL import Image
-
-    from cookbot.perception.encoders.openclip import OpenClipEncoder
+def _tiny_model_preprocessing(tiny_clip, **change):
+    """The tiny model with ``change`` made to its preprocessing settings, the settings, and open_clip's
+    own transform for them."""
     from open_clip.transform import PreprocessCfg, image_transform_v2
 
     model = load_encoder(tiny_clip).model
-    cfg = {**model.visual.preprocess_cfg, "resize_mode": "longest"}
+    cfg = {**model.visual.preprocess_cfg, **change}
     open_clip.set_model_preprocess_cfg(model, cfg)
-    preprocess = image_transform_v2(PreprocessCfg(**cfg), is_train=False)
-    encoder = OpenClipEncoder(model, preprocess, None, "test:longest", "cpu")
-    images = [np.ascontiguousarray(image[:, :40]) for image, _ in cooking_frames(2)]  # 48 x 40: padded to a square
-    assert torch.equal(encoder.pixels(images), torch.stack([preprocess(Image.fromarray(i)) for i in images]))
+    return model, cfg, image_transform_v2(PreprocessCfg(**cfg), is_train=False)
+
+
+def _levels_off(got, expected, cfg):
+    """How far the model's input ``got`` is from ``expected``, in 8-bit levels of the image."""
+    return ((got - expected) * torch.tensor(cfg["std"]).view(-1, 1, 1) * 255).abs()
 
 
 def _binary_images() -> list[np.ndarray]:
@@ -250,22 +251,17 @@ def test_every_square_model_with_pils_filters_is_preprocessed_on_arrays(tiny_cli
     from PIL import Image
 
     from cookbot.perception.encoders.openclip import OpenClipEncoder
-    from open_clip.transform import PreprocessCfg, image_transform_v2
 
-    model = load_encoder(tiny_clip).model
-    cfg = {**model.visual.preprocess_cfg, **change}
-    open_clip.set_model_preprocess_cfg(model, cfg)
+    model, cfg, transform = _tiny_model_preprocessing(tiny_clip, **change)
     encoder = OpenClipEncoder(model, None, None, "test:arrays", "cpu")
     assert encoder.image_size == 32
-    transform = image_transform_v2(PreprocessCfg(**cfg), is_train=False)
-    std = torch.tensor(cfg["std"]).view(1, 3, 1, 1)
     frames = [image for image, _ in cooking_frames(2)]
     crops = [np.ascontiguousarray(image[:, 5:40]) for image in frames]
     for images in (frames, crops, *([noise] for noise in _binary_images())):
         expected = torch.stack([transform(Image.fromarray(image)) for image in images])
         got = encoder.pixels(images)
         assert got.shape == expected.shape == (len(images), 3, 32, 32)
-        off = ((got - expected) * std * 255).abs()
+        off = _levels_off(got, expected, cfg)
         assert off.max() < 1.001 and (off > 0.5).float().mean() < 0.02
 
 
@@ -277,31 +273,24 @@ def test_the_arrays_are_resampled_in_pillows_order(tiny_clip, shape):
     from PIL import Image
 
     from cookbot.perception.encoders.openclip import OpenClipEncoder
-    from open_clip.transform import PreprocessCfg, image_transform_v2
 
-    model = load_encoder(tiny_clip).model
-    cfg = {**model.visual.preprocess_cfg, "resize_mode": "squash"}
-    open_clip.set_model_preprocess_cfg(model, cfg)
+    model, cfg, transform = _tiny_model_preprocessing(tiny_clip, resize_mode="squash")
     image = np.random.default_rng(1).choice(np.array([0, 255], np.uint8), (*shape, 3))
-    expected = image_transform_v2(PreprocessCfg(**cfg), is_train=False)(Image.fromarray(image))
     got = OpenClipEncoder(model, None, None, "test:squash", "cpu").pixels([image])[0]
-    std = torch.tensor(cfg["std"]).view(3, 1, 1)
-    assert ((got - expected) * std * 255).abs().max() < 1.001
+    assert _levels_off(got, transform(Image.fromarray(image)), cfg).max() < 1.001
 
 
-@pytest.mark.parametrize("change", [{"size": (32, 40)}, {"size": (40, 32)}, {"interpolation": "random"}])
+@pytest.mark.parametrize("change", [
+    {"resize_mode": "longest"}, {"size": (32, 40)}, {"size": (40, 32)}, {"interpolation": "random"},
+])
 def test_a_model_the_arrays_do_not_cover_keeps_open_clips_own_transform(tiny_clip, change):
     from PIL import Image
 
     from cookbot.perception.encoders.openclip import OpenClipEncoder
-    from open_clip.transform import PreprocessCfg, image_transform_v2
 
-    model = load_encoder(tiny_clip).model
-    cfg = {**model.visual.preprocess_cfg, **change}
-    open_clip.set_model_preprocess_cfg(model, cfg)
-    preprocess = image_transform_v2(PreprocessCfg(**cfg), is_train=False)
+    model, cfg, preprocess = _tiny_model_preprocessing(tiny_clip, **change)
     encoder = OpenClipEncoder(model, preprocess, None, "test:pil", "cpu")
-    images = [image for image, _ in cooking_frames(2)]
+    images = [np.ascontiguousarray(image[:, :40]) for image, _ in cooking_frames(2)]  # 48 x 40: longest pads it
     got = encoder.pixels(images)
     assert tuple(got.shape[2:]) == tuple(cfg["size"]) and encoder.image_size == max(cfg["size"])
     assert torch.equal(got, torch.stack([preprocess(Image.fromarray(i)) for i in images]))
