@@ -1,3 +1,6 @@
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -107,6 +110,23 @@ def test_fits_that_property_runs_found_worse_than_the_reference(curve):
     y = scaled_curve(*curve)
     fit = fit_sigmoids(y)
     assert _within_reference(fit, 0, y), (fit.alpha, fit.beta, fit.sigma, fit_sigmoid_scipy(y))
+
+
+#: Curves drawn as `scaled_curves` draws them whose first Levenberg-Marquardt pass ends above the
+#: least-squares optimum, with that optimum as `tools/hard_curves.py`'s global search found it: a
+#: few of each shape and each refit without which the fit would miss too.
+HARD_CURVES = json.loads((Path(__file__).parent / "data" / "hard_curves.json").read_text())["curves"]
+
+
+@pytest.mark.parametrize("hard", HARD_CURVES, ids=lambda hard: "{}-{}".format(*hard["curve"][:2]).replace(" ", "-"))
+def test_every_hard_curve_is_fitted_at_its_optimum(hard):
+    """At most 1e-6 of the optimum's squared error above it, on the bounds, with the sigma of its
+    parameters (unless both are within 1e-5 rms: a step fits ever better as alpha grows)."""
+    y = scaled_curve(*hard["curve"])
+    fit = fit_sigmoids(y)
+    error = float(np.sum((y - sigmoid(frame_index(y.size), fit.alpha[0], fit.beta[0])) ** 2))
+    assert error <= hard["optimum"] * (1 + 1e-6) + 1e-10 * y.size, (error, hard)
+    assert fit.alpha[0] >= 0 and fit.beta[0] >= 0 and fit.sigma[0] == pytest.approx(np.sqrt(error / y.size), rel=1e-7)
 
 
 def test_batched_fit_of_a_mixed_batch_is_never_worse_than_the_reference():
@@ -241,8 +261,6 @@ def test_fit_of_a_real_recordings_curves_is_never_worse_than_the_reference():
     # `cookbot encode` of `cookbot sim record --scenario butter_melting --seed 0` with
     # openclip:cookbot-sim and weights/prompts/butter.yaml: every single prompt (ONE's
     # candidates), equal weights (ALL) and random weights (a GA population).
-    from pathlib import Path
-
     from cookbot.perception.similarity import load_similarities
 
     data = load_similarities(Path(__file__).parent / "data" / "butter_melting_0.npz")
@@ -376,10 +394,25 @@ def test_a_refit_from_the_other_valley_is_kept_only_where_it_ends_better(monkeyp
     import cookbot.perception.sigmoid as module
 
     curves, alpha, beta = _clean_batch(300)
-    monkeypatch.setattr(module, "_other_valley", lambda curves, t, a, b: (a * 1e4, np.ones(len(a), bool)))
+    monkeypatch.setattr(module, "_other_valley", lambda curves, t, a, b: (a * 1e4, b, np.ones(len(a), bool)))
     monkeypatch.setattr(module, "_doubtful", lambda curves, a, b, sse: np.zeros(len(a), bool))
     fit = fit_sigmoids(curves)
     assert fit.alpha == pytest.approx(alpha, rel=1e-9) and fit.beta == pytest.approx(beta, rel=1e-9)
+
+
+def test_the_other_valley_is_looked_for_at_the_centre_of_the_curves_best_step():
+    """A gentle fit of a step is offered the step itself: its centre half way between the probe's
+    samples around it (every 10th frame of 1000), 0 for a curve risen before its first frame and
+    half a stride past the last sample for one that never rises, each with the narrowest width."""
+    from cookbot.perception.sigmoid import _other_valley
+
+    t = frame_index(1000)
+    curves = np.stack([(t > 700.3).astype(float), np.ones(1000), np.zeros(1000), (t > 995.0).astype(float)])
+    alpha, beta, beaten = _other_valley(curves, t, np.full(4, 0.001), np.full(4, 500.0))
+    assert beta.tolist() == [696.0, 0.0, 996.0, 996.0] and alpha.tolist() == [2.0] * 4 and beaten.all()
+    # A fit the probe cannot better keeps its valley.
+    _, _, beaten = _other_valley(sigmoid(t, 0.02, 400.0)[None], t, np.array([0.02]), np.array([400.0]))
+    assert not beaten[0]
 
 
 def test_three_iterations_fit_a_clean_sigmoid():

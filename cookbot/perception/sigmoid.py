@@ -239,11 +239,11 @@ def fit_sigmoids(
     options = dict(max_iterations=max_iterations, tolerance=tolerance, step_tolerance=step_tolerance)
     alpha, beta = _coarse_fit(curves, t)
     alpha, beta, sse = _levenberg_marquardt(curves, t, alpha, beta, **options)
-    other_alpha, beaten = _other_valley(curves, t, alpha, beta)
+    other_alpha, other_beta, beaten = _other_valley(curves, t, alpha, beta)
     other = np.flatnonzero(beaten)
     if other.size:
-        # Refitted from the other valley's slope, kept where it ends better.
-        a, b, e = _levenberg_marquardt(curves[other], t, other_alpha[other], beta[other], **options)
+        # Refitted from the other valley, kept where it ends better.
+        a, b, e = _levenberg_marquardt(curves[other], t, other_alpha[other], other_beta[other], **options)
         better = e < sse[other]
         alpha[other[better]], beta[other[better]], sse[other[better]] = a[better], b[better], e[better]
     doubtful = np.flatnonzero(_doubtful(curves, alpha, beta, sse))
@@ -276,33 +276,50 @@ def _doubtful(curves: np.ndarray, alpha: np.ndarray, beta: np.ndarray, sse: np.n
             | (sse > 0.5 * variance))
 
 
-#: The slopes, as multiples of a fit's, that `_other_valley` tries at the fit's centre, and on
+#: The slopes, as multiples of a fit's, that `_other_valley` tries at the fit's centre; the
+#: sigmoids' widths, in frames, that it tries at the centre of the curve's best step; and on
 #: about how many frames.
 _SLOPE_FACTORS = np.array([1 / 16, 1 / 4, 4.0, 16.0])
+_STEP_WIDTHS = np.array([2.0, 8.0, 32.0, 128.0])
 _PROBE_POINTS = 100
 
 
 def _other_valley(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray,
-                  beta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The best of the `_SLOPE_FACTORS` slopes at each fit's centre, and whether its
-    sigmoid fits the curve better than the fit, judged on a sample of frames.
+                  beta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The best of the sigmoids `_SLOPE_FACTORS` steeper or gentler than each fit at its
+    centre and of those `_STEP_WIDTHS` wide at the centre of the curve's best step from 0
+    to 1, and whether it fits the curve better than the fit, judged on a sample of frames.
 
     A step from a plateau that no sigmoid reaches (a level of 0.46, then 1) has
     two valleys, a gentle slope across the plateau and a steep one at the step,
     and a noisy rise can have them too; a fit ends in the one its start leads
-    to even where the other is lower, and nothing about it looks doubtful.
-    The five errors on `_PROBE_POINTS` of the frames, in float32 and with
+    to even where the other is lower, and nothing about it looks doubtful. The
+    steep valley may lie far from the gentle one's centre (a step near the last
+    frame, a gentle fit centred beyond it), where the step's centre finds it.
+    The errors on `_PROBE_POINTS` of the frames, in float32 and with
     ``2 r = 2 y - 1 - tanh(alpha (t - beta) / 2)``, cost a tenth of a full
     evaluation of a long curve.
     """
     stride = max(1, curves.shape[1] // _PROBE_POINTS)
     levels = (2 * curves[:, ::stride] - 1).astype(np.float32)
-    half_offsets = ((t[::stride] - beta[:, None]) / 2).astype(np.float32)
-    slopes = np.concatenate([[1.0], _SLOPE_FACTORS])[:, None] * alpha  # the fit's own slope first
+    frames = t[::stride]
+    # The step from 0 to 1 just before sample k (k = 0..n): the squared errors of the samples
+    # before it (at 0, a level of -1) and from it on (at 1), as running sums; its centre
+    # half way between samples, 0 before the first and half a stride after the last.
+    zero = np.zeros((len(curves), 1), dtype=np.float32)
+    below = np.concatenate([zero, np.cumsum((levels + 1) ** 2, axis=1)], axis=1)
+    above = np.concatenate([np.cumsum(((levels - 1) ** 2)[:, ::-1], axis=1)[:, ::-1], zero], axis=1)
+    edges = np.concatenate([[0.0], (frames[1:] + frames[:-1]) / 2, [frames[-1] + stride / 2]])
+    step_beta = edges[np.argmin(below + above, axis=1)]
+    slopes = np.concatenate([np.concatenate([[1.0], _SLOPE_FACTORS])[:, None] * alpha,  # the fit's own slope first
+                             np.repeat(4.0 / _STEP_WIDTHS[:, None], len(curves), axis=1)])
+    centres = np.concatenate([np.repeat(beta[None], 1 + _SLOPE_FACTORS.size, axis=0),
+                              np.repeat(step_beta[None], _STEP_WIDTHS.size, axis=0)])
+    half_offsets = ((frames[None, None, :] - centres[:, :, None]) / 2).astype(np.float32)
     residuals = levels - np.tanh(slopes[:, :, None].astype(np.float32) * half_offsets)
     errors = np.einsum("kij,kij->ki", residuals, residuals)
     best, curve = 1 + np.argmin(errors[1:], axis=0), np.arange(len(curves))
-    return slopes[best, curve], errors[best, curve] < errors[0]
+    return slopes[best, curve], centres[best, curve], errors[best, curve] < errors[0]
 
 
 #: The steepest slope (per frame) a fit may end on before `_doubtful` doubts it.
