@@ -129,6 +129,27 @@ def test_every_hard_curve_is_fitted_at_its_optimum(hard):
     assert fit.alpha[0] >= 0 and fit.beta[0] >= 0 and fit.sigma[0] == pytest.approx(np.sqrt(error / y.size), rel=1e-7)
 
 
+def test_the_hard_curves_optima_are_found_where_a_local_fit_misses_them():
+    """`tools/hard_curves.py`'s global search: a clean sigmoid's own parameters, and on a noisy step
+    near the last frame the steep fit 8 % below scipy's, which the fit reaches only through the
+    other valley's refit."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("hard_curves", Path(__file__).parents[1] / "tools" / "hard_curves.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    optimum, alpha, beta = tool.best_known(sigmoid(frame_index(500), 0.05, 320.0), starts=[])
+    assert optimum < 1e-15 and (alpha, beta) == (pytest.approx(0.05, rel=1e-6), pytest.approx(320.0, rel=1e-6))
+    late = next(hard for hard in HARD_CURVES if hard["curve"][:2] == ["late", 1154])
+    y = scaled_curve(*late["curve"])
+    reference = fit_sigmoid_scipy(y)
+    optimum, alpha, beta = tool.best_known(y, starts=[])
+    assert optimum < 0.95 * reference.sigma ** 2 * y.size and alpha > 10 * reference.alpha
+    record = tool.examine(tuple(late["curve"]), margin=1e-6)
+    assert record["optimum"] == pytest.approx(late["optimum"], rel=1e-9)
+    assert not record["missed"] and record["needs"] == ["other valley"]
+
+
 def test_batched_fit_of_a_mixed_batch_is_never_worse_than_the_reference():
     # Many curves in one call, as the GA fits them: a curve's neighbours in the
     # batch must not change where its fit ends.

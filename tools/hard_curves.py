@@ -1,4 +1,4 @@
-"""Search for curves on which `fit_sigmoids` misses the least-squares optimum, for the tests.
+r"""Search for curves on which `fit_sigmoids` misses the least-squares optimum, for the tests.
 
 The property test `test_fit_is_never_worse_than_the_reference` compares each fit with scipy's,
 which is itself a local method from a poor start: where both miss the optimum that test cannot
@@ -10,8 +10,8 @@ kind whose first Levenberg-Marquardt pass does (each kind a shape and the refits
 the fit would miss too). `test_every_hard_curve_is_fitted_at_its_optimum` reads the file; a
 curve the fit misses fails it until the fitter is mended.
 
-    .venv/bin/python tools/hard_curves.py --curves 3000 --seed 1 --jobs 2 \\
-        --keep tests/data/hard_curves.json > /tmp/hard_curves.json   # then move it over the corpus
+    .venv/bin/python tools/hard_curves.py --curves 3000 --seed 2 --jobs 2 --keep tests/data/hard_curves.json \
+        > /tmp/hard_curves.json && mv /tmp/hard_curves.json tests/data/
 
 A curve once in the corpus stays (``--keep``): it is a case the fit once missed or needed a
 refit for, and its optimum can only be lowered by a later search.
