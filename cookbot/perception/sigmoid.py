@@ -277,8 +277,9 @@ def _doubtful(curves: np.ndarray, alpha: np.ndarray, beta: np.ndarray, sse: np.n
 
 
 #: The slopes, as multiples of a fit's, that `_other_valley` tries at the fit's centre; the
-#: sigmoids' widths, in frames, that it tries at the centre of the curve's best step; and on
-#: about how many frames.
+#: widths, in frames, of the sigmoids it tries at the centre of the curve's best step (a rise
+#: from 0 to 1 in ``w`` frames at the centre's slope: ``alpha = 4 / w``); and on about how
+#: many frames.
 _SLOPE_FACTORS = np.array([1 / 16, 1 / 4, 4.0, 16.0])
 _STEP_WIDTHS = np.array([2.0, 8.0, 32.0, 128.0])
 _PROBE_POINTS = 100
@@ -311,13 +312,17 @@ def _other_valley(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray,
     above = np.concatenate([np.cumsum(((levels - 1) ** 2)[:, ::-1], axis=1)[:, ::-1], zero], axis=1)
     edges = np.concatenate([[0.0], (frames[1:] + frames[:-1]) / 2, [frames[-1] + stride / 2]])
     step_beta = edges[np.argmin(below + above, axis=1)]
-    slopes = np.concatenate([np.concatenate([[1.0], _SLOPE_FACTORS])[:, None] * alpha,  # the fit's own slope first
-                             np.repeat(4.0 / _STEP_WIDTHS[:, None], len(curves), axis=1)])
-    centres = np.concatenate([np.repeat(beta[None], 1 + _SLOPE_FACTORS.size, axis=0),
-                              np.repeat(step_beta[None], _STEP_WIDTHS.size, axis=0)])
-    half_offsets = ((frames[None, None, :] - centres[:, :, None]) / 2).astype(np.float32)
-    residuals = levels - np.tanh(slopes[:, :, None].astype(np.float32) * half_offsets)
-    errors = np.einsum("kij,kij->ki", residuals, residuals)
+
+    def probe_errors(slopes: np.ndarray, centres: np.ndarray) -> np.ndarray:
+        half_offsets = ((frames - centres[:, None]) / 2).astype(np.float32)
+        residuals = levels - np.tanh(slopes[:, :, None].astype(np.float32) * half_offsets)
+        return np.einsum("kij,kij->ki", residuals, residuals)
+
+    own = np.concatenate([[1.0], _SLOPE_FACTORS])[:, None] * alpha  # the fit's own slope first
+    stepped = np.broadcast_to(4.0 / _STEP_WIDTHS[:, None], (_STEP_WIDTHS.size, len(curves)))
+    slopes = np.concatenate([own, stepped])
+    centres = np.concatenate([np.broadcast_to(beta, own.shape), np.broadcast_to(step_beta, stepped.shape)])
+    errors = np.concatenate([probe_errors(own, beta), probe_errors(stepped, step_beta)])
     best, curve = 1 + np.argmin(errors[1:], axis=0), np.arange(len(curves))
     return slopes[best, curve], centres[best, curve], errors[best, curve] < errors[0]
 
