@@ -105,7 +105,13 @@ def test_fit_is_never_worse_than_the_reference(curve):
     ("rising", 256, 0.9618975333276837, 0.3143568716038688, 21, 3271853286),
     # A step at the last frame: both fits exact to 1e-6 rms, scipy's 15 times closer.
     ("step", 2788, 0.9999999999, 0.0, 1, 0),
-], ids=["step-764", "step-463", "near-step-20", "rising-256", "last-frame-step"])
+    # Flat curves without noise, min-max scaled rounding error: a level, a dip, then a rise to 1, whose
+    # steep valley lies past the gentle fit's centre (18 frames on the second): 33 % and 1 % above scipy's
+    # error before the other valley was looked for at the curve's best step, the second still with
+    # sigmoids 2, 8, 32 and 128 frames wide tried there.
+    ("flat", 284, 0.6967863944637107, 0.0, 14, 0),
+    ("flat", 200, 0.8699170826668836, 0.0, 27, 0),
+], ids=["step-764", "step-463", "near-step-20", "rising-256", "last-frame-step", "flat-284", "flat-200"])
 def test_fits_that_property_runs_found_worse_than_the_reference(curve):
     y = scaled_curve(*curve)
     fit = fit_sigmoids(y)

@@ -281,7 +281,7 @@ def _doubtful(curves: np.ndarray, alpha: np.ndarray, beta: np.ndarray, sse: np.n
 #: from 0 to 1 in ``w`` frames at the centre's slope: ``alpha = 4 / w``); and on about how
 #: many frames.
 _SLOPE_FACTORS = np.array([1 / 16, 1 / 4, 4.0, 16.0])
-_STEP_WIDTHS = np.array([2.0, 8.0, 32.0, 128.0])
+_STEP_WIDTHS = 2.0 ** np.arange(1, 8)  # 2, 4, ..., 128
 _PROBE_POINTS = 100
 
 
