@@ -437,6 +437,14 @@ def test_the_other_valley_is_looked_for_at_the_centre_of_the_curves_best_step():
     curves = np.stack([(t > 700.3).astype(float), np.ones(1000), np.zeros(1000), (t > 995.0).astype(float)])
     alpha, beta, beaten = _other_valley(curves, t, np.full(4, 0.001), np.full(4, 500.0))
     assert beta.tolist() == [696.0, 0.0, 996.0, 996.0] and alpha.tolist() == [2.0] * 4 and beaten.all()
+    # The best step in least squares, not the first crossing of 1/2: levels 0.2 up to frame 300, 0.7 to
+    # 400, 0.4 to 500, then 1 (each sample costs y^2 before the step, (1 - y)^2 after it).
+    levels = np.select([t <= 300, t <= 400, t <= 500], [0.2, 0.7, 0.4], 1.0)
+    _, beta, _ = _other_valley(levels[None], t, np.array([0.001]), np.array([900.0]))
+    assert beta.tolist() == [296.0]
+    levels = np.select([t <= 300, t <= 400, t <= 500], [0.2, 0.7, 0.2], 1.0)  # now the dip outweighs the rise
+    _, beta, _ = _other_valley(levels[None], t, np.array([0.001]), np.array([900.0]))
+    assert beta.tolist() == [496.0]
     # A fit the probe cannot better keeps its valley.
     _, _, beaten = _other_valley(sigmoid(t, 0.02, 400.0)[None], t, np.array([0.02]), np.array([400.0]))
     assert not beaten[0]

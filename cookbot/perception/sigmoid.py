@@ -304,14 +304,13 @@ def _other_valley(curves: np.ndarray, t: np.ndarray, alpha: np.ndarray,
     stride = max(1, curves.shape[1] // _PROBE_POINTS)
     levels = (2 * curves[:, ::stride] - 1).astype(np.float32)
     frames = t[::stride]
-    # The step from 0 to 1 just before sample k (k = 0..n): the squared errors of the samples
-    # before it (at 0, a level of -1) and from it on (at 1), as running sums; its centre
-    # half way between samples, 0 before the first and half a stride after the last.
-    zero = np.zeros((len(curves), 1), dtype=np.float32)
-    below = np.concatenate([zero, np.cumsum((levels + 1) ** 2, axis=1)], axis=1)
-    above = np.concatenate([np.cumsum(((levels - 1) ** 2)[:, ::-1], axis=1)[:, ::-1], zero], axis=1)
+    # The best step from 0 to 1, just before sample k = 0..n: it costs each sample before it
+    # y^2 and each from it on (1 - y)^2, so it lies where the running sum of y^2 - (1 - y)^2
+    # = 2 y - 1 is least (0 before the first sample). Its centre is half way between samples,
+    # 0 before the first and half a stride after the last.
+    running = np.concatenate([np.zeros((len(curves), 1)), np.cumsum(levels, axis=1)], axis=1)
     edges = np.concatenate([[0.0], (frames[1:] + frames[:-1]) / 2, [frames[-1] + stride / 2]])
-    step_beta = edges[np.argmin(below + above, axis=1)]
+    step_beta = edges[np.argmin(running, axis=1)]
 
     def probe_errors(slopes: np.ndarray, centres: np.ndarray) -> np.ndarray:
         half_offsets = ((frames - centres[:, None]) / 2).astype(np.float32)
