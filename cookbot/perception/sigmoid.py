@@ -227,8 +227,8 @@ def fit_sigmoids(
     stops when a step improves its squared error by less than ``tolerance``
     relative, or moves each parameter by less than ``step_tolerance``
     relative; only unfinished curves are evaluated again. A fit that a much
-    steeper or gentler sigmoid at its centre beats (`_other_valley`) is
-    refitted from there. A fit that `_doubtful` flags may sit in one of the
+    steeper or gentler sigmoid at its centre, or a steep one at the centre of
+    the curve's best step, beats (`_other_valley`) is refitted from there. A fit that `_doubtful` flags may sit in one of the
     objective's poor local minima (its flat valleys and step-like plateaus,
     where the gradient vanishes); it is refitted from `_restarts` and keeps
     the best fit found.
