@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import functools
 import importlib.util
+import inspect
 import json
 import math
 import multiprocessing
@@ -90,9 +91,9 @@ def best_known(y: np.ndarray, starts: list[tuple[float, float]], polished: int =
 def first_pass(y: np.ndarray) -> float:
     """The squared error of the fit before its refits (the coarse fit, then one Levenberg-Marquardt pass)."""
     curves, t = y[None], frame_index(y.size)
+    options = {name: p.default for name, p in inspect.signature(fit_sigmoids).parameters.items() if name != "curves"}
     alpha, beta = module._coarse_fit(curves, t)
-    _, _, error = module._levenberg_marquardt(curves, t, alpha, beta, max_iterations=100,
-                                              tolerance=1e-10, step_tolerance=1e-8)
+    _, _, error = module._levenberg_marquardt(curves, t, alpha, beta, **options)
     return float(error[0])
 
 
