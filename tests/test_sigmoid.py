@@ -135,15 +135,20 @@ def test_every_hard_curve_is_fitted_at_its_optimum(hard):
     assert fit.alpha[0] >= 0 and fit.beta[0] >= 0 and fit.sigma[0] == pytest.approx(np.sqrt(error / y.size), rel=1e-7)
 
 
-def test_the_hard_curves_optima_are_found_where_a_local_fit_misses_them():
-    """`tools/hard_curves.py`'s global search: a clean sigmoid's own parameters, and on a noisy step
-    near the last frame the steep fit 8 % below scipy's, which the fit reaches only through the
-    other valley's refit."""
+def _hard_curves_tool():
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("hard_curves", Path(__file__).parents[1] / "tools" / "hard_curves.py")
     tool = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tool)
+    return tool
+
+
+def test_the_hard_curves_optima_are_found_where_a_local_fit_misses_them():
+    """`tools/hard_curves.py`'s global search: a clean sigmoid's own parameters, and on a noisy step
+    near the last frame the steep fit 8 % below scipy's, which the fit reaches only through the
+    other valley's refit."""
+    tool = _hard_curves_tool()
     optimum, alpha, beta = tool.best_known(sigmoid(frame_index(500), 0.05, 320.0), starts=[])
     assert optimum < 1e-15 and (alpha, beta) == (pytest.approx(0.05, rel=1e-6), pytest.approx(320.0, rel=1e-6))
     late = next(hard for hard in HARD_CURVES if hard["curve"][:2] == ["late", 1154])
@@ -154,6 +159,34 @@ def test_the_hard_curves_optima_are_found_where_a_local_fit_misses_them():
     record = tool.examine(tuple(late["curve"]), margin=1e-6)
     assert record["optimum"] == pytest.approx(late["optimum"], rel=1e-9)
     assert not record["missed"] and record["needs"] == ["other valley"]
+
+
+@pytest.mark.parametrize("recording", ["butter", "boil"])
+def test_the_curves_a_ga_fits_are_fitted_at_their_optimum(recording):
+    """The GA's own curves, not the property test's shapes: 12 of each of a short GA's populations
+    at its random start and at generations 10 and 20, on the shipped butter recording and on a
+    synthetic boil, each fitted in its population's batch and within 1e-6 of the optimum that
+    `tools/hard_curves.py`'s global search finds."""
+    from cookbot.perception.optimize import GASettings, evolve
+    from cookbot.perception.similarity import load_similarities
+
+    data = (load_similarities(Path(__file__).parent / "data" / "butter_melting_0.npz") if recording == "butter"
+            else synthetic_similarities("late", n_frames=1000, n_prompts=30, seed=3))
+    curves, generations, fitted = SimilarityCurves(data), iter(range(21)), []
+
+    def fitness(weights):
+        evaluation = curves.evaluate(weights)
+        if next(generations) in (0, 10, 20):
+            fitted.extend(zip(evaluation.scaled[:12].copy(), evaluation.fit.alpha[:12], evaluation.fit.beta[:12]))
+        return evaluation.score
+
+    for _ in evolve(fitness, data.similarities.shape[1], GASettings(population=40, generations=20), seed=1):
+        pass
+    tool = _hard_curves_tool()
+    assert len(fitted) == 36
+    for y, alpha, beta in fitted:
+        optimum = tool.best_known(y, starts=[(alpha, beta)])[0]
+        assert tool.sse(y, alpha, beta) <= optimum * (1 + 1e-6) + 1e-10 * y.size, (alpha, beta, optimum)
 
 
 def test_batched_fit_of_a_mixed_batch_is_never_worse_than_the_reference():
