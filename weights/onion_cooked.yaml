@@ -6,133 +6,133 @@ look_at: pan
 prompts:
 - text: a cooked onion
   polarity: 1
-  weight: 0.0013745816095193442
+  weight: 0.0
 - text: the cooked onion
   polarity: 1
-  weight: 4.004494327062088e-06
+  weight: 1.3925483860213945e-05
 - text: this cooked onion
   polarity: 1
-  weight: 0.00023969210384566753
+  weight: 0.00023395260361378086
 - text: cooked onion
   polarity: 1
-  weight: 3.537089050437153e-05
+  weight: 3.53121404797833e-05
 - text: a fried onion
   polarity: 1
-  weight: 0.02870481297886079
+  weight: 0.02900200609466382
 - text: the fried onion
   polarity: 1
   weight: 0.0
 - text: this fried onion
   polarity: 1
-  weight: 0.05095770570705335
+  weight: 0.05090684485725946
 - text: that fried onion
   polarity: 1
-  weight: 1.8582667212810845e-05
+  weight: 1.9985445833829112e-07
 - text: a cooked onion in the pan
   polarity: 1
-  weight: 0.005927579157773701
+  weight: 0.008466432502744222
 - text: the cooked onion in the pan
   polarity: 1
-  weight: 0.002039473037438951
+  weight: 0.001354886994865012
 - text: this cooked onion in the pan
   polarity: 1
-  weight: 0.00020673819622973142
+  weight: 0.00015631874104665632
 - text: that cooked onion in the pan
   polarity: 1
-  weight: 0.011898954222736268
+  weight: 0.011878802723143993
 - text: cooked onion in the pan
   polarity: 1
-  weight: 0.00023235571093561922
+  weight: 0.00023198866574940908
 - text: the fried onion in the pan
   polarity: 1
-  weight: 2.567543159682323e-09
+  weight: 3.272027280821663e-06
 - text: this fried onion in the pan
   polarity: 1
-  weight: 0.0317017798502315
+  weight: 0.03179110922805065
 - text: that fried onion in the pan
   polarity: 1
-  weight: 0.025882719708407994
+  weight: 0.025847921279345314
 - text: fried onion in the pan
   polarity: 1
-  weight: 0.009110878457260772
+  weight: 0.009043784603658591
 - text: the onion that is cooked in the pan
   polarity: 1
-  weight: 0.003991090810360517
+  weight: 0.003986704986941423
 - text: this onion that is cooked in the pan
   polarity: 1
-  weight: 0.0002497353866781068
+  weight: 0.00026644520989351926
 - text: that onion that is cooked in the pan
   polarity: 1
-  weight: 0.0034116018595427133
+  weight: 0.0034057461312962177
 - text: onion that is cooked in the pan
   polarity: 1
-  weight: 0.03304792416963264
+  weight: 0.03134143688004337
 - text: an onion that is fried in the pan
   polarity: 1
-  weight: 0.00010361534169937428
+  weight: 0.0016459236978251263
 - text: this onion that is fried in the pan
   polarity: 1
-  weight: 9.905252049315186e-05
+  weight: 9.881784435374481e-05
 - text: that onion that is fried in the pan
   polarity: 1
-  weight: 0.03275691297856703
+  weight: 0.03270339068214682
 - text: onion that is fried in the pan
   polarity: 1
-  weight: 0.08570342497483852
+  weight: 0.08579919224622957
 - text: a raw onion
   polarity: -1
-  weight: 3.175986126557466e-06
+  weight: 3.241245803812788e-06
 - text: the raw onion
   polarity: -1
-  weight: 0.0002535333734835531
+  weight: 0.0002530260554862292
 - text: this raw onion
   polarity: -1
-  weight: 0.00342406089392947
+  weight: 0.003400309744679196
 - text: raw onion
   polarity: -1
   weight: 0.0
 - text: a not cooked onion
   polarity: -1
-  weight: 0.05115492472669981
+  weight: 0.051075237937319246
 - text: the not cooked onion
   polarity: -1
-  weight: 0.12102581765803849
+  weight: 0.12084006246692702
 - text: this not cooked onion
   polarity: -1
-  weight: 0.09560082552076199
+  weight: 0.09585078486929226
 - text: that not cooked onion
   polarity: -1
-  weight: 0.10596627083743494
+  weight: 0.10613423122578666
 - text: a raw onion in the pan
   polarity: -1
-  weight: 0.00286293444109036
+  weight: 0.0020136504425640406
 - text: the raw onion in the pan
   polarity: -1
-  weight: 0.00029018645734136584
+  weight: 0.0002559454743108069
 - text: this raw onion in the pan
   polarity: -1
   weight: 0.0
 - text: that raw onion in the pan
   polarity: -1
-  weight: 0.00024894307416723356
+  weight: 0.0002490478932834545
 - text: raw onion in the pan
   polarity: -1
-  weight: 0.12248162921655795
+  weight: 0.12230670312944042
 - text: the not cooked onion in the pan
   polarity: -1
-  weight: 0.0007151003478064996
+  weight: 0.0007136525929774467
 - text: this not cooked onion in the pan
   polarity: -1
-  weight: 0.00017823264309400064
+  weight: 0.00017612608277628566
 - text: that not cooked onion in the pan
   polarity: -1
-  weight: 0.0002109118877057742
+  weight: 0.0002104031835847079
 - text: not cooked onion in the pan
   polarity: -1
-  weight: 0.030335275518005335
+  weight: 0.030248586852803926
 - text: the onion that is raw in the pan
   polarity: -1
-  weight: 0.011672185550610567
+  weight: 0.012362233770906466
 - text: this onion that is raw in the pan
   polarity: -1
   weight: 0.0
@@ -141,36 +141,38 @@ prompts:
   weight: 0.0
 - text: onion that is raw in the pan
   polarity: -1
-  weight: 0.00015027727997955152
+  weight: 0.00015930476016968418
 - text: an onion that is not cooked in the pan
   polarity: -1
-  weight: 0.12283338556280259
+  weight: 0.12264238154934588
 - text: this onion that is not cooked in the pan
   polarity: -1
   weight: 0.0
 - text: that onion that is not cooked in the pan
   polarity: -1
-  weight: 0.0028937396226708027
+  weight: 0.002890655243592486
 - text: onion that is not cooked in the pan
   polarity: -1
   weight: 0.0
 window_seconds: 0.0
 fps: null
-a_min: -0.34687583131933203
-a_max: 0.20964208694339204
+a_min: -0.3474870292311496
+a_max: 0.21007111458284375
+baseline: null
 threshold: 0.8
 fit:
-  alpha: 0.04729894123710283
-  beta: 128.72906440852177
-  alpha_per_second: 0.011611649193750465
-  beta_seconds: 520.2921144896779
-  sigma: 0.07009960785959697
-  E: 86.85852373327245
+  alpha: 0.04728962876128743
+  beta: 128.69721378920298
+  alpha_per_second: 0.011609363028363556
+  beta_seconds: 520.1623740414102
+  sigma: 0.07007749294794802
+  E: 86.84733438201087
 calibration:
   method: ga
-  source: /tmp/rec/onion_stir_frying_0
-  date: '2026-12-15T00:36:44+00:00'
+  source: /tmp/onion_stir_frying_0
+  date: '2026-12-20T06:05:18+00:00'
   frames: 189
+  recordings: null
   seed: 0
   settings:
     population: 300.0
@@ -181,4 +183,4 @@ calibration:
     mutation_sigma: 0.1
     gene_mutation_probability: 0.2
     tournament_size: 5.0
-  seconds: 1.83397431999947
+  seconds: 2.495978418002778
