@@ -65,16 +65,14 @@ _PLACEHOLDER = [{"wait": 0}]
 _BESIDE_KIND = ("on_failure",)
 
 
-def _steps(document: Document, items: object, location: Location) -> list[Step]:
+def _steps(document: Document, items: object, location: Location) -> list[Step | None]:
+    """The steps of a list, each checked; a step with problems stays in it as None, a hole that keeps every
+    later step at its index, so that the checks that follow place their problems on its lines. Only a recipe
+    without problems is returned, so no hole leaves the loader."""
     if not isinstance(items, list) or not items:
         document.problem(location, "expected a non-empty list of steps")
         return []
-    steps = []
-    for index, item in enumerate(items):
-        step = _step(document, item, location + (index,))
-        if step is not None:
-            steps.append(step)
-    return steps
+    return [_step(document, item, location + (index,)) for index, item in enumerate(items)]
 
 
 def _with_steps(document: Document, model: type[StepBase], key: str, body: object, location: Location):
@@ -169,9 +167,11 @@ def nested(step: Step) -> list[tuple[Location, list[Step]]]:
     return lists
 
 
-def walk_steps(steps: list[Step], location: Location):
-    """Every step with its location, depth first."""
+def walk_steps(steps: list[Step | None], location: Location):
+    """Every step with its location, depth first (past `_steps`' holes)."""
     for index, step in enumerate(steps):
+        if step is None:
+            continue
         here = location + (index,)
         yield step, here
         for where, children in nested(step):
