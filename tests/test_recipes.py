@@ -18,7 +18,7 @@ from cookbot.perception.optimize import GASettings
 from cookbot.perception.synthetic import synthetic_similarities
 from cookbot.recipe.compiler import compile_recipe
 from cookbot.recipe.loader import load_recipe
-from cookbot.yamlsource import SourceErrors
+from cookbot.yamlsource import SourceErrors, read_document
 from cookbot.recipe.schema import Recipe, parse_duration, recipe_json_schema
 
 CORPUS = Path(__file__).parent / "bad_recipes"
@@ -160,6 +160,25 @@ def test_schema_is_json_schema_of_every_step_kind():
     assert json.loads(result.stdout) == schema
 
 
+def test_the_schema_accepts_the_recipe_book_and_refuses_what_validate_refuses_by_shape():
+    """An editor that checks recipes against `cookbot schema` agrees with `validate`: the book's recipes
+    pass, with their ``$name`` parameters in a duration, a count and a power; a bad power, duration or
+    step kind, a step of two kinds, and a parameter where a list of steps belongs, fail."""
+    from jsonschema import Draft202012Validator
+
+    schema = recipe_json_schema()
+    Draft202012Validator.check_schema(schema)
+    validator = Draft202012Validator(schema)
+    book = sorted((Path(__file__).parents[1] / "recipes").glob("*.yaml"))
+    assert len(book) >= 4 and "$" in "".join(path.read_text() for path in book)
+    for path in book:
+        assert [error.message for error in validator.iter_errors(read_document(path, "recipe").data)] == [], path
+    for name in ("bad_power.yaml", "bad_duration.yaml", "unknown_kind.yaml", "two_kinds_one_step.yaml"):
+        assert not validator.is_valid(read_document(CORPUS / name, "recipe").data), name
+    assert not validator.is_valid({"name": "n", "steps": [{"sequence": "$steps"}]})
+    assert not validator.is_valid({"name": "n", "steps": [{"wait": "$1st"}]})
+
+
 #: The units a duration may be written in, in seconds.
 UNITS = {"ms": 0.001, "s": 1.0, "sec": 1.0, "min": 60.0, "h": 3600.0}
 spaces = st.text(" \t", max_size=2)
@@ -226,7 +245,7 @@ def test_every_verb_in_the_table_is_a_step_with_its_fields_and_its_label():
             RobotCommand(do=name)
     with pytest.raises(ValidationError, match="'pick' takes no field 'times'"):
         RobotCommand(do="pick", object="sieve", times=3)
-    assert set(recipe_json_schema()["$defs"]["RobotCommand"]["properties"]["do"]["enum"]) == set(VERBS)
+    assert set(recipe_json_schema()["$defs"]["RobotCommand"]["properties"]["do"]["anyOf"][0]["enum"]) == set(VERBS)
 
 
 class Bound:
@@ -483,11 +502,11 @@ def test_the_schema_covers_the_new_steps_and_their_short_forms():
     defs = schema["$defs"]
     assert set(schema["properties"]) >= {"params", "needs"}
     assert {"repeat", "retry", "confirm"} <= {kind for d in defs.values() for kind in d.get("properties", {})}
-    assert defs["RepeatCommand"]["properties"]["read"]["enum"] == ["during", "after_each"]
+    assert {"enum": ["during", "after_each"], "type": "string"} in defs["RepeatCommand"]["properties"]["read"]["anyOf"]
     assert {"type": "string", "minLength": 1} in defs["ConfirmStep"]["properties"]["confirm"]["anyOf"]
     on_failure = defs["RobotStep"]["properties"]["on_failure"]["anyOf"]
     assert on_failure[0]["type"] == "array" and {"$ref": "#/$defs/OnFailure"} in on_failure
-    assert defs["OnFailure"]["properties"]["then"]["enum"] == ["continue", "fail"]
+    assert {"enum": ["continue", "fail"], "type": "string"} in defs["OnFailure"]["properties"]["then"]["anyOf"]
     assert defs["Param"]["properties"]["type"]["enum"] == ["string", "integer", "number", "duration"]
     recipe = Recipe.model_validate({"name": "r", "steps": [{"confirm": "Put the egg in", "on_failure": [{"wait": 1}]}]})
     assert recipe.steps[0].confirm.message == "Put the egg in" and recipe.steps[0].on_failure.then == "continue"

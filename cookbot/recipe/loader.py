@@ -21,7 +21,7 @@ from pydantic import ValidationError
 from cookbot.errors import CookbotError
 from cookbot.recipe.schema import (
     STEP_KINDS, ConfirmStep, ParallelStep, Param, Recipe, RepeatStep, RetryStep, RobotStep, SequenceStep, Step, StepBase,
-    PARAM_NAME, StoveStep, WaitUntilStep, param_value,
+    PARAM_NAME, PARAM_REFERENCE, StoveStep, WaitUntilStep, param_value,
 )
 from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems, read_document
 
@@ -280,16 +280,12 @@ def _watched(step: Step) -> list[tuple[Location, str]]:
     return []
 
 
-#: A value that is a parameter: ``$name``, the whole value.
-_REFERENCE = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
-
-
 def _params(document: Document, declared: object, overrides: dict[str, str]) -> tuple[dict[str, Param], dict]:
     """The parameters declared, and each one's value: its default, or its ``--set`` override read as its
     type; `_BROKEN` for one whose declaration is wrong."""
     if not isinstance(declared, dict):
         declared = {}
-    for name in [name for name in declared if not re.match(PARAM_NAME, str(name))]:
+    for name in [name for name in declared if not re.fullmatch(PARAM_NAME, str(name))]:
         document.problem(("params", name), f"params: '{name}' cannot be a parameter's name (a letter or _, then "
                                            f"letters, digits or _)")
         declared = {key: value for key, value in declared.items() if key != name}
@@ -319,14 +315,13 @@ def _substituted(document: Document, data: object, values: dict[str, object], lo
         return {key: _substituted(document, value, values, location + (key,)) for key, value in data.items()}
     if isinstance(data, list):
         return [_substituted(document, value, values, location + (index,)) for index, value in enumerate(data)]
-    match = _REFERENCE.match(data) if isinstance(data, str) else None
-    if match is None:
+    if not isinstance(data, str) or not re.fullmatch(PARAM_REFERENCE, data):
         return data
-    if match.group(1) not in values:
+    if data[1:] not in values:
         known = f"declared: {', '.join(values)}" if values else "declare it under 'params'"
         document.problem(location, f"unknown parameter '{data}' ({known})")
         return data
-    return values[match.group(1)]
+    return values[data[1:]]
 
 
 def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend: str = "",

@@ -231,6 +231,8 @@ STEP_KINDS = {"stove": StoveStep, "robot": RobotStep, "wait": WaitStep, "wait_un
 PARAM_TYPES = ("string", "integer", "number", "duration")
 #: A parameter's name, as steps write it after ``$``.
 PARAM_NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
+#: A step's value that is a parameter: ``$name``, the whole value.
+PARAM_REFERENCE = r"^\$" + PARAM_NAME[1:]
 
 
 def param_value(kind: str, value: object) -> str | int | float:
@@ -301,6 +303,28 @@ def recipe_json_schema() -> dict:
     confirm["anyOf"] = [{"type": "string", "minLength": 1}, {"$ref": confirm.pop("$ref")}]
     for step in STEP_KINDS.values():
         defs[step.__name__]["properties"]["on_failure"]["anyOf"].insert(0, defs["OnFailure"]["properties"]["steps"])
+    # Any value of a step may be a parameter, which the loader puts in before it checks the step.
+    for name, definition in defs.items():
+        for key, value in definition.get("properties", {}).items():
+            if name != "Param" and _scalar(value):
+                definition["properties"][key] = _or_parameter(value)
+    defs["ParamReference"] = {"type": "string", "pattern": PARAM_REFERENCE,
+                              "description": "$name: the value of a parameter declared under params"}
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "cookbot recipe"
     return schema
+
+
+def _scalar(form: dict) -> bool:
+    """Whether a property's JSON Schema admits only scalars (a parameter's value is one)."""
+    if "anyOf" in form:
+        return all(_scalar(choice) for choice in form["anyOf"])
+    return "enum" in form or "const" in form or form.get("type") in ("string", "number", "integer", "boolean", "null")
+
+
+def _or_parameter(form: dict) -> dict:
+    """A property's JSON Schema that also admits a ``$name`` parameter."""
+    notes = {key: value for key, value in form.items() if key in ("title", "description", "default")}
+    value = {key: value for key, value in form.items() if key not in notes}
+    choices = value["anyOf"] if list(value) == ["anyOf"] else [value]
+    return {**notes, "anyOf": [*choices, {"$ref": "#/$defs/ParamReference"}]}
