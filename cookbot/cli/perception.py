@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
-    ENCODER_HELP, RECORDING_HELP, add_encoding_options, add_input_options, frame_count, non_negative,
+    ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, add_encoding_options, add_input_options, frame_count, non_negative,
     non_negative_int, output_file, positive, positive_int, probability, stderr_console, threshold,
 )
 from cookbot.errors import CookbotError
@@ -290,7 +290,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     syn.add_argument("--shape", choices=("gradual", "late", "early", "middle"), default="late",
                      help="(i) gradual, (ii) late as water boiling, (iii) early as egg frying, "
                           "(iv) middle as butter melting (default: late)")
-    syn.add_argument("--frames", type=frame_count, default=3000, help="T, 2 to 1,000,000 (default: 3000)")
+    syn.add_argument("--frames", type=frame_count, default=3000, help=f"T, 2 to {MAX_SYNTHETIC_FRAMES:,} (default: 3000)")
     syn.add_argument("--prompts", type=positive_int, default=50, help="N (default: 50)")
     syn.add_argument("--fps", type=positive, default=10.0, help="frame rate (default: 10)")
     syn.add_argument("--seed", type=non_negative_int, default=0, help="random seed (default: 0)")
