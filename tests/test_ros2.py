@@ -33,8 +33,14 @@ def test_a_minimal_config_gets_the_pr2_defaults(tmp_path):
 
 @pytest.mark.parametrize("body, where, message", [
     ("cookbot_robot: 1\nstove:\n  a: {interface: pigeon, name: /x}\n", "3:7:", "interface"),
-    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nposes:\n  tuck: {right: [0, 1]}\n", "1:1:",
-     "gives 2 angles for the right arm's 7 joints"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nposes:\n  tuck: {right: [0, 1]}\n", "4:10:",
+     "poses.tuck.right: 2 angles for the right arm's 7 joints"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nobjects: {pot: [0.5, 0.1, 0.9], pan: [1, 2]}\n"
+     "poses:\n  tuck: {right: [0, 0, 0, 0, 0, 0, 0], left: [0]}\n", "3:33:", "objects.pan: needs [x, y, z], got 2 numbers"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nobjects: {pot: [0.5, 0.1, 0.9], pan: [1, 2]}\n"
+     "poses:\n  tuck: {right: [0, 0, 0, 0, 0, 0, 0], left: [0]}\n", "5:40:", "poses.tuck.left: 1 angle for the left arm's 7 joints"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\narms:\n  right: {joints: [j1], trajectory_action: /t, gripper_action: /g}\n"
+     "poses:\n  tuck: {left: [0]}\n", "6:10:", "poses.tuck.left: this robot has no left arm"),
     ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nheartbeat: {period: 1.0, dead_man: 1.5}\n",
      "3:1:", "must be longer than two heartbeat periods"),
     ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\ncamera: {topic: /c, fps: 30}\n", "3:21:",
@@ -103,6 +109,11 @@ def test_ros2_backend_config_errors_and_missing_rclpy_are_one_clear_line(tmp_pat
     bad.write_text("cookbot_robot: 1\nstove: {a: {interface: pigeon, name: /x}}\n")
     invalid = subprocess.run(run + ["--config", str(bad)], capture_output=True, text=True, timeout=120)
     assert invalid.returncode == 2 and f"{bad}:2:" in invalid.stderr and "Traceback" not in invalid.stderr
+    # The config is read before the recognizers' encoder loads: its error, not the checkpoint's, comes first.
+    broccoli = Path(__file__).parents[1] / "recipes" / "broccoli.yaml"
+    first = subprocess.run([*run[:4], str(broccoli), *run[5:], "--config", str(bad), "--encoder",
+                            f"openclip:ViT-B-32/{tmp_path / 'none.pt'}"], capture_output=True, text=True, timeout=120)
+    assert first.returncode == 2 and first.stderr.strip().splitlines() == invalid.stderr.strip().splitlines()
     # As on a machine without ROS 2: rclpy cannot be found.
     without_ros = [sys.executable, "-c", "import sys; sys.modules['rclpy'] = None; from cookbot.cli import main; "
                    "sys.exit(main(sys.argv[1:]))", *run[3:], "--config", str(EXAMPLE)]

@@ -104,23 +104,29 @@ def _replay_backend(args: argparse.Namespace, loaded):
     return ReplayBackend(recordings, default, speed=args.speed)
 
 
-def _backend(args: argparse.Namespace, loaded, watchers: dict):
+def _robot_config(args: argparse.Namespace):
+    """The ros2 backend's robot config, read, and ROS 2 found, before anything loads: every config error at
+    once, not after the encoder's model has loaded."""
+    import importlib.util
+
+    from cookbot.hal.ros2.config import load_robot_config
+
+    if args.config is None:
+        raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
+    config = load_robot_config(args.config)
+    if importlib.util.find_spec("rclpy") is None:
+        raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: pip install -e '.[ros2]' and run "
+                           "'cookbot ros2 setup', or 'source /opt/ros/jazzy/setup.bash' (docs/ros2.md)")
+    if importlib.util.find_spec("control_msgs") is None:
+        raise CookbotError("--backend ros2 needs the control_msgs interfaces: run 'cookbot ros2 setup' "
+                           "(docs/ros2.md)")
+    return config
+
+
+def _backend(args: argparse.Namespace, loaded, watchers: dict, config):
     if args.backend == "replay":
         return _replay_backend(args, loaded)
     if args.backend == "ros2":
-        import importlib.util
-
-        from cookbot.hal.ros2.config import load_robot_config
-
-        if args.config is None:
-            raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
-        config = load_robot_config(args.config)
-        if importlib.util.find_spec("rclpy") is None:
-            raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: pip install -e '.[ros2]' and run "
-                               "'cookbot ros2 setup', or 'source /opt/ros/jazzy/setup.bash' (docs/ros2.md)")
-        if importlib.util.find_spec("control_msgs") is None:
-            raise CookbotError("--backend ros2 needs the control_msgs interfaces: run 'cookbot ros2 setup' "
-                               "(docs/ros2.md)")
         from cookbot.hal.ros2.backend import Ros2Backend
 
         return Ros2Backend(config)
@@ -162,13 +168,14 @@ def _run(args: argparse.Namespace) -> int:
     from cookbot.runner import RecipeRun, load_watchers
 
     loaded = load_recipe(args.recipe, _vocabulary(args.backend), args.backend, _params(args))
+    config = _robot_config(args) if args.backend == "ros2" else None
     log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
     try:
         # Before the backend: the sim renders at their encoder's size. A run encodes one frame at a time, for
         # which one torch thread is fastest, and leaves the other cores to the renderer (docs/sim.md) or to
         # ROS 2's threads: torch's spinning workers beside them made each frame 80 times slower over DDS.
         watchers = load_watchers(loaded, args.encoder, args.cache, threads=1)
-        backend = _backend(args, loaded, watchers)
+        backend = _backend(args, loaded, watchers, config)
         recipe_run = RecipeRun(loaded, backend, watchers, log, args.camera_timeout, _operator(args, backend))
     except BaseException:
         if log:

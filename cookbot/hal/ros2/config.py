@@ -8,9 +8,10 @@ another arm names its own controllers and joints. Errors are reported as
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import AfterValidator, Field, ValidationError, ValidationInfo, field_validator, model_validator
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from cookbot.hal import ARM_JOINTS
 from cookbot.limits import Strict
@@ -78,6 +79,18 @@ class Heartbeat(Strict):
         return self
 
 
+def _mismatch(arm: str, arms: dict[str, Arm], given: int) -> str:
+    if arm not in arms:
+        return f"this robot has no {arm} arm"
+    return f"{given} angle{'' if given == 1 else 's'} for the {arm} arm's {len(arms[arm].joints)} joints"
+
+
+def _position(xyz: list[float]) -> list[float]:
+    if len(xyz) != 3:
+        raise ValueError(f"needs [x, y, z], got {len(xyz)} numbers")
+    return xyz
+
+
 class RobotConfig(Strict):
     """The whole file."""
 
@@ -88,7 +101,7 @@ class RobotConfig(Strict):
                                                                                 "right": _pr2_arm("r")})
     poses: dict[str, dict[Literal["left", "right"], list[float]]] = Field(default_factory=dict)
     ik_service: str | None = Field(default=None, description="moveit_msgs GetPositionIK service for Cartesian targets")
-    objects: dict[str, list[float]] = Field(default_factory=dict,
+    objects: dict[str, Annotated[list[float], AfterValidator(_position)]] = Field(default_factory=dict,
                                             description="name -> [x, y, z] in the base frame, for pick and place")
     objects_topics: str | None = Field(
         default=None, description="prefix of geometry_msgs/PointStamped topics (PREFIX/NAME) where perception "
@@ -101,19 +114,21 @@ class RobotConfig(Strict):
     server_timeout: float = Field(default=5.0, gt=0, description="s to wait for each action server")
     goal_timeout: float = Field(default=60.0, gt=0, description="s for a goal to finish")
 
-    @model_validator(mode="after")
-    def _poses_fit_the_arms(self) -> RobotConfig:
-        for name, pose in self.poses.items():
-            for arm, angles in pose.items():
-                if arm not in self.arms:
-                    raise ValueError(f"pose '{name}' is for the {arm} arm, which this robot has not")
-                if len(angles) != len(self.arms[arm].joints):
-                    raise ValueError(f"pose '{name}' gives {len(angles)} angles for the {arm} arm's "
-                                     f"{len(self.arms[arm].joints)} joints")
-        for name, position in self.objects.items():
-            if len(position) != 3:
-                raise ValueError(f"object '{name}' needs [x, y, z], got {len(position)} numbers")
-        return self
+    @field_validator("poses")
+    @classmethod
+    def _poses_fit_the_arms(cls, poses: dict[str, dict[str, list[float]]], info: ValidationInfo):
+        """Each pose's angles against its arm's joints, every mismatch at its own pose and arm."""
+        if "arms" not in info.data:  # their problems are reported
+            return poses
+        arms = info.data["arms"]
+        mismatches = [
+            InitErrorDetails(type=PydanticCustomError("pose", _mismatch(arm, arms, len(angles))), loc=(name, arm),
+                             input=angles)
+            for name, pose in poses.items() for arm, angles in pose.items()
+            if arm not in arms or len(angles) != len(arms[arm].joints)]
+        if mismatches:
+            raise ValidationError.from_exception_data(cls.__name__, mismatches)
+        return poses
 
 
 def load_robot_config(path: str | Path) -> RobotConfig:
