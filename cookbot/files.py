@@ -6,6 +6,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from cookbot.errors import CookbotError
 from cookbot.yamlsource import Document, SourceErrors, read_document
 
 
@@ -28,15 +29,18 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
     """A temporary path beside ``path`` to write to; it replaces ``path`` only if the block succeeds.
 
     A failure (a full disk, Ctrl-C) leaves the old file, or none, never a
-    half-written one, and removes the temporary file.
+    half-written one, and removes the temporary file; one that the system
+    reports (no space, no permission) is a one-line `CookbotError`.
     """
     path = Path(path)
     partial = path.with_name(path.name + ".partial")
     try:
         yield partial
         partial.replace(path)
-    except BaseException:
+    except BaseException as err:
         partial.unlink(missing_ok=True)
+        if isinstance(err, OSError):
+            raise CookbotError(f"{path}: cannot write it ({err.strerror or err})") from None
         raise
 
 

@@ -87,6 +87,50 @@ def test_bad_option_values_are_one_line_before_any_work(cookbot, args, message):
     assert len(result.stderr.strip().splitlines()) == 1 and message in line
 
 
+def _without_room(limit: int = 2048):
+    """For a child process: files stop growing at ``limit`` bytes (EFBIG, as a full disk gives ENOSPC), the
+    signal that would kill it instead ignored."""
+    import resource
+    import signal
+
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+
+@pytest.mark.parametrize("args, out", [
+    (("synthesize", "--frames", "3000", "--prompts", "8", "--out", "big.npz"), "big.npz"),
+    (("calibrate", "--similarities", "s.npz", "--method", "all", "--out", "r.yaml"), "r.yaml"),
+    (("evaluate", "ok.yaml", "--similarities", "s.npz", "--plot", "p.svg"), "p.svg"),
+    (("evaluate", "ok.yaml", "--similarities", "s.npz", "--plot", "p.png"), "p.png"),
+])
+def test_a_file_that_cannot_be_written_whole_is_one_line_and_leaves_nothing(cookbot, tmp_path, args, out):
+    import subprocess
+    import sys
+
+    cookbot("synthesize", "--frames", "200", "--prompts", "50", "--out", "s.npz")
+    cookbot("calibrate", "--similarities", "s.npz", "--method", "all", "--out", "ok.yaml")
+    before = set(tmp_path.iterdir())
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", *args], cwd=tmp_path, capture_output=True,
+                            text=True, timeout=300, preexec_fn=_without_room)
+    line = _one_clean_error_line(result)
+    assert line == f"cookbot: error: {out}: cannot write it (File too large)"
+    assert set(tmp_path.iterdir()) == before
+
+
+def test_an_output_that_is_a_pipe_or_names_no_picture_format_is_refused_before_any_work(cookbot, tmp_path):
+    import os
+
+    os.mkfifo(tmp_path / "pipe")
+    cookbot("synthesize", "--frames", "200", "--prompts", "4", "--out", "s.npz")
+    for args, message in [(("synthesize", "--out", "pipe"), "pipe is a device, pipe or socket, not a file"),
+                          (("evaluate", "r.yaml", "--similarities", "s.npz", "--plot", "p.txt"),
+                           "p.txt: a picture is .png, .svg, .pdf"),
+                          (("report", "run.jsonl", "--out", "r.jpg"), "r.jpg: a picture is .png, .svg, .pdf")]:
+        result = cookbot(*args)
+        assert message in _one_clean_error_line(result) and len(result.stderr.strip().splitlines()) == 1
+    assert (tmp_path / "pipe").is_fifo() and not (tmp_path / "p.txt").exists()
+
+
 def test_help_explains_each_command(cookbot):
     result = cookbot("calibrate", "--help")
     assert result.returncode == 0 and "--generations" in result.stdout and "paper" in result.stdout

@@ -29,11 +29,23 @@ def output_file(text: str) -> Path:
     path = Path(text)
     if path.is_dir():
         raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
+    if path.exists() and not path.is_file():  # written by renaming a new file onto it, which would replace the node
+        raise argparse.ArgumentTypeError(f"{text} is a device, pipe or socket, not a file")
     folder = path.parent
     if not folder.is_dir():
         raise argparse.ArgumentTypeError(f"{text}: folder {folder} does not exist")
     if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
         raise argparse.ArgumentTypeError(f"{text}: cannot write there (read-only or no permission)")
+    return path
+
+
+def figure_file(text: str) -> Path:
+    """A picture a command will draw: an `output_file` named for one of the formats it draws in."""
+    from cookbot.executive.report import FORMATS
+
+    path = output_file(text)
+    if path.suffix.lower() not in FORMATS:
+        raise argparse.ArgumentTypeError(f"{text}: a picture is {', '.join(FORMATS)}; name the file with one of these")
     return path
 
 

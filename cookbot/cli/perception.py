@@ -8,8 +8,9 @@ import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
-    ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, add_encoding_options, add_input_options, frame_count, non_negative,
-    non_negative_int, output_file, positive, positive_int, probability, stderr_console, threshold,
+    ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, add_encoding_options, add_input_options, figure_file,
+    frame_count, non_negative, non_negative_int, output_file, positive, positive_int, probability, stderr_console,
+    threshold,
 )
 from cookbot.errors import CookbotError
 
@@ -243,8 +244,9 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     add_input_options(ev, with_prompts=False)
     ev.add_argument("--t-data", type=float, metavar="SECONDS",
                     help="annotated end of the state change (default: the file's t_data, if any)")
-    ev.add_argument("--plot", type=output_file, metavar="OUT.png",
-                    help="draw raw value, average, sigmoid, detection and t_data, as the paper's figures")
+    ev.add_argument("--plot", type=figure_file, metavar="OUT.png",
+                    help="draw raw value, average, sigmoid, detection and t_data, as the paper's figures "
+                         "(.png, .svg or .pdf)")
     ev.add_argument("--json", action="store_true", help="print one JSON object instead of a line")
     ev.set_defaults(run=_evaluate)
 

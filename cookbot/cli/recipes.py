@@ -8,7 +8,9 @@ import os
 import sys
 from pathlib import Path
 
-from cookbot.cli.options import ENCODER_HELP, add_recording_options, non_negative_int, output_file, positive
+from cookbot.cli.options import (
+    ENCODER_HELP, add_recording_options, figure_file, non_negative_int, positive,
+)
 from cookbot.errors import CookbotError
 
 
@@ -261,7 +263,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                     "moments; below, a timeline of the steps on each arm and burner, the camera, the timer "
                     "and the operator.")
     rep.add_argument("journal", type=Path, metavar="RUN.jsonl")
-    rep.add_argument("--out", required=True, type=output_file, metavar="REPORT.png",
+    rep.add_argument("--out", required=True, type=figure_file, metavar="REPORT.png",
                      help="the picture to write: .png, .svg or .pdf")
     rep.set_defaults(run=_report)
 

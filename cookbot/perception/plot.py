@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cookbot.files import atomic_output
 from cookbot.perception.calibration import Judgement
 from cookbot.perception.sigmoid import frame_index, sigmoid
 
@@ -41,5 +42,8 @@ def plot_judgement(judgement: Judgement, path: str | Path, title: str = "") -> N
     draw_judgement(ax, judgement, title)
     ax.legend(loc="upper left", fontsize=8, ncol=4)
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    try:
+        with atomic_output(path) as partial:  # a full disk leaves no half a picture
+            fig.savefig(partial, format=Path(path).suffix[1:].lower())
+    finally:
+        plt.close(fig)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from cookbot.errors import CookbotError
+from cookbot.files import atomic_output
 from cookbot.limits import MAX_FPS, check_box
 
 
@@ -168,7 +169,5 @@ def save_similarities(path: str | Path, data: SimilarityData) -> None:
         fields["encoder"] = np.array(data.encoder)
     if data.roi is not None:
         fields["roi"] = np.array(data.roi, dtype=np.float64)
-    partial = path.with_name(path.name + ".partial")
-    with open(partial, "wb") as out:
+    with atomic_output(path) as partial, open(partial, "wb") as out:
         np.savez_compressed(out, **fields)
-    partial.replace(path)
