@@ -38,6 +38,9 @@ MAX_BYTES = 1 << 20
 #: The deepest nesting of mappings, lists and their scalars (a recipe's nested sequences included).
 MAX_DEPTH = 64
 
+#: Characters no text in a cookbot YAML file may hold: the C0 and C1 controls but tab and line feed.
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+
 _CORE_TAGS = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:null")
 
 
@@ -151,9 +154,15 @@ class Document:
     @staticmethod
     def _scalar(loader: _Loader, node: yaml.Node) -> object:
         try:
-            return loader.construct_object(node)
+            value = loader.construct_object(node)
         except ValueError:  # only an integer of more digits than Python will convert
             raise _Refused("a number with thousands of digits", node.start_mark) from None
+        control = _CONTROL.search(value) if isinstance(value, str) else None
+        if control:  # written as YAML's escapes ("\0", "\e"): a path with a NUL cannot be opened, and an escape
+            # sequence printed in a message would drive the terminal
+            raise _Refused(f"character U+{ord(control.group()):04X} is not allowed (a control character, written as "
+                           f"an escape)", node.start_mark)
+        return value
 
     def problem(self, location: Location, message: str) -> None:
         line, column = nearest(self.positions, location)
