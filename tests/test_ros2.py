@@ -46,6 +46,15 @@ def test_a_minimal_config_gets_the_pr2_defaults(tmp_path):
     ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\ncamera: {topic: /c, fps: 30}\n", "3:21:",
      "unknown field 'fps'"),
     ("cookbot_robot: 1\n", "1:1:", "stove: Field required"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /stove/front right!}}\n", "2:31:",
+     "stove.a.name: not a ROS 2 name"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nheartbeat: {topic: cookbot//beat}\n", "3:13:",
+     "heartbeat.topic: not a ROS 2 name"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\ncamera: {topic: ''}\n", "3:10:",
+     "camera.topic: not a ROS 2 name"),
+    ("cookbot_robot: 1\nstove: {a: {interface: service, name: '~/x{y}'}}\n", "2:33:", "stove.a.name: not a ROS 2 name"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\nserver_timeout: 1.0e300\n", "3:1:",
+     "server_timeout: Input should be less than or equal to 60"),
 ])
 def test_bad_configs_name_the_line_and_field(tmp_path, body, where, message):
     path = tmp_path / "robot.yaml"

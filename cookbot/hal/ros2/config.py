@@ -7,6 +7,7 @@ another arm names its own controllers and joints. Errors are reported as
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -17,19 +18,35 @@ from cookbot.hal import ARM_JOINTS
 from cookbot.limits import Strict
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
+_ROS_NAME = re.compile(r"(/|~/)?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*")
+
+
+def _ros_name(name: str) -> str:
+    if not _ROS_NAME.fullmatch(name):
+        raise ValueError("not a ROS 2 name: words of letters, digits and _ (not starting with a digit) between "
+                         "single slashes, e.g. /stove/front_left")
+    return name
+
+
+#: A topic, service or action name, checked as rcl checks it, which refuses a bad one only when the
+#: backend starts, with a traceback.
+RosName = Annotated[str, AfterValidator(_ros_name)]
+#: The longest wait for a ROS 2 server or driver, in s: a stop signal that arrives during a stove command
+#: is acted on once the command returns (docs/ros2.md), so this bounds how late.
+MAX_SERVER_TIMEOUT = 60.0
 
 
 class Camera(Strict):
     """The image topic the recognizers watch (sensor-data QoS)."""
 
-    topic: str = "/wide_stereo/left/image_color"
+    topic: RosName = "/wide_stereo/left/image_color"
     compressed: bool = False
 
 
 class Head(Strict):
     """The head's FollowJointTrajectory controller (pan, tilt), to aim the camera at what a step looks at."""
 
-    trajectory_action: str = "/head_traj_controller/follow_joint_trajectory"
+    trajectory_action: RosName = "/head_traj_controller/follow_joint_trajectory"
     joints: list[str] = Field(default_factory=lambda: ["head_pan_joint", "head_tilt_joint"], min_length=2,
                               max_length=2)
     pivot: list[float] = Field(min_length=3, max_length=3,
@@ -39,9 +56,9 @@ class Head(Strict):
 class Arm(Strict):
     """One arm's controllers: control_msgs FollowJointTrajectory and GripperCommand actions."""
 
-    trajectory_action: str
+    trajectory_action: RosName
     joints: list[str] = Field(min_length=1)
-    gripper_action: str
+    gripper_action: RosName
     gripper_open: float = 0.08  # m
     gripper_closed: float = 0.0
     gripper_effort: float = 50.0  # N
@@ -61,13 +78,13 @@ class Burner(Strict):
     """
 
     interface: Literal["topic", "service"]
-    name: str = Field(min_length=1)
+    name: RosName
 
 
 class Heartbeat(Strict):
     """Published while a run is alive; a stove driver switches off when it stops (the dead-man contract)."""
 
-    topic: str = "/cookbot/heartbeat"
+    topic: RosName = "/cookbot/heartbeat"
     period: float = Field(default=0.5, gt=0)
     dead_man: float = Field(default=2.0, gt=0, description="s of silence after which the driver must cut the heat")
 
@@ -100,18 +117,19 @@ class RobotConfig(Strict):
     arms: dict[Literal["left", "right"], Arm] = Field(default_factory=lambda: {"left": _pr2_arm("l"),
                                                                                 "right": _pr2_arm("r")})
     poses: dict[str, dict[Literal["left", "right"], list[float]]] = Field(default_factory=dict)
-    ik_service: str | None = Field(default=None, description="moveit_msgs GetPositionIK service for Cartesian targets")
+    ik_service: RosName | None = Field(default=None, description="moveit_msgs GetPositionIK service for Cartesian targets")
     objects: dict[str, Annotated[list[float], AfterValidator(_position)]] = Field(default_factory=dict,
                                             description="name -> [x, y, z] in the base frame, for pick and place")
-    objects_topics: str | None = Field(
+    objects_topics: RosName | None = Field(
         default=None, description="prefix of geometry_msgs/PointStamped topics (PREFIX/NAME) where perception "
                                   "says where each object is now; 'objects' holds until one arrives")
     stove: dict[str, Burner] = Field(min_length=1)
     heartbeat: Heartbeat = Heartbeat()
     use_sim_time: bool = False
-    ground_truth_topic: str | None = Field(
+    ground_truth_topic: RosName | None = Field(
         default=None, description="std_msgs/String JSON of a simulator's truth, journalled as sim_truth")
-    server_timeout: float = Field(default=5.0, gt=0, description="s to wait for each action server")
+    server_timeout: float = Field(default=5.0, gt=0, le=MAX_SERVER_TIMEOUT,
+                                  description="s to wait for each action server, service or stove driver")
     goal_timeout: float = Field(default=60.0, gt=0, description="s for a goal to finish")
 
     @field_validator("poses")
