@@ -125,23 +125,33 @@ def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> li
     if sidecar.is_file():
         data = sidecar.read_bytes()
         try:
-            text = data.decode("utf-8")
+            text = data.decode("utf-8-sig")  # a spreadsheet's byte order mark is not part of the header
         except UnicodeDecodeError as err:
             line = data.count(b"\n", 0, err.start) + 1
             raise CookbotError(f"{sidecar}:{line}: not UTF-8 text") from None
         stamps: dict[str, float] = {}
-        for line, row in enumerate(csv.DictReader(io.StringIO(text, newline="")), start=2):
-            try:
-                stamps[row["file"]] = float(row["timestamp"])
-            except (KeyError, TypeError, ValueError):
-                raise CookbotError(f"{sidecar}:{line}: needs columns 'file' and 'timestamp' (seconds)") from None
-            if not math.isfinite(stamps[row["file"]]):
-                raise CookbotError(f"{sidecar}:{line}: timestamp '{row['timestamp']}' is not a finite number "
-                                   f"of seconds")
+        line = 1  # the header's; a row's read
+        try:
+            for line, row in enumerate(csv.DictReader(io.StringIO(text, newline="")), start=2):
+                try:
+                    stamps[row["file"]] = float(row["timestamp"])
+                except (KeyError, TypeError, ValueError):
+                    raise CookbotError(f"{sidecar}:{line}: needs columns 'file' and 'timestamp' (seconds)") from None
+                if not math.isfinite(stamps[row["file"]]):
+                    raise CookbotError(f"{sidecar}:{line}: timestamp '{row['timestamp']}' is not a finite number "
+                                       f"of seconds")
+        except csv.Error as err:  # a field past the csv module's limit, and the like
+            raise CookbotError(f"{sidecar}:{line + 1}: not a CSV row ({err})") from None
         missing = [f.name for f in files if f.name not in stamps]
         if missing:
             raise CookbotError(f"{sidecar}: no timestamp for frame file '{missing[0]}'")
-        return [stamps[f.name] for f in files]
+        times = [stamps[f.name] for f in files]
+        back = next((i for i in range(1, len(times)) if not times[i] > times[i - 1]), None)
+        if back is not None:  # known now, so refused before a replay starts rather than when it gets there
+            raise CookbotError(f"{sidecar}: frame '{files[back].name}' at {times[back]:.10g} s is not later than "
+                               f"'{files[back - 1].name}' before it at {times[back - 1]:.10g} s (frames are in the "
+                               f"order of their file names)")
+        return times
     if fps is None:
         raise CookbotError(f"{folder}: no frames.csv with timestamps and no frame rate; pass --fps or add fps to meta.yaml")
     return [i / fps for i in range(len(files))]
@@ -151,6 +161,10 @@ def _open_folder(folder: Path, fps: float | None) -> Recording:
     meta = _read_meta(folder)
     fps = fps if fps is not None else meta.fps
     files = sorted(p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
+    odd = next((p for p in files if not p.is_file()), None)
+    if odd is not None:  # reading a pipe would wait for ever, a folder or a broken link fail half way
+        raise CookbotError(f"{odd}: not a file (a folder, a pipe or a broken link); a recording's frames are "
+                           f"image files")
     timestamps = _folder_timestamps(folder, files, fps) if files else []
 
     def frames() -> Iterator[RecordedFrame]:

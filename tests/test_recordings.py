@@ -25,6 +25,13 @@ def test_folder_without_sidecar_needs_a_frame_rate(tmp_path):
     assert [f.timestamp for f in open_recording(tmp_path / "rec", fps=2.0).frames()] == [0.0, 0.5, 1.0]
 
 
+def test_a_sidecar_saved_with_a_byte_order_mark_reads(tmp_path):
+    write_folder(cooking_frames(2), tmp_path / "rec", fps=10.0)
+    sidecar = tmp_path / "rec" / "frames.csv"
+    sidecar.write_bytes(b"\xef\xbb\xbf" + sidecar.read_bytes())  # as a spreadsheet saves "CSV UTF-8"
+    assert [f.timestamp for f in open_recording(tmp_path / "rec").frames()] == [0.0, 0.1]
+
+
 def test_bad_sidecar_names_file_and_line(tmp_path):
     write_folder(cooking_frames(3), tmp_path / "rec")
     (tmp_path / "rec" / "frames.csv").write_text("file,timestamp\nframe_000000.png,0\nframe_000001.png,soon\n")
@@ -53,9 +60,31 @@ def test_corrupt_frame_is_reported_by_index_then_skipped_or_refused(tmp_path, ca
 
 
 def test_timestamps_must_increase(tmp_path):
-    write_folder([(img, t) for img, t in zip([f for f, _ in cooking_frames(3)], [0.0, 0.2, 0.1])], tmp_path / "rec")
+    """A folder's frames.csv is refused as it is opened (a replay would otherwise fail half way); a bag's
+    stamps, known only as its frames are read, then."""
+    frames = [(img, t) for img, t in zip([f for f, _ in cooking_frames(3)], [0.0, 0.2, 0.1])]
+    write_folder(frames, tmp_path / "rec")
+    with pytest.raises(CookbotError, match=r"frames.csv: frame 'frame_000002.png' at 0.1 s is not later than "
+                                           r"'frame_000001.png' before it at 0.2 s"):
+        open_recording(tmp_path / "rec")
+    pytest.importorskip("rosbags")
+    _write_bag(tmp_path / "bag", [(image, t) for (image, _), t in zip(frames, [0.0, 0.2, 0.2])])
     with pytest.raises(CookbotError, match="frame 2 is not later"):
-        list(checked_frames(open_recording(tmp_path / "rec")))
+        list(checked_frames(open_recording(tmp_path / "bag")))
+
+
+@pytest.mark.parametrize("make", ["pipe", "folder", "broken link"])
+def test_a_frame_that_is_not_a_file_is_refused_as_the_folder_opens(tmp_path, make):
+    """A pipe named like a frame would block its read for ever; a folder or a broken link would fail the
+    replay half way."""
+    import os
+
+    write_folder(cooking_frames(3), tmp_path / "rec", fps=10.0)
+    odd = tmp_path / "rec" / "frame_000001.png"
+    odd.unlink()
+    {"pipe": os.mkfifo, "folder": os.mkdir, "broken link": lambda p: os.symlink(tmp_path / "gone.png", p)}[make](odd)
+    with pytest.raises(CookbotError, match=r"frame_000001.png: not a file \(a folder, a pipe or a broken link\)"):
+        open_recording(tmp_path / "rec")
 
 
 def test_video(tmp_path):
@@ -264,6 +293,8 @@ def test_a_frame_over_the_pixel_limit_but_under_pillows_is_refused_too():
     (b"file,timestamp\nframe_000000.png,0.0\nframe_000001.png,\xff\xfe\n", "frames.csv:3: not UTF-8 text"),
     (b"file,timestamp\nframe_000000.png,0.0\x00\n", "frames.csv:2: needs columns 'file' and 'timestamp'"),
     (b"file,timestamp\nframe_000000.png,nan\n", "frames.csv:2: timestamp 'nan' is not a finite number"),
+    (b"file,timestamp\nframe_000000.png,0.0\nframe_000001.png," + b"1" * 200_000 + b"\n",
+     r"frames.csv:3: not a CSV row \(field larger than field limit"),
 ])
 def test_a_broken_sidecar_is_one_error_naming_its_line(tmp_path, sidecar, message):
     write_folder(cooking_frames(2), tmp_path / "rec", fps=10.0)
