@@ -1,5 +1,6 @@
 """`cookbot report`: a run's journal drawn; what it shows read back from the SVG's elements and the PNG's pixels."""
 
+import errno
 import json
 import re
 import subprocess
@@ -265,10 +266,113 @@ def test_a_report_that_cannot_be_written_is_one_line(tmp_path):
     from cookbot.executive.report import draw
 
     summary = summarize([{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high")])
-    with pytest.raises(CookbotError, match=r"nowhere/run.png: cannot write the report \(No such file or directory\)$"):
+    with pytest.raises(CookbotError, match=r"nowhere/run.png: cannot write it \(No such file or directory\)$"):
         draw(summary, tmp_path / "nowhere" / "run.png")
     lanes = [stove(0.0, f"burner_{i}", "low") for i in range(1500)]  # 675 in tall at 100 dpi
     with pytest.raises(CookbotError, match=r"run.png: 0 recognizers and 1500 lanes are too many to draw in one "
                                            r"picture$"):
         draw(summarize(lanes), tmp_path / "run.png")
     assert not (tmp_path / "run.png").exists()
+
+
+@pytest.fixture(scope="module")
+def journal_lines(run_journal):
+    """`run_journal`'s lines, with the sim's ground truth (a moment that happened and one that has not) added
+    before the run's end: a valid journal holding every event `summarize` reads."""
+    lines = run_journal.read_text().splitlines()
+    last = json.loads(lines[-1])
+    truth = {"t": last["t"], "run": last["run"], "event": "sim_truth", "boiling_since": 2.0, "egg_set_at": None}
+    return [*lines[:-1], json.dumps(truth), lines[-1]]
+
+
+def corrupted(lines: list[str], folder: Path, event: str, name: str, raw: str | None) -> tuple[Path, int]:
+    """A journal of ``lines`` whose first ``event`` line has ``name`` set to the JSON text ``raw`` (removed, for
+    None), and that line's number."""
+    index = next(i for i, line in enumerate(lines) if json.loads(line)["event"] == event)
+    record = {key: value for key, value in json.loads(lines[index]).items() if key != name}
+    line = json.dumps(record) if raw is None else json.dumps({**record, name: "@@"}).replace('"@@"', raw)
+    path = folder / "run.jsonl"
+    path.write_text("\n".join([*lines[:index], line, *lines[index + 1:]]) + "\n")
+    return path, index + 1
+
+
+@pytest.mark.parametrize("event, name, raw, said", [
+    ("reading", "recognizer", None, "a 'reading' event needs 'recognizer', a string"),
+    ("reading", "recognizer", '{"name": "water_boiling"}', "'recognizer' must be a string"),
+    ("watching", "threshold", '"high"', "'threshold' must be a number from -1e6 to 1e6, or null"),
+    ("recognized", "threshold", "1e308", "'threshold' must be a number"),
+    ("reading", "value", "1e308", "'value' must be a number from -1e6 to 1e6, or null"),
+    ("reading", "average", "-Infinity", "'average' must be a number"),
+    ("reading", "average", "NaN", "'average' must be a number"),
+    ("recognized", "average", "1e308", "'average' must be a number"),
+    ("reading", "t", "1" * 400, "'t' must be a clock time in seconds from -1e12 to 1e12"),
+    ("reading", "t", "NaN", "'t' must be a clock time"),
+    ("step_started", "kind", '["robot"]', "'kind' must be a string"),
+    ("step_started", "step", '["1. stove front_left high"]', "'step' must be a string"),
+    ("step_finished", "outcome", '["succeeded"]', "'outcome' must be a string"),
+    ("action", "burner", '["front_left"]', "'burner' must be a string"),
+    ("action", "power", "3", "'power' must be a string"),
+    ("run_started", "recipe", '{"name": "report"}', "'recipe' must be a string"),
+    ("run_finished", "outcome", "null", "'outcome' must be a string"),
+    ("run_finished", "run", "[1]", "'run' must be a string"),
+    ("sim_truth", "boiling_since", "1" * 400, "'boiling_since' must be a clock time in seconds"),
+    ("sim_truth", "egg_set_at", '"soon"', "'egg_set_at' must be a clock time in seconds"),
+    ("reading", "frame_time", "9" * 5000, "(an integer with too many digits)"),
+    ("reading", "value", "[" * 100_000, "(arrays or objects nested too deep)"),
+])
+def test_a_journal_line_with_a_field_summarize_cannot_read_is_one_line(journal_lines, tmp_path, event, name, raw,
+                                                                        said):
+    path, number = corrupted(journal_lines, tmp_path, event, name, raw)
+    result = report(path, tmp_path / "run.png")
+    assert result.returncode == 2 and "Traceback" not in result.stderr, result.stderr[-2000:]
+    assert re.fullmatch(rf"cookbot: error: {re.escape(str(path))}:{number}:\d+: not a journal line \(.+\)\n",
+                        result.stderr), result.stderr[-2000:]
+    assert said in result.stderr
+    assert [file.name for file in tmp_path.iterdir()] == ["run.jsonl"]  # no picture, whole or partial
+
+
+def test_a_long_recipe_name_is_cut_short_in_the_title(journal_lines, tmp_path):
+    # A megabyte of title took matplotlib over a minute to lay out; the name is cut to 120 characters.
+    path, _ = corrupted(journal_lines, tmp_path, "run_started", "recipe", json.dumps("soup " * 200_000))
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "report", str(path), "--out",
+                             str(tmp_path / "run.svg")], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr[-2000:]
+    title = ("soup " * 24)[:119] + "\u2026: succeeded at t = "
+    assert title in (tmp_path / "run.svg").read_text() and "soup " * 25 not in (tmp_path / "run.svg").read_text()
+    assert sorted(file.name for file in tmp_path.iterdir()) == ["run.jsonl", "run.svg"]
+
+
+def test_numbers_at_their_bounds_and_the_fields_that_may_be_null_or_missing_are_read(tmp_path):
+    from cookbot.executive.report import draw
+
+    events = [{"t": -1e12, "event": "run_started"},
+              {"t": -1e12, "event": "watching", "recognizer": "w", "threshold": None},
+              {"t": -1e12, "event": "reading", "recognizer": "w", "value": -1e6, "average": None},
+              {"t": 10 ** 12, "event": "reading", "recognizer": "w", "value": None, "average": 10 ** 6},
+              {"t": 1e12, "event": "recognized", "recognizer": "w", "threshold": 1e6},
+              {"t": 1e12, "event": "step_started", "step": "1. wait 1s"},
+              {"t": 1e12, "event": "action", "device": "stove"},
+              {"t": 1e12, "event": "sim_truth", "boiling_since": -1e12, "egg_set_at": None, "bubbles": "many"},
+              {"t": 1e12, "event": "step_finished"}, {"t": 1e12, "event": "run_finished"}]
+    summary = summarize(from_file(tmp_path, events))
+    assert summary.series["w"].averages == [None, 10 ** 6] and summary.truth == {"boiling_since": -1e12}
+    assert draw(summary, tmp_path / "run.png").stat().st_size > 0
+
+
+def test_a_report_that_fails_mid_write_leaves_the_last_one_and_no_partial_file(tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    from cookbot.executive.report import draw
+
+    def full_disk(figure, fname, **options):
+        with open(fname, "wb") if isinstance(fname, (str, Path)) else fname as file:
+            file.write(b"\x89PNG, then the disk filled up")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", full_disk)
+    (tmp_path / "run.png").write_bytes(b"the last report")
+    summary = summarize([{"t": 0.0, "event": "run_started", "recipe": "r"}, stove(0.0, "front_left", "high")])
+    with pytest.raises(CookbotError, match=r"run.png: cannot write it \(No space left on device\)$"):
+        draw(summary, tmp_path / "run.png")
+    assert [file.name for file in tmp_path.iterdir()] == ["run.png"]
+    assert (tmp_path / "run.png").read_bytes() == b"the last report"

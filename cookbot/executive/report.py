@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from cookbot.errors import CookbotError
+from cookbot.files import atomic_output
 
 #: How a step's kind maps to its timeline lane: a robot step's is its arm's (named by its action), a step that
 #: watches a recognizer is on the camera's from its ``watching`` event (a repeat without one is on none).
@@ -28,6 +30,67 @@ FORMATS = (".png", ".svg", ".pdf")
 _MOST_PIXELS = 2 ** 16
 #: Burner levels as shades of red on the timeline.
 _HEAT = {"low": "#f5b7b1", "medium": "#ec7063", "high": "#b03a2e"}
+#: The longest name drawn (the recipe's in the title, a recognizer's, a lane's): a longer one is cut short, as
+#: laying out a megabyte of text takes matplotlib minutes.
+_LONGEST_NAME = 120
+#: The largest clock time a journal line may have, either side of 0, in seconds: a ROS clock counts from 1970
+#: (about 1.7e9 s now), and anything far beyond is corrupt (a 400-digit integer overflows a float).
+MOST_SECONDS = 1e12
+#: The largest recognizer value, average or threshold, either side of 0: scores are near 0..1, so 1e6 leaves
+#: room for any scale, while a value near the float limit (1e308) overflows matplotlib's axis transforms.
+MOST_SCORE = 1e6
+
+
+def _number(what: str, most: float, null: bool = False) -> tuple[str, Callable[[object], bool]]:
+    """A field rule: a number (not a boolean) from -``most`` to ``most`` or, with ``null``, None. Comparing
+    refuses NaN and infinity, and cannot overflow on a 400-digit integer as ``float()`` does."""
+    bound = f"{most:.0e}".replace("e+0", "e").replace("e+", "e")  # 1e6, 1e12
+    return (f"{what} from -{bound} to {bound}" + (", or null" if null else ""),
+            lambda value: (null and value is None) or (isinstance(value, (int, float)) and not isinstance(value, bool)
+                                                        and -most <= value <= most))
+
+
+_TEXT = ("a string", lambda value: isinstance(value, str))
+_SCORE = _number("a number", MOST_SCORE, null=True)
+#: The fields `summarize` reads, by event (those of every event first): field -> (what it must be, its check).
+#: A field is checked where a line has it: `summarize` reads most with a default, so they may be left out (those
+#: it cannot do without are `_NEEDED`); a field not named here is not read, so it may hold anything.
+_FIELDS: dict[str, dict[str, tuple[str, Callable[[object], bool]]]] = {
+    "every": {"t": _number("a clock time in seconds", MOST_SECONDS), "run": _TEXT},
+    "run_started": {"recipe": _TEXT},
+    "run_finished": {"outcome": _TEXT},
+    "watching": {"recognizer": _TEXT, "threshold": _SCORE},
+    "reading": {"recognizer": _TEXT, "value": _SCORE, "average": _SCORE},
+    "recognized": {"recognizer": _TEXT, "threshold": _SCORE, "average": _SCORE},
+    "step_started": {"step": _TEXT, "kind": _TEXT},
+    "step_finished": {"step": _TEXT, "outcome": _TEXT},
+    "step_cancelled": {"step": _TEXT},
+    "action": {"device": _TEXT, "burner": _TEXT, "power": _TEXT, "arm": _TEXT},
+    "safe_stop": {"device": _TEXT},
+}
+#: The fields `summarize` cannot do without, by event: every journal has them.
+_NEEDED = {"watching": "recognizer", "reading": "recognizer", "recognized": "recognizer", "step_started": "step"}
+#: A ground truth's moment (``boiling_since``, ``egg_set_at``...): a clock time, or null before it happens.
+_MOMENT = _number("a clock time in seconds", MOST_SECONDS, null=True)
+
+
+def _field_problem(event: dict) -> str | None:
+    """Why ``event`` (an object with ``event`` and ``t``) is not a journal line `summarize` can read, or None."""
+    kind = event["event"]
+    rules = {**_FIELDS["every"], **_FIELDS.get(kind, {})}
+    if kind == "sim_truth":
+        rules.update({key: _MOMENT for key in event if key.endswith(("_at", "_since"))})
+    if kind in _NEEDED and _NEEDED[kind] not in event:
+        return f"a '{kind}' event needs '{_NEEDED[kind]}', {rules[_NEEDED[kind]][0]}"
+    for name, (what, ok) in rules.items():
+        if name in event and not ok(event[name]):
+            return f"'{_short(name)}' must be {what}"
+    return None
+
+
+def _short(name: str) -> str:
+    """``name`` as drawn: cut short after `_LONGEST_NAME` characters."""
+    return name if len(name) <= _LONGEST_NAME else name[:_LONGEST_NAME - 1] + "\u2026"
 
 
 @dataclass
@@ -72,7 +135,8 @@ class RunSummary:
 
 
 def read_journal(path: str | Path) -> list[dict]:
-    """The events of the last run in a journal file (a file may hold several runs, appended)."""
+    """The events of the last run in a journal file (a file may hold several runs, appended), each field that
+    `summarize` reads checked (`_FIELDS`): a line that is not a journal's is a `CookbotError` naming it."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -88,9 +152,16 @@ def read_journal(path: str | Path) -> list[dict]:
             event = json.loads(line)
         except json.JSONDecodeError as err:
             raise CookbotError(f"{path}:{number}:{err.colno}: not a journal line ({err.msg})") from None
+        except ValueError:  # Python's limit on an integer's digits (4300), which JSON has none of
+            raise CookbotError(f"{path}:{number}:1: not a journal line (an integer with too many digits)") from None
+        except RecursionError:
+            raise CookbotError(f"{path}:{number}:1: not a journal line (arrays or objects nested too deep)") from None
         if not isinstance(event, dict) or not isinstance(event.get("event"), str) \
                 or not isinstance(event.get("t"), (int, float)):
             raise CookbotError(f"{path}:{number}:1: not a journal line (an object with 'event' and 't')")
+        problem = _field_problem(event)
+        if problem:
+            raise CookbotError(f"{path}:{number}:1: not a journal line ({problem})")
         events.append(event)
     if not events:
         raise CookbotError(f"{path}: the journal is empty")
@@ -180,7 +251,8 @@ def _gaps(values: list[float | None]) -> list[float]:
 
 
 def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
-    """Draw ``summary`` into ``out`` (PNG, SVG or PDF, by its suffix) and return it."""
+    """Draw ``summary`` into ``out`` (PNG, SVG or PDF, by its suffix), written whole or not at all, and
+    return it."""
     out = Path(out)
     if out.suffix.lower() not in FORMATS:
         raise CookbotError(f"{out}: a report is {', '.join(FORMATS)}; name the file with one of these")
@@ -198,7 +270,7 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
     figure, axes = plt.subplots(len(heights), 1, figsize=(12, height), sharex=True, squeeze=False,
                                 gridspec_kw={"height_ratios": heights})
     axes = [row[0] for row in axes]
-    figure.suptitle(f"{summary.recipe}: {summary.outcome} at t = {summary.end:.1f} s", fontsize=11)
+    figure.suptitle(f"{_short(summary.recipe)}: {_short(summary.outcome)} at t = {summary.end:.1f} s", fontsize=11)
     for ax, (name, s) in zip(axes, summary.series.items()):
         ax.plot(s.times, _gaps(s.values), ".", markersize=2, color="#85c1e9", label="value", gid=f"value:{name}")
         ax.plot(s.times, _gaps(s.averages), "-", color="#1f618d", linewidth=1.4, label="average",
@@ -209,9 +281,9 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
         for t in s.fired:
             ax.axvline(t, color="#1e8449", linewidth=1.6, label=f"fired {t:.1f} s", gid=f"fired:{name}")
         for key, t in truth_while_watched(summary, s).items():
-            ax.axvline(t, color="#d35400", linestyle=":", linewidth=1.6, label=f"sim {key} {t:.1f} s",
+            ax.axvline(t, color="#d35400", linestyle=":", linewidth=1.6, label=f"sim {_short(key)} {t:.1f} s",
                        gid=f"truth:{name}:{key}")
-        ax.set_ylabel(name, fontsize=9)
+        ax.set_ylabel(_short(name), fontsize=9)
         ax.legend(loc="upper left", fontsize=7, ncol=3, framealpha=0.8)
         ax.grid(alpha=0.3)
     timeline = axes[-1]
@@ -220,15 +292,14 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
             colour = _HEAT.get(bar.outcome) if lane.startswith("burner") else _COLOURS.get(bar.outcome, "#95a5a6")
             timeline.barh(row, max(bar.end - bar.start, summary.end / 2000), left=bar.start, height=0.7,
                           color=colour, edgecolor="white", linewidth=0.5, gid=f"lane:{lane}")
-    timeline.set_yticks(range(len(lanes)), lanes, fontsize=8)
+    timeline.set_yticks(range(len(lanes)), [_short(lane) for lane in lanes], fontsize=8)
     timeline.set_ylim(len(lanes) - 0.5, -0.5)
     timeline.set_xlabel("clock time (s)")
     timeline.grid(axis="x", alpha=0.3)
     figure.tight_layout()
     try:
-        figure.savefig(out, dpi=dpi)
-    except OSError as err:
-        raise CookbotError(f"{out}: cannot write the report ({getattr(err, 'strerror', None) or err})") from None
+        with atomic_output(out) as partial:  # a failure mid-write (a full disk) is one line, and no half a picture
+            figure.savefig(partial, dpi=dpi, format=out.suffix[1:].lower())
     finally:
         plt.close(figure)
     return out
