@@ -73,6 +73,32 @@ def test_empty_and_pickled_files(tmp_path, content, message):
         load_similarities(tmp_path / "bad.npz")
 
 
+def _npz_with(path, member: str, edit) -> None:
+    """A similarity file of `GOOD` whose ``member`` (its .npy bytes) is rewritten by ``edit``."""
+    import io
+    import zipfile
+
+    with zipfile.ZipFile(path, "w") as archive:
+        for name, value in GOOD.items():
+            buffer = io.BytesIO()
+            np.save(buffer, np.asarray(value))
+            archive.writestr(f"{name}.npy", edit(buffer.getvalue()) if name == member else buffer.getvalue())
+
+
+@pytest.mark.parametrize("member, edit, message", [
+    ("fps", lambda data: b"just text", "field 'fps' is not a numpy array (no .npy header)"),
+    ("similarities", lambda data: data.replace(b"(5, 2)", b"(9999999999, 99999)"),
+     "not a readable .npz similarity file (a field claims more memory than there is)"),
+])
+def test_a_member_without_its_header_or_with_a_lying_one_is_one_line(tmp_path, member, edit, message):
+    """numpy returns a member without the .npy magic as bytes, and allocates whatever shape a header
+    claims: both were tracebacks (AttributeError, MemoryError)."""
+    _npz_with(tmp_path / "bad.npz", member, edit)
+    with pytest.raises(CookbotError) as raised:
+        load_similarities(tmp_path / "bad.npz")
+    assert str(raised.value) == f"{tmp_path / 'bad.npz'}: {message}"
+
+
 def test_calibrate_names_the_bad_field_before_any_work(cookbot, tmp_path):
     np.savez(tmp_path / "roi.npz", **{**GOOD, "roi": np.float64(0.5)})
     result = cookbot("calibrate", "--similarities", "roi.npz", "--out", "r.yaml")

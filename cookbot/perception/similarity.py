@@ -127,10 +127,16 @@ def load_similarities(path: str | Path) -> SimilarityData:
             raise CookbotError(f"{path}: a single .npy array, not a .npz similarity file")
         with loaded as npz:
             fields = {name: npz[name] for name in npz.files}
+    except MemoryError:  # a member's header that claims a shape far beyond this machine's memory
+        raise CookbotError(f"{path}: not a readable .npz similarity file (a field claims more memory than "
+                           f"there is)") from None
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as err:
         reason = "it holds pickled objects, which cookbot never loads" if "pickle" in str(err) else \
             str(err) or type(err).__name__
         raise CookbotError(f"{path}: not a readable .npz similarity file ({reason})") from None
+    raw = next((name for name, value in fields.items() if not isinstance(value, np.ndarray)), None)
+    if raw is not None:  # numpy hands a member without the .npy header back as its bytes
+        raise CookbotError(f"{path}: field '{raw}' is not a numpy array (no .npy header)")
     missing = [name for name in ("similarities", "polarity") if name not in fields]
     if missing:
         raise CookbotError(f"{path}: missing field '{missing[0]}'")
