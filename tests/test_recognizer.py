@@ -331,6 +331,12 @@ def test_calibrate_refuses_a_flat_recording_and_records_its_seed_and_time():
     flat = SimilarityData.at_fps(np.full((50, 2), 0.25), np.array([1.0, -1.0]), fps=10.0)
     with pytest.raises(CookbotError, match="^recording: the weighted similarity is flat; nothing to calibrate on"):
         calibrate(flat, "all")
+    # A change too small to scale (subnormal: 1 / range overflows) is flat too; it was a pydantic traceback.
+    faint = _late()
+    faint = SimilarityData(faint.similarities * 1e-320, faint.polarity, faint.timestamps, faint.fps)
+    for method in ("all", "ga"):
+        with pytest.raises(CookbotError, match="the weighted similarity is flat"):
+            calibrate(faint, method, settings=QUICK)
     data = _late()
     started = time.perf_counter()
     spec = calibrate(data, "ga", settings=QUICK)

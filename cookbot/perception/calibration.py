@@ -16,7 +16,7 @@ from datetime import datetime, timezone
 import numpy as np
 
 from cookbot.errors import CookbotError
-from cookbot.perception.curves import THRESHOLD, WINDOW_SECONDS, CalibrationCurves, check_window
+from cookbot.perception.curves import THRESHOLD, WINDOW_SECONDS, CalibrationCurves, check_window, spans
 from cookbot.perception.optimize import GASettings, normalised, optimize_all, optimize_ga, optimize_one
 from cookbot.perception.recognizer import (
     Baseline, Calibration, CalibrationRecording, Recognizer, RecognizerSpec, SigmoidSummary, WeightedPrompt,
@@ -109,7 +109,7 @@ def calibrate(
         raise CookbotError(f"unknown optimisation method '{method}' (choose ga, one or all)")
     weights = normalised(weights)
     result = curves.evaluate(weights[None])
-    if not result.a_max[0] > result.a_min[0]:
+    if not spans(result.a_min[0], result.a_max[0]):
         raise CookbotError(f"{', '.join(sources)}: the weighted similarity is flat; nothing to calibrate on")
     scores = result.scores[:, 0]
     worst = int(scores.argmin())

@@ -91,13 +91,19 @@ class Evaluation:
 
     @property
     def score(self) -> np.ndarray:
-        return np.where(self.high > self.low, self.fit.score(self.threshold), 0.0)
+        return np.where(spans(self.low, self.high), self.fit.score(self.threshold), 0.0)
+
+
+def spans(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Whether a curve from ``low`` to ``high`` changes enough to be scaled to [0, 1]: a range of 0, or one so
+    small (subnormal, below 2.2e-308) that its inverse overflows, is flat."""
+    return (high - low) >= np.finfo(np.float64).tiny
 
 
 def _scaled_and_fitted(averaged: np.ndarray, low: np.ndarray, high: np.ndarray, threshold: float) -> Evaluation:
     """Scale each row of ``averaged`` (P x T, overwritten) by its ``low``/``high`` and fit the sigmoid."""
     averaged -= low[:, None]
-    averaged *= 1.0 / np.where(high > low, high - low, 1.0)[:, None]
+    averaged *= 1.0 / np.where(spans(low, high), high - low, 1.0)[:, None]
     return Evaluation(averaged, low, high, fit_sigmoids(averaged), threshold)
 
 
