@@ -109,7 +109,7 @@ class Annotations(Strict):
 
 def _read_meta(recording_path: Path) -> Annotations:
     meta_file = meta_path(recording_path)
-    if not meta_file.is_file():
+    if not meta_file.exists():
         return Annotations()
     document = read_document(meta_file, "recording annotations")
     if document.data is None:

@@ -6,6 +6,7 @@ made here. Before these limits, the billion-laughs file took 76 s and 5.8
 GB, a 5000-deep block a RecursionError, a 1 MB recipe about 7 s.
 """
 
+import re
 import subprocess
 import sys
 import time
@@ -131,6 +132,21 @@ def test_every_yaml_reader_refuses_the_same_way(tmp_path, reader, kind):
     content, expected = UNREADABLE[kind]
     path, message = _refusal(tmp_path, reader, content)
     assert message.startswith(f"{path}:{expected}") and "\n" not in message
+
+
+@pytest.mark.parametrize("reader", [*READERS, "similarity file"])
+def test_every_reader_refuses_a_pipe_at_once(tmp_path, reader):
+    """Reading a pipe waits for a writer: `validate` of one hung for ever."""
+    import os
+
+    from cookbot.perception.similarity import load_similarities
+
+    name, read = READERS.get(reader, ("s.npz", load_similarities))
+    path = tmp_path / name
+    path.parent.mkdir(exist_ok=True)
+    os.mkfifo(path)
+    with pytest.raises(CookbotError, match=f"^{re.escape(str(path))}: not a file "):
+        read(path)
 
 
 def _refusal(tmp_path, reader: str, content: bytes):

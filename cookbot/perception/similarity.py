@@ -119,8 +119,10 @@ def _texts(fields: dict[str, np.ndarray], name: str, path: Path, ndim: int) -> n
 def load_similarities(path: str | Path) -> SimilarityData:
     """Read and validate a similarity file; every problem is one `CookbotError` line naming the field."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise CookbotError(f"{path}: no such similarity file")
+    if not path.is_file():  # a folder, or a pipe whose read would wait for a writer
+        raise CookbotError(f"{path}: not a file (a folder, pipe, socket or device); a similarity file is a .npz")
     try:
         loaded = np.load(path, allow_pickle=False)
         if not isinstance(loaded, np.lib.npyio.NpzFile):
