@@ -18,6 +18,7 @@ from cookbot.hal import ARM_JOINTS
 from cookbot.limits import Strict
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
+#: A ROS 2 name: absolute, private (``~/``) or relative, of tokens that do not start with a digit.
 _ROS_NAME = re.compile(r"(/|~/)?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*")
 
 
@@ -28,8 +29,8 @@ def _ros_name(name: str) -> str:
     return name
 
 
-#: A topic, service or action name, checked as rcl checks it, which refuses a bad one only when the
-#: backend starts, with a traceback.
+#: A topic, service or action name, checked on load: rclpy would refuse a bad one only as the backend
+#: starts, with a traceback.
 RosName = Annotated[str, AfterValidator(_ros_name)]
 #: The longest wait for a ROS 2 server or driver, in s: a stop signal that arrives during a stove command
 #: is acted on once the command returns (docs/ros2.md), so this bounds how late.
@@ -117,9 +118,10 @@ class RobotConfig(Strict):
     arms: dict[Literal["left", "right"], Arm] = Field(default_factory=lambda: {"left": _pr2_arm("l"),
                                                                                 "right": _pr2_arm("r")})
     poses: dict[str, dict[Literal["left", "right"], list[float]]] = Field(default_factory=dict)
-    ik_service: RosName | None = Field(default=None, description="moveit_msgs GetPositionIK service for Cartesian targets")
-    objects: dict[str, Annotated[list[float], AfterValidator(_position)]] = Field(default_factory=dict,
-                                            description="name -> [x, y, z] in the base frame, for pick and place")
+    ik_service: RosName | None = Field(default=None,
+                                       description="moveit_msgs GetPositionIK service for Cartesian targets")
+    objects: dict[str, Annotated[list[float], AfterValidator(_position)]] = Field(
+        default_factory=dict, description="name -> [x, y, z] in the base frame, for pick and place")
     objects_topics: RosName | None = Field(
         default=None, description="prefix of geometry_msgs/PointStamped topics (PREFIX/NAME) where perception "
                                   "says where each object is now; 'objects' holds until one arrives")
