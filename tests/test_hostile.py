@@ -88,8 +88,10 @@ def test_validate_cli_refuses_hostile_recipe_in_one_line_per_problem(hostile, na
     assert result.returncode == 2 and "Traceback" not in result.stderr and result.stdout == ""
     assert [line.split(": ", 1)[0] for line in lines] == [f"{path}:{line}:{column}" for line, column, _ in
                                                           expectations(path)], result.stderr
-    # Python and pydantic start in about 0.3 s; the limit leaves room for a busy machine, not for expansion.
-    assert elapsed < 2.0, f"validate {name} took {elapsed:.2f} s"
+    # Python and pydantic start in about 0.3 s, but a CI machine busy with other work took 2.1 s: the
+    # refusal's own speed is held in process (above, 0.5 s); this limit only catches an expansion in the
+    # command's path (the billion laughs took 76 s).
+    assert elapsed < 10.0, f"validate {name} took {elapsed:.2f} s"
 
 
 def test_a_tag_on_a_key_runs_nothing(tmp_path, monkeypatch):

@@ -275,7 +275,7 @@ def test_a_sim_run_renders_for_its_recognizers_encoder():
     loaded = load_recipe(recipe)
     watchers = load_watchers(loaded)
     assert {w.frame_size for w in watchers.values()} == {96}  # openclip:cookbot-sim takes 96 x 96, no crop
-    backend = _backend(args, loaded, watchers)
+    backend = _backend(args, loaded, watchers, None)
     try:
         assert backend.camera.size == 144
     finally:
