@@ -178,7 +178,7 @@ def read_document(path: str | Path, what: str) -> Document:
     """
     path = Path(path)
     if path.exists() and not path.is_file() and not path.is_dir():  # a pipe's read would wait for a writer
-        raise CookbotError(f"{path}: not a file (a pipe, socket or device); a {what} is a YAML file")
+        raise CookbotError(f"{path}: not a file (a pipe, socket or device); the {what} must be a YAML file")
     try:
         with open(path, "rb") as handle:
             data = handle.read(MAX_BYTES + 1)
