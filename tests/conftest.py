@@ -1,9 +1,11 @@
 import os
+import signal
 import sys
 
 import pytest
 from hypothesis import settings
 
+from cookbot.executive.state import Outcome, State
 from cookbot.perception.synthetic import synthetic_similarities
 
 # Property tests draw the same examples on every run, so CI and a mutation run's baseline cannot
@@ -96,3 +98,16 @@ def exact_spec(threshold: float = 0.75, fps: float | None = 1.0):
         fit=SigmoidSummary(alpha=1.0, beta=4.0, alpha_per_second=1.0, beta_seconds=3.0, sigma=0.1, E=40.0),
         calibration=Calibration(method="all", source="by hand", date="2024-01-01T00:00:00+00:00", frames=7,
                                 seconds=0.0))
+
+
+class Raise(State):
+    """Sends this process a signal and remembers the clock time it did."""
+
+    def __init__(self, label, signum):
+        super().__init__(label)
+        self.signum, self.at = signum, None
+
+    def tick(self, ctx):
+        self.at = ctx.now()
+        signal.raise_signal(self.signum)
+        return Outcome.SUCCEEDED

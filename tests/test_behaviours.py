@@ -7,15 +7,17 @@ so a state that never finishes fails its test instead of hanging it.
 """
 
 import math
+import signal
 
 import numpy as np
 import pytest
 
-from conftest import AT_THRESHOLD, exact_spec
+from conftest import AT_THRESHOLD, Raise, exact_spec
 from cookbot.executive.behaviours import MOTION_POLL, Confirm, RobotAction, StoveAction, Wait, WaitUntil
-from cookbot.executive.composites import TimeLimit
+from cookbot.executive.composites import Parallel, Sequence, TimeLimit
 from cookbot.hal.clocks import VirtualClock
 from cookbot.executive.journal import Journal
+from cookbot.executive.run import run
 from cookbot.executive.state import Context, Outcome
 from cookbot.hal import HardwareFault, MotionStatus
 from cookbot.hal.motions import Finished, PlannedMotion
@@ -258,11 +260,11 @@ class Stove(ReplayStove):
 
     def set_power(self, burner, power):
         self.calls.append(("set_power", burner, power))
-        super().set_power(burner, power)
+        return super().set_power(burner, power)
 
     def all_off(self):
         self.calls.append(("all_off",))
-        super().all_off()
+        return super().all_off()
 
 
 def parsed(text: str) -> str:
@@ -526,3 +528,101 @@ def test_a_confirm_no_one_answers_times_out_and_is_withdrawn(ctx, policy, expect
     finally:
         os.close(read)
         os.close(write)
+
+
+class SlowStove(ReplayStove):
+    """A stove whose driver answers a command only after ``polls`` polls (a ROS 2 driver not yet
+    discovered): each command is a real `PlannedMotion` that sets the burner as its plan ends, so one
+    cancelled before then never reaches the burner; ``fail`` fails each with that reason instead."""
+
+    def __init__(self, polls=2, fail=None):
+        super().__init__()
+        self.polls, self.fail, self.commands = polls, fail, []
+
+    def _command(self, apply):
+        def plan():
+            for _ in range(self.polls):
+                yield
+            if self.fail:
+                raise HardwareFault(self.fail)
+            apply()
+
+        self.commands.append(PlannedMotion(plan()))
+        return self.commands[-1]
+
+    def set_power(self, burner, power):
+        return self._command(lambda: super(SlowStove, self).set_power(burner, power))
+
+    def all_off(self):
+        return self._command(lambda: super(SlowStove, self).all_off())
+
+
+def test_a_stove_command_is_polled_until_its_driver_answers(ctx):
+    ctx.backend.stove = SlowStove(polls=2)
+    action = StoveAction("stove front_left high", "front_left", "high")
+    assert action.run_tick(ctx) is None and ctx.wake_times == [pytest.approx(MOTION_POLL)]
+    command = ctx.backend.stove.commands[0]
+    command.advance()
+    assert action.run_tick(ctx) is None and ctx.backend.stove.power["front_left"] == "off"  # not there yet
+    command.advance()
+    assert action.run_tick(ctx) is Outcome.SUCCEEDED and ctx.backend.stove.power["front_left"] == "high"
+
+
+def test_a_stove_step_cancelled_before_its_driver_answers_never_sets_the_burner(ctx):
+    ctx.backend.stove = SlowStove(polls=2)
+    action = StoveAction("stove front_left high", "front_left", "high")
+    action.run_tick(ctx)
+    action.run_cancel(ctx)  # a stop signal: the executive cancels every running step
+    command = ctx.backend.stove.commands[0]
+    command.advance()
+    command.advance()
+    assert command.status is MotionStatus.CANCELLED and set(ctx.backend.stove.power.values()) == {"off"}
+    assert events(ctx, "step_cancelled")[-1]["step"] == "stove front_left high"
+
+
+def test_every_burner_is_commanded_at_once_and_the_step_ends_when_all_have_answered(ctx):
+    ctx.backend.stove = SlowStove(polls=1)
+    action = StoveAction("all low", "all", "low")
+    assert action.run_tick(ctx) is None and len(ctx.backend.stove.commands) == len(BURNERS)
+    for command in ctx.backend.stove.commands[:-1]:
+        command.advance()
+    assert action.run_tick(ctx) is None  # one burner has not answered yet
+    ctx.backend.stove.commands[-1].advance()
+    assert action.run_tick(ctx) is Outcome.SUCCEEDED and set(ctx.backend.stove.power.values()) == {"low"}
+
+
+@pytest.mark.parametrize("burner, power", [("front_right", "medium"), ("all", "off")])
+def test_a_stove_command_that_fails_fails_the_step_with_its_reason(ctx, burner, power):
+    ctx.backend.stove = SlowStove(polls=1, fail="no stove driver listens on /stove/x")
+    action = StoveAction("stove", burner, power)
+    action.run_tick(ctx)
+    ctx.backend.stove.commands[0].advance()
+    assert action.run_tick(ctx) is Outcome.FAILED
+    assert events(ctx, "step_finished")[-1]["reason"] == "no stove driver listens on /stove/x"
+
+
+def test_a_stove_command_cancelled_elsewhere_fails_the_step_and_says_which(ctx):
+    ctx.backend.stove = SlowStove(polls=1)
+    action = StoveAction("stove back_left low", "back_left", "low")
+    action.run_tick(ctx)
+    ctx.backend.stove.commands[0].cancel()
+    assert action.run_tick(ctx) is Outcome.FAILED
+    assert events(ctx, "step_finished")[-1]["reason"] == "the stove's 'back_left low' ended cancelled"
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_while_a_burner_waits_for_its_driver_stops_the_run_within_a_tick_and_the_burner_stays_off(
+        ctx, signum):
+    class DriverNotYetListening(SlowStove):
+        all_off = ReplayStove.all_off  # the safe stop's off is heard at once
+
+    ctx.backend.stove = DriverNotYetListening(polls=10**9)
+    sender = Raise("signal", signum)
+    root = Parallel("p", [StoveAction("stove front_left high", "front_left", "high"),
+                          Sequence("later", [Wait("wait", 1.0), sender])])
+    ending = run(root, ctx, "r.yaml")
+    assert (ending.outcome, ending.signum) == (Outcome.PREEMPTED, signum)
+    assert ctx.backend.stove.commands[0].status is MotionStatus.CANCELLED
+    stop = next(e for e in ctx.journal.events if e["event"] == "safe_stop_started")
+    assert sender.at == 1.0 and stop["t"] == pytest.approx(sender.at + MOTION_POLL)  # the next poll
+    assert set(ctx.backend.stove.power.values()) == {"off"}

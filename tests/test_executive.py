@@ -251,6 +251,48 @@ def test_a_motion_on_a_clock_that_has_stopped_is_given_up_after_as_much_wall_tim
     assert 0.3 <= time.monotonic() - wall < 3 and closed == [5.0]
 
 
+class AnsweredAfter:
+    """A stove command its driver answers on its own, at the ``polls``-th look (as a ROS 2 command moves on
+    at each poll); ``then`` runs as it does."""
+
+    def __init__(self, polls, then):
+        self.polls, self.then, self.reason = polls, then, None
+
+    @property
+    def status(self):
+        self.polls -= 1
+        if self.polls > 0:
+            return MotionStatus.RUNNING
+        if self.polls == 0:
+            self.then()
+        return MotionStatus.SUCCEEDED
+
+    def cancel(self):
+        self.polls = 10**9
+
+
+def test_the_safe_stop_waits_for_the_burners_in_wall_time_when_the_clock_fails(ctx):
+    class FailingClock(VirtualClock):  # a simulator gone away: sleeping on its clock is a fault
+        def sleep_until(self, t):
+            raise HardwareFault("simulated time (/clock) has not moved for 5 s")
+
+    stove = ctx.backend.stove
+    stove.set_power("front_left", "high")
+    ctx.backend.stove.all_off = lambda: AnsweredAfter(5, then=ReplayStove.all_off.__get__(stove))
+    ctx.backend.clock = FailingClock()
+    safe_stop(ctx.backend, ctx.journal)
+    assert set(stove.power.values()) == {"off"}
+    assert [(e["device"], e["done"]) for e in ctx.journal.events if e["event"] == "safe_stop"] == [
+        ("stove", True), ("robot", True)]
+
+
+def test_a_command_polled_in_wall_time_is_given_up_and_cancelled_after_its_seconds(ctx):
+    closed, wall = [], time.monotonic()
+    with pytest.raises(HardwareFault, match="the stove's all off did not end within 0.3 s"):
+        settle(ctx.backend, stuck_motion(closed, ctx.backend.clock), 0.3, on_clock=False, what="the stove's all off")
+    assert 0.3 <= time.monotonic() - wall < 3 and closed == [ctx.now()]  # the virtual clock never moved
+
+
 def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
     class Buggy(State):
         def tick(self, ctx):

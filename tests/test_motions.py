@@ -15,11 +15,12 @@ import numpy as np
 import pytest
 import yaml
 
+from conftest import Raise
 from cookbot.executive.behaviours import RobotAction, StoveAction, Wait, WaitUntil
 from cookbot.executive.composites import Parallel, Sequence, TimeLimit
 from cookbot.executive.journal import Journal
 from cookbot.executive.run import execute, run
-from cookbot.executive.state import Context, Outcome, State
+from cookbot.executive.state import Context, Outcome
 from cookbot.hal import MotionStatus
 from cookbot.hal.motions import Finished, PlannedMotion, together
 
@@ -116,7 +117,7 @@ def test_a_time_limit_cuts_a_motion_at_its_deadline(sim):
     root = Sequence("root", [TimeLimit("limited", stir, 1.0, "continue")])
     assert execute(root, sim, lambda: False) is Outcome.SUCCEEDED
     assert step_times(sim, "step_cancelled", "stir") == [pytest.approx(1.0, abs=1e-6)]
-    assert stir.motion.status is MotionStatus.CANCELLED
+    assert stir.commands[0].status is MotionStatus.CANCELLED
     held = np.array(sim.backend.kitchen.arm("r"))
     sim.backend.clock.sleep_until(2.0)
     assert np.allclose(sim.backend.kitchen.arm("r"), held)  # cut, not running on behind the executive's back
@@ -154,19 +155,6 @@ def test_a_wait_until_beside_a_motion_gets_every_frame_the_camera_gives(sim):
     assert sum(t < moved for t in watcher.times) >= 19
 
 
-class Raise(State):
-    """Sends this process a signal and remembers the clock time it did."""
-
-    def __init__(self, label, signum):
-        super().__init__(label)
-        self.signum, self.at = signum, None
-
-    def tick(self, ctx):
-        self.at = ctx.now()
-        signal.raise_signal(self.signum)
-        return Outcome.SUCCEEDED
-
-
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_during_a_motion_cancels_it_and_the_safe_stop_starts_within_a_tick(sim, signum):
     from cookbot.hal.sim.backend import POSES
@@ -177,7 +165,7 @@ def test_a_signal_during_a_motion_cancels_it_and_the_safe_stop_starts_within_a_t
                              Parallel("p", [stir, Sequence("later", [Wait("wait", 1.0), sender])])])
     ending = run(root, sim, "r.yaml")
     assert (ending.outcome, ending.reason, ending.signum) == (Outcome.PREEMPTED, f"stopped by {signum.name}", signum)
-    assert stir.motion.status is MotionStatus.CANCELLED
+    assert stir.commands[0].status is MotionStatus.CANCELLED
     cancelled = step_times(sim, "step_cancelled", "stir")
     stop = next(e for e in sim.journal.events if e["event"] == "safe_stop_started")
     assert sender.at == pytest.approx(1.0) and 0 <= cancelled[0] - sender.at <= 0.2

@@ -64,9 +64,9 @@ def run_recipe(tmp_path: Path, recipe: Path, *options: str, timeout: float = 120
     return done, [json.loads(line) for line in log.read_text().splitlines()]
 
 
-def start_recipe(tmp_path: Path, recipe: Path):
+def start_recipe(tmp_path: Path, recipe: Path, config: Path = CONFIG):
     log = tmp_path / "run.jsonl"
-    process = subprocess.Popen([*COOKBOT, "run", str(recipe), "--backend", "ros2", "--config", str(CONFIG),
+    process = subprocess.Popen([*COOKBOT, "run", str(recipe), "--backend", "ros2", "--config", str(config),
                                 "--log", str(log)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                env=ENV)
     return process, log
@@ -150,6 +150,54 @@ def test_ctrl_c_during_a_motion_cancels_its_goal_and_runs_the_safe_stop(tmp_path
         wait_for(lambda: "stove: front_left off" in log.read_text(), 10, "the burner to go off")
     events = journal(journal_path)
     assert process.returncode == 130 and events[-1]["reason"] == "stopped by SIGINT" and safe_stop_done(events)
+
+
+def test_ctrl_c_while_a_burner_waits_for_its_driver_stops_at_once_and_never_switches_it_on(tmp_path):
+    """No driver listens yet when the burner is commanded on; Ctrl-C comes, and only then does a driver
+    appear. The command was cancelled at the signal, so the driver hears the safe stop's off and nothing
+    else (a blocking command would have gone on waiting, sent ``high`` once the driver came, and only
+    then seen the signal)."""
+    import rclpy
+    from std_msgs.msg import Empty, String
+
+    from cookbot.hal.ros2.spinner import Spinner
+
+    config = tmp_path / "robot.yaml"
+    config.write_text("cookbot_robot: 1\nstove: {front_left: {interface: topic, name: /late/front_left}}\n"
+                      "heartbeat: {topic: /late/heartbeat}\nserver_timeout: 30\n")
+    process, journal_path = start_recipe(tmp_path, recipe_file(tmp_path, "stove: {burner: front_left, power: high}"),
+                                         config)
+    heard: list[str] = []
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=int(ENV["ROS_DOMAIN_ID"]))
+    try:
+        wait_for(lambda: any(e["event"] == "step_started" and e["kind"] == "stove" for e in journal(journal_path)),
+                 60, "the stove step to start")
+        time.sleep(1.0)
+        process.send_signal(signal.SIGINT)
+        signalled = time.monotonic()
+        time.sleep(0.5)
+        node = rclpy.create_node("late_stove_driver", context=context)
+        node.create_subscription(String, "/late/front_left", lambda m: heard.append(m.data), 10)
+        node.create_subscription(Empty, "/late/heartbeat", lambda m: None, 10)
+        spinner = Spinner(node)
+        try:
+            process.wait(40)
+            wait_for(lambda: heard, 5, "the safe stop's off")
+            time.sleep(0.5)  # anything sent after it would have arrived by now
+        finally:
+            spinner.stop()
+    finally:
+        if process.poll() is None:
+            process.kill()
+        rclpy.shutdown(context=context)
+    events = journal(journal_path)
+    assert process.returncode == 130 and events[-1]["reason"] == "stopped by SIGINT" and safe_stop_done(events)
+    assert heard == ["off"]
+    stop = next(e for e in events if e["event"] == "safe_stop_started")
+    started = next(e for e in events if e["event"] == "step_started" and e["kind"] == "stove")
+    assert stop["t"] - started["t"] < 1.0 + 1.0  # the step ended at the signal, not when the driver came
+    assert time.monotonic() - signalled < 30
 
 
 def test_a_killed_executive_leaves_the_burner_on_for_at_most_dead_man_seconds(tmp_path):

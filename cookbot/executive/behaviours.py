@@ -13,8 +13,36 @@ from cookbot.hal.verbs import VERBS
 MOTION_POLL = 0.1
 
 
-class StoveAction(State):
-    """Set a burner (or every burner) to a power level."""
+class Commanding(State):
+    """A step that commands a device and follows what it started, as py_trees' action demo has it: the
+    commands (`Motion` handles) are sent in `start`, polled in `tick` (every `MOTION_POLL` seconds)
+    until all have succeeded, cancelled in `cancel`. A command that fails is a `HardwareFault`."""
+
+    #: What a failure names when a command ended without a reason of its own ("the robot's 'pick'").
+    what: str
+
+    def __init__(self, label: str, line: int | None = None):
+        super().__init__(label, line)
+        self.commands: list[Motion] = []
+
+    def tick(self, ctx: Context) -> Outcome | None:
+        statuses = [command.status for command in self.commands]
+        for command, status in zip(self.commands, statuses):
+            if status not in (MotionStatus.RUNNING, MotionStatus.SUCCEEDED):
+                raise HardwareFault(command.reason or f"{self.what} ended {status.value}")
+        if all(status is MotionStatus.SUCCEEDED for status in statuses):
+            return Outcome.SUCCEEDED
+        ctx.wake_at(ctx.now() + MOTION_POLL)
+        return None
+
+    def cancel(self, ctx: Context) -> None:
+        for command in self.commands:
+            command.cancel()
+
+
+class StoveAction(Commanding):
+    """Set a burner (or every burner) to a power level; a driver slow to answer (ROS 2) is polled, so a
+    stop signal meanwhile cancels the command before it reaches the burner."""
 
     kind = "stove"
 
@@ -27,20 +55,22 @@ class StoveAction(State):
         stove = ctx.backend.stove
         if self.burner == "all":
             if self.power == "off":
-                stove.all_off()
+                self.commands = [stove.all_off()]
             else:
-                for burner in stove.burners:
-                    stove.set_power(burner, self.power)
+                self.commands = [stove.set_power(burner, self.power) for burner in stove.burners]
         else:
             if self.burner not in stove.burners:
                 raise HardwareFault(f"this stove has no burner '{self.burner}' (it has {', '.join(stove.burners)})")
-            stove.set_power(self.burner, self.power)
+            self.commands = [stove.set_power(self.burner, self.power)]
+
+    @property
+    def what(self) -> str:
+        return f"the stove's '{self.burner} {self.power}'"
 
 
-class RobotAction(State):
-    """One arm action, as py_trees' action demo has it: the motion is started in `start`, polled in
-    `tick` (every `MOTION_POLL` seconds), cancelled in `cancel`. A motion that fails (unreachable,
-    nothing grasped) is a `HardwareFault`."""
+class RobotAction(Commanding):
+    """One arm action: its motion, started in `start`, is the step's one command. A motion that fails
+    (unreachable, nothing grasped) is a `HardwareFault`."""
 
     kind = "robot"
 
@@ -49,23 +79,14 @@ class RobotAction(State):
         if do not in VERBS:
             raise ValueError(f"unknown robot verb '{do}' (known: {', '.join(VERBS)})")
         self.do, self.arm, self.fields = do, arm, {k: v for k, v in fields.items() if v is not None}
-        self.motion: Motion | None = None
 
     def start(self, ctx: Context) -> None:
         ctx.journal.emit("action", device="robot", do=self.do, arm=self.arm, **self.fields)
-        self.motion = VERBS[self.do].start(ctx.backend.robot, self.arm, self.fields)
+        self.commands = [VERBS[self.do].start(ctx.backend.robot, self.arm, self.fields)]
 
-    def tick(self, ctx: Context) -> Outcome | None:
-        status = self.motion.status
-        if status is MotionStatus.SUCCEEDED:
-            return Outcome.SUCCEEDED
-        if status is not MotionStatus.RUNNING:
-            raise HardwareFault(self.motion.reason or f"the robot's '{self.do}' ended {status.value}")
-        ctx.wake_at(ctx.now() + MOTION_POLL)
-        return None
-
-    def cancel(self, ctx: Context) -> None:
-        self.motion.cancel()
+    @property
+    def what(self) -> str:
+        return f"the robot's '{self.do}'"
 
 
 class Wait(State):

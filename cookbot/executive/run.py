@@ -27,6 +27,9 @@ from cookbot.hal import Backend, HardwareFault, Motion, MotionStatus
 POLL_SECONDS = 0.05
 #: The most clock (and wall) seconds the arms get to reach the safe pose before the stop gives up on them.
 SAFE_POSE_SECONDS = 30.0
+#: The most wall time the safe stop waits for every burner to be off (a ROS 2 robot's own
+#: ``server_timeout``, at most 60 s, ends the command sooner).
+SAFE_STOVE_SECONDS = 60.0
 
 #: The signals that stop a run (Ctrl-C, `kill`, a closed terminal or ssh session, Ctrl-\\): each one
 #: cancels every running state and runs the safe stop, and the process exits with `signal_exit_status`.
@@ -85,19 +88,28 @@ def execute(root: State, ctx: Context, cancelled: Callable[[], bool]) -> Outcome
         ctx.backend.clock.sleep_until(min(ctx.wake_times, default=ctx.now() + POLL_SECONDS))
 
 
-def settle(backend: Backend, motion: Motion, seconds: float = SAFE_POSE_SECONDS) -> None:
+def settle(backend: Backend, motion: Motion, seconds: float = SAFE_POSE_SECONDS, *, on_clock: bool = True,
+           what: str = "the robot's motion") -> None:
     """Poll ``motion`` until it ends, for at most ``seconds`` of clock time and as much wall time (a
     clock that has stopped cannot hold the stop either); past that cancel it. A motion that did not
-    succeed is a `HardwareFault`."""
+    succeed is a `HardwareFault`.
+
+    It sleeps on the clock, so that the sim's motions move; ``on_clock=False`` sleeps in wall time
+    instead, for a command that must end whatever the clock does (the stove's off, when a simulator's
+    clock has stopped).
+    """
     clock = backend.clock
     deadline, wall_deadline = clock.now() + seconds, time.monotonic() + seconds
     while motion.status is MotionStatus.RUNNING:
-        if clock.now() >= deadline or time.monotonic() >= wall_deadline:
+        if time.monotonic() >= wall_deadline or (on_clock and clock.now() >= deadline):
             motion.cancel()
-            raise HardwareFault(f"the robot's motion did not end within {seconds:g} s")
-        clock.sleep_until(min(clock.now() + POLL_SECONDS, deadline))
+            raise HardwareFault(f"{what} did not end within {seconds:g} s")
+        if on_clock:
+            clock.sleep_until(min(clock.now() + POLL_SECONDS, deadline))
+        else:
+            time.sleep(POLL_SECONDS / 5)
     if motion.status is not MotionStatus.SUCCEEDED:
-        raise HardwareFault(motion.reason or f"the robot's motion ended {motion.status.value}")
+        raise HardwareFault(motion.reason or f"{what} ended {motion.status.value}")
 
 
 def safe_stop(backend: Backend, journal: Journal) -> None:
@@ -109,7 +121,8 @@ def safe_stop(backend: Backend, journal: Journal) -> None:
     """
     started = backend.clock.now()
     results = []
-    for device, action in (("stove", backend.stove.all_off),
+    for device, action in (("stove", lambda: settle(backend, backend.stove.all_off(), SAFE_STOVE_SECONDS,
+                                                    on_clock=False, what="the stove's all off")),
                            ("robot", lambda: settle(backend, backend.robot.safe_pose()))):
         try:
             action()

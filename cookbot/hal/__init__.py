@@ -58,12 +58,6 @@ class Clock(Protocol):
         ...
 
 
-class Stove(Protocol):
-    burners: tuple[str, ...]
-
-    def set_power(self, burner: str, power: str) -> None: ...
-
-    def all_off(self) -> None: ...
 
 
 class MotionStatus(str, enum.Enum):
@@ -74,10 +68,11 @@ class MotionStatus(str, enum.Enum):
 
 
 class Motion(Protocol):
-    """A robot action under way, like a ROS 2 action's goal handle: started by a `Robot` verb,
-    polled through `status` (which never blocks), stopped where it is by `cancel`.
+    """A robot action (or a stove command) under way, like a ROS 2 action's goal handle: started by a
+    `Robot` verb (or a `Stove` command), polled through `status` (which never blocks), stopped where it
+    is by `cancel`.
 
-    In the sim it moves on as the sim clock advances; on a robot, as the controllers report.
+    In the sim it moves on as the sim clock advances; on a robot, as the controllers (and drivers) report.
     """
 
     @property
@@ -90,6 +85,21 @@ class Motion(Protocol):
 
     def cancel(self) -> None:
         """Stop the motion where it is; nothing once it has ended."""
+        ...
+
+
+class Stove(Protocol):
+    """The burners. Each command returns a `Motion` at once, as a robot verb does: a driver
+    that is slow to listen or answer (ROS 2) never holds the executive, and a command cancelled before
+    it reached the driver (a stop signal meanwhile) is never sent. A command refused outright (an
+    unknown power) raises `HardwareFault`."""
+
+    burners: tuple[str, ...]
+
+    def set_power(self, burner: str, power: str) -> Motion: ...
+
+    def all_off(self) -> Motion:
+        """Every burner off, each tried whatever the others do; the handle fails with the first failure."""
         ...
 
 

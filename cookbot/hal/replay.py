@@ -26,13 +26,15 @@ class ReplayStove:
         self.burners = burners
         self.power = {burner: "off" for burner in burners}
 
-    def set_power(self, burner: str, power: str) -> None:
+    def set_power(self, burner: str, power: str) -> Finished:
         if power not in POWERS:
             raise HardwareFault(f"unknown power '{power}'")
         self.power[burner] = power
+        return Finished()
 
-    def all_off(self) -> None:
+    def all_off(self) -> Finished:
         self.power = {burner: "off" for burner in self.burners}
+        return Finished()
 
 
 class ReplayRobot:

@@ -3,7 +3,8 @@
 Imported only by ``cookbot run --backend ros2``; everything it converts
 goes through `cookbot.hal.ros2.messages`, which is tested without ROS. The
 node spins in a background thread; a robot motion holds its goal handle and
-moves on each time it is polled, so the executive's tick never blocks on ROS.
+moves on each time it is polled, as a stove command does while it waits for its
+driver, so the executive's tick never blocks on ROS.
 The goal plans (`goal`, `answer`) are tested with stand-in futures; the rest
 needs ROS 2 (see docs/ros2.md).
 """
@@ -32,15 +33,6 @@ from cookbot.hal.ros2.spinner import Spinner
 LINGER = 0.5
 #: Camera images kept for the run between its reads (2 s at 10 Hz); older ones are dropped.
 BACKLOG = 20
-
-
-def _wait(future, seconds: float, what: str):
-    deadline = time.monotonic() + seconds
-    while not future.done():
-        if time.monotonic() > deadline:
-            raise HardwareFault(f"{what}: no answer within {seconds:g} s")
-        time.sleep(0.01)
-    return future.result()
 
 
 class RosClock:
@@ -132,7 +124,8 @@ class RosStove:
     """Each burner on its configured topic (std_msgs/String) or service (std_srvs/SetBool), and the
     heartbeat its driver's dead man's switch listens to, every ``period`` s of wall time while the run is
     alive (the beat must not stop when simulated time does). No burner is switched on before the driver
-    hears the heartbeat."""
+    hears the heartbeat. Each command is a `RosMotion`, so one cancelled while it waits for its driver is
+    never sent."""
 
     def __init__(self, node, config: RobotConfig):
         from rclpy.clock import Clock, ClockType
@@ -149,58 +142,53 @@ class RosStove:
         self._services = {n: node.create_client(SetBool, b.name)
                           for n, b in config.stove.items() if b.interface == "service"}
 
-    def set_power(self, burner: str, power: str, deadline: float | None = None) -> None:
-        """Command one burner, waiting at most ``server_timeout`` (or until the wall-clock ``deadline``)."""
-        deadline = time.monotonic() + self.config.server_timeout if deadline is None else deadline
-        if power != "off":
-            self._heard(deadline)
-        if burner in self._topics:
-            self._publish(burner, power, deadline)
-            return
-        client = self._services[burner]
-        if not client.wait_for_service(timeout_sec=max(deadline - time.monotonic(), 0.0)):
-            raise HardwareFault(f"stove service {self.config.stove[burner].name} is not available")
-        answer = _wait(client.call_async(self._SetBool.Request(data=power != "off")), self.config.server_timeout,
-                       f"stove service {self.config.stove[burner].name}")
-        if not answer.success:
-            raise HardwareFault(f"stove refused {burner} {power}: {answer.message}")
+    def set_power(self, burner: str, power: str) -> RosMotion:
+        """Command one burner; the command waits, at most ``server_timeout``, for its driver."""
+        return RosMotion(self._command(burner, power, time.monotonic() + self.config.server_timeout))
 
-    def _heard(self, deadline: float) -> None:
-        """Wait until the stove driver listens to the heartbeat, and beat once at once: its dead man's switch
-        must hold from the moment a burner is on."""
-        topic = self.config.heartbeat.topic
-        while self._beat.get_subscription_count() == 0:
-            if time.monotonic() > deadline:
-                raise HardwareFault(f"no stove driver listens to the heartbeat on {topic}: its dead man's switch "
-                                    f"would not hold, so no burner is switched on")
-            time.sleep(0.01)
-        self._beat.publish(self._Empty())
+    def all_off(self) -> RosMotion:
+        return RosMotion(self._all_off())
 
-    def _publish(self, burner: str, power: str, deadline: float) -> None:
-        """Publish (reliable QoS) once a driver listens: a command published before discovery matched
-        the driver would be lost, leaving the burner as it was."""
-        publisher, topic = self._topics[burner], self.config.stove[burner].name
-        while publisher.get_subscription_count() == 0:
-            if time.monotonic() > deadline:
-                raise HardwareFault(f"no stove driver listens on {topic}")
-            time.sleep(0.01)
-        publisher.publish(self._String(data=power))
-
-    def all_off(self) -> None:
-        """Every burner off, each tried whatever the others do; then the first failure, if any."""
+    def _all_off(self) -> Plan:
+        """Every burner off, each tried whatever the others do, all within one ``server_timeout``; then
+        the first failure, if any."""
         failures, deadline = [], time.monotonic() + self.config.server_timeout
         for burner in self.burners:
             try:
-                self.set_power(burner, "off", deadline)
+                yield from self._command(burner, "off", deadline)
             except HardwareFault as err:
                 failures.append(err)
         if failures:
             raise failures[0]
 
+    def _command(self, burner: str, power: str, deadline: float) -> Plan:
+        """One burner's command, sent once its driver listens (until the wall-clock ``deadline``): a
+        command published before discovery matched the driver would be lost, leaving the burner as it
+        was. A burner goes on only once the driver hears the heartbeat (and has just had a beat): its
+        dead man's switch must hold from that moment."""
+        name = self.config.stove[burner].name
+        if power != "off":
+            yield from until(lambda: self._beat.get_subscription_count() > 0, deadline,
+                             f"no stove driver listens to the heartbeat on {self.config.heartbeat.topic}: its "
+                             f"dead man's switch would not hold, so no burner is switched on")
+            self._beat.publish(self._Empty())
+        if burner in self._topics:
+            publisher = self._topics[burner]
+            yield from until(lambda: publisher.get_subscription_count() > 0, deadline,
+                             f"no stove driver listens on {name}")
+            publisher.publish(self._String(data=power))  # reliable QoS
+            return
+        client = self._services[burner]
+        yield from until(client.service_is_ready, deadline, f"stove service {name} is not available")
+        reply = yield from answer(client.call_async(self._SetBool.Request(data=power != "off")),
+                                  self.config.server_timeout, f"stove service {name}")
+        if not reply.success:
+            raise HardwareFault(f"stove refused {burner} {power}: {reply.message}")
+
 
 class RosMotion(PlannedMotion):
-    """A motion on the robot: every poll of `status` moves its plan on as far as the controllers'
-    answers allow, without waiting for any."""
+    """A motion (or stove command) on the robot: every poll of `status` moves its plan on as far as the
+    controllers' (or driver's) answers allow, without waiting for any."""
 
     @property
     def status(self) -> MotionStatus:
@@ -208,23 +196,23 @@ class RosMotion(PlannedMotion):
         return self._status
 
 
+def until(ready: Callable[[], bool], deadline: float, fault: str) -> Plan:
+    """Wait, one poll at a time, until ``ready()``; past the wall-clock ``deadline``, a `HardwareFault`."""
+    while not ready():
+        if time.monotonic() > deadline:
+            raise HardwareFault(fault)
+        yield
+
+
 def answer(future, seconds: float, what: str) -> Plan:
     """Wait, one poll at a time, for an rclpy future (at most ``seconds`` of wall time); its result."""
-    deadline = time.monotonic() + seconds
-    while not future.done():
-        if time.monotonic() > deadline:
-            raise HardwareFault(f"{what}: no answer within {seconds:g} s")
-        yield
+    yield from until(future.done, time.monotonic() + seconds, f"{what}: no answer within {seconds:g} s")
     return future.result()
 
 
 def available(is_ready: Callable[[], bool], seconds: float, what: str) -> Plan:
     """Wait, one poll at a time, until an action server or service is ready (at most ``seconds``)."""
-    deadline = time.monotonic() + seconds
-    while not is_ready():
-        if time.monotonic() > deadline:
-            raise HardwareFault(f"{what} is not available within {seconds:g} s")
-        yield
+    yield from until(is_ready, time.monotonic() + seconds, f"{what} is not available within {seconds:g} s")
 
 
 def goal(client, name: str, request, server_timeout: float, goal_timeout: float) -> Plan:

@@ -32,8 +32,8 @@ def _ros_name(name: str) -> str:
 #: A topic, service or action name, checked on load: rclpy would refuse a bad one only as the backend
 #: starts, with a traceback.
 RosName = Annotated[str, AfterValidator(_ros_name)]
-#: The longest wait for a ROS 2 server or driver, in s: a stop signal that arrives during a stove command
-#: is acted on once the command returns (docs/ros2.md), so this bounds how late.
+#: The longest wait for a ROS 2 server or driver, in s: no longer than the safe stop waits for the
+#: burners' off (`cookbot.executive.run.SAFE_STOVE_SECONDS`), so the stove's own timeout ends it first.
 MAX_SERVER_TIMEOUT = 60.0
 
 

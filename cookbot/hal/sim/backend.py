@@ -20,7 +20,7 @@ from collections.abc import Callable
 import numpy as np
 
 from cookbot.hal import ARM_JOINTS, POWERS, SLEEP_SLICE, Frame, HardwareFault, MotionStatus, Vocabulary
-from cookbot.hal.motions import Plan, PlannedMotion, together
+from cookbot.hal.motions import Finished, Plan, PlannedMotion, together
 from cookbot.hal.sim.hands import GRASPABLE, OPEN, VESSELS, Hands, grasp_point
 from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 
@@ -74,18 +74,22 @@ class SimClock:
 
 
 class SimStove:
+    """The kitchen's burners, set at once: every command has ended when it returns."""
+
     def __init__(self, kitchen: Kitchen):
         self.kitchen = kitchen
         self.burners = tuple(BURNERS)
 
-    def set_power(self, burner: str, power: str) -> None:
+    def set_power(self, burner: str, power: str) -> Finished:
         if power not in POWERS:
             raise HardwareFault(f"unknown power '{power}'")
         self.kitchen.power[burner] = power
+        return Finished()
 
-    def all_off(self) -> None:
+    def all_off(self) -> Finished:
         for burner in self.burners:
             self.kitchen.power[burner] = "off"
+        return Finished()
 
 
 class SimCamera:
