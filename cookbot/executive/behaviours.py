@@ -13,7 +13,7 @@ from cookbot.hal.verbs import VERBS
 MOTION_POLL = 0.1
 
 
-class Commanding(State):
+class DeviceAction(State):
     """A step that commands a device and follows what it started, as py_trees' action demo has it: the
     commands (`Motion` handles) are sent in `start`, polled in `tick` (every `MOTION_POLL` seconds)
     until all have succeeded, cancelled in `cancel`. A command that fails is a `HardwareFault`."""
@@ -40,7 +40,7 @@ class Commanding(State):
             command.cancel()
 
 
-class StoveAction(Commanding):
+class StoveAction(DeviceAction):
     """Set a burner (or every burner) to a power level; a driver slow to answer (ROS 2) is polled, so a
     stop signal meanwhile cancels the command before it reaches the burner."""
 
@@ -68,7 +68,7 @@ class StoveAction(Commanding):
         return f"the stove's '{self.burner} {self.power}'"
 
 
-class RobotAction(Commanding):
+class RobotAction(DeviceAction):
     """One arm action: its motion, started in `start`, is the step's one command. A motion that fails
     (unreachable, nothing grasped) is a `HardwareFault`."""
 
