@@ -15,7 +15,11 @@ and with its position (``file:line:column: message``):
 
 Scalars are plain: strings, numbers, ``null`` and, as in YAML 1.2, only
 ``true``/``false`` as booleans (``power: off`` stays the word); dates stay
-strings and ``<<`` is an ordinary key.
+strings and ``<<`` is an ordinary key. A plain number that YAML 1.1 (PyYAML,
+ROS 1) and YAML 1.2 read as different values is refused, saying both readings
+and what to write (`_read_apart`): a leading zero (``010`` is 8 to one, 10 to
+the other; ``08`` text to one, 8 to the other), base 60 (``1:30``, 90 or
+text), ``_`` between digits, binary and a signed hexadecimal.
 """
 
 from __future__ import annotations
@@ -43,9 +47,13 @@ _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 
 _CORE_TAGS = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:null")
 
+#: An integer written with a leading zero: octal to YAML 1.1 (text where a digit is 8 or 9), decimal to YAML 1.2.
+_LEADING_ZERO = re.compile(r"[-+]?0[0-9]+\Z")
+
 
 class _Refused(yaml.MarkedYAMLError):
-    """Valid YAML that cookbot does not read: a tag, an anchor or alias, a duplicate key, deep nesting."""
+    """Valid YAML that cookbot does not read: a tag, an anchor or alias, a duplicate key, deep nesting, a number
+    YAML 1.1 and 1.2 read apart."""
 
     def __init__(self, problem: str, mark: yaml.Mark):
         super().__init__(problem=problem, problem_mark=mark)
@@ -81,6 +89,19 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|Tr
                               list("tTfF"))
 
 
+class _Dumper(yaml.SafeDumper):
+    """PyYAML's safe dumper, taking ``08`` for a number, so that it quotes the text: left plain, as YAML 1.1
+    allows, the reader would refuse it (`_read_apart`)."""
+
+
+_Dumper.add_implicit_resolver("tag:yaml.org,2002:int", _LEADING_ZERO, list("-+0"))
+
+
+def dump(data: object, **options: object) -> str:
+    """``data`` as YAML that `read_document` reads back as it is (``options``: `yaml.dump`'s)."""
+    return yaml.dump(data, Dumper=_Dumper, **options)
+
+
 @dataclass(frozen=True)
 class Problem:
     file: Path
@@ -98,6 +119,45 @@ class SourceErrors(CookbotError):
     def __init__(self, problems: list[Problem]):
         self.problems = sorted(problems, key=lambda p: (p.line, p.column))
         super().__init__("\n".join(map(str, self.problems)))
+
+
+def _cut(value: object) -> str:
+    """``value`` as text for a message, cut short past 40 characters."""
+    text = str(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _read_apart(text: str, value: object) -> str | None:
+    """Why the plain scalar ``text``, ``value`` to YAML 1.1, is refused where YAML 1.2 reads it otherwise; None
+    where the two agree.
+
+    The words take YAML 1.2's reading because no field gets another value
+    from it (a yes/no field converts ``off`` itself). Numbers are refused
+    instead: a robot acts on them, and ``wait: 010`` read either way is a
+    wait of 8 s or of 10 s that the file's other readers (PyYAML, a YAML 1.2
+    editor) would not agree on; one edit at the line named ends that. Forms
+    that only YAML 1.2 reads as numbers (``1e3``, ``0o17``, ``-.5``) stay
+    text, as YAML 1.1 reads them, for the field to convert or refuse; but a
+    leading zero is refused either way, so that ``08`` and ``010`` read alike.
+    """
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if isinstance(value, str) and _LEADING_ZERO.match(text):  # 08: not octal, so text to YAML 1.1
+        one, two, write = "text", _cut(int(text)), f"{_cut(int(text))}, without the leading zero"
+    elif number and ":" in text:
+        one, two, write = f"{_cut(value)} (base 60)", "text", f"{_cut(value)}, or quote it for text"
+    elif number and "_" in text:
+        one, two, write = _cut(value), "text", f"{_cut(value)}, without the _"
+    elif number and _LEADING_ZERO.match(text):
+        decimal = int(text)
+        one, two = f"{_cut(value)} (octal)", _cut(decimal)
+        write = f"{_cut(decimal)}{'' if decimal == value else f' or {_cut(value)}'}, without the leading zero"
+    elif number and re.match(r"[-+]?0b", text):
+        one, two, write = f"{_cut(value)} (binary)", "text", _cut(value)
+    elif number and re.match(r"[-+]0x", text):
+        one, two, write = _cut(value), "text", _cut(value)
+    else:
+        return None
+    return f"'{_cut(text)}' is not allowed: YAML 1.1 reads it as {one}, YAML 1.2 as {two}; write {write}"
 
 
 def _line_column(text: str, index: int) -> tuple[int, int]:
@@ -155,8 +215,11 @@ class Document:
     def _scalar(loader: _Loader, node: yaml.Node) -> object:
         try:
             value = loader.construct_object(node)
+            read_apart = _read_apart(node.value, value) if node.style is None else None
         except ValueError:  # only an integer of more digits than Python will convert
             raise _Refused("a number with thousands of digits", node.start_mark) from None
+        if read_apart:
+            raise _Refused(read_apart, node.start_mark)
         control = _CONTROL.search(value) if isinstance(value, str) else None
         if control:  # written as YAML's escapes ("\0", "\e"): a path with a NUL cannot be opened, and an escape
             # sequence printed in a message would drive the terminal

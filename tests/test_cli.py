@@ -1,9 +1,14 @@
 """The real `cookbot` command in subprocesses: the round trip and every bad input."""
 
 import json
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _one_clean_error_line(result):
@@ -145,3 +150,38 @@ def test_run_reads_its_recordings_with_the_same_options_as_encode():
     assert (args.fps, args.topic, args.ros_distro) == (10.0, "/cam", "foxy")
     with pytest.raises(SystemExit):
         build_parser().parse_args(["run", "r.yaml", "--fps", "-5"])
+
+
+def test_a_model_that_fails_to_load_leaves_no_journal_behind(cookbot, tmp_path):
+    """--log is opened and locked before the model loads (F-13), so a model that then failed to load left an
+    empty journal; a file that was there before is kept as it was, even an empty one."""
+    (tmp_path / "earlier.jsonl").touch()
+    missing = f"openclip:{tmp_path / 'missing.json'}/{tmp_path / 'missing.pt'}"
+    for log in ("run.jsonl", "earlier.jsonl"):
+        result = cookbot("run", ROOT / "recipes" / "broccoli.yaml", "--log", log, "--encoder", missing)
+        assert _one_clean_error_line(result) == f"cookbot: error: {tmp_path / 'missing.json'}: no such OpenCLIP " \
+                                                f"model config"
+    assert sorted(path.name for path in tmp_path.iterdir()) == ["earlier.jsonl"]
+    assert (tmp_path / "earlier.jsonl").read_bytes() == b""
+
+
+@pytest.mark.parametrize("args, status", [
+    (("schema",), 0),
+    (("graph", ROOT / "recipes" / "broccoli.yaml"), 0),
+    (("synthesize", "--frames", "200", "--prompts", "4", "--out", "s.npz"), 0),
+    (("validate", ROOT / "recipes" / "broccoli.yaml", "bad.yaml"), 2),
+])
+def test_a_reader_that_has_gone_is_no_failure_of_any_command(tmp_path, args, status):
+    """As for `run` (F-27), the work alone sets the exit status: a closed output pipe (``cookbot schema |
+    head -c 10``) made every other command exit 1, and `validate` stopped before its next file."""
+    (tmp_path / "bad.yaml").write_text("name: bad\nsteps:\n  - wait: soon\n")
+    process = subprocess.Popen([sys.executable, "-m", "cookbot.cli", *map(str, args)], cwd=tmp_path,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process.stdout.close()  # the reader gone before the first line, as `head -c 10` is once it has its bytes
+    err = process.communicate(timeout=120)[1]
+    assert process.returncode == status, err
+    if status == 0:
+        assert err == ""
+    else:
+        assert err.startswith("bad.yaml:3:5: wait: bad duration 'soon'") and err.count("\n") == 1, err
+    assert (tmp_path / "s.npz").exists() == ("synthesize" in args)

@@ -125,6 +125,8 @@ UNREADABLE = {
     "tag": (b"a: !!binary aGk=\n", "1:4: tag '!!binary' is not allowed"),
     "deep": (b"a: " + b"[" * 100 + b"]" * 100 + b"\n", "1:67: nested more than 64 levels deep"),
     "large": (b"a: 1\n" + b"#" * MAX_BYTES + b"\n", "1:1: larger than 1024 KiB"),
+    "octal": (b"a: 010\n", "1:4: '010' is not allowed: YAML 1.1 reads it as 8 (octal), YAML 1.2 as 10"),
+    "base 60": (b"a: 1:30\n", "1:4: '1:30' is not allowed: YAML 1.1 reads it as 90 (base 60), YAML 1.2 as text"),
 }
 
 

@@ -73,6 +73,16 @@ def test_empty_and_pickled_files(tmp_path, content, message):
         load_similarities(tmp_path / "bad.npz")
 
 
+@pytest.mark.parametrize("content", [b"not a zip", b"similarities,polarity\n0.2,1\n", b"x"])
+def test_a_text_file_named_npz_is_said_to_be_no_npz_archive(tmp_path, content):
+    """numpy unpickles what is neither a zip nor a .npy, so a text file was said to hold pickled objects."""
+    (tmp_path / "s.npz").write_bytes(content)
+    with pytest.raises(CookbotError) as raised:
+        load_similarities(tmp_path / "s.npz")
+    assert str(raised.value) == (f"{tmp_path / 's.npz'}: not a readable .npz similarity file (it is not an .npz "
+                                 f"archive, which is a zip of .npy arrays)")
+
+
 def _npz_with(path, member: str, edit) -> None:
     """A similarity file of `GOOD` whose ``member`` (its .npy bytes) is rewritten by ``edit``."""
     import io

@@ -1,6 +1,7 @@
 """The one YAML reader: plain data only, whatever the text; hostile files are in test_hostile.py."""
 
 import math
+import re
 import string
 import sys
 
@@ -84,7 +85,7 @@ documents = st.recursive(scalars, lambda inner: st.one_of(st.lists(inner, max_si
 @given(data=documents, flow=st.booleans())
 def test_plain_data_written_by_a_safe_dumper_reads_back_the_same(tmp_path_factory, data, flow):
     path = tmp_path_factory.mktemp("doc") / "doc.yaml"
-    path.write_text(yaml.safe_dump(data, default_flow_style=flow, allow_unicode=True), encoding="utf-8")
+    path.write_text(yamlsource.dump(data, default_flow_style=flow, allow_unicode=True), encoding="utf-8")
     try:
         read = read_document(path, "test").data
     except SourceErrors as err:
@@ -115,3 +116,55 @@ def test_any_text_reads_as_plain_data_or_as_one_line_per_problem(tmp_path, text)
         assert all("\n" not in p.message for p in err.problems) and str(err).count("\n") == len(err.problems) - 1
         return
     assert _plain(document.data), repr(document.data)
+
+
+#: Plain numbers YAML 1.1 (PyYAML's reading) and YAML 1.2 read as different values: each is refused at its
+#: column, saying both readings and what to write.
+READ_APART = {
+    "010": "YAML 1.1 reads it as 8 (octal), YAML 1.2 as 10; write 10 or 8, without the leading zero",
+    "-010": "YAML 1.1 reads it as -8 (octal), YAML 1.2 as -10; write -10 or -8, without the leading zero",
+    "007": "YAML 1.1 reads it as 7 (octal), YAML 1.2 as 7; write 7, without the leading zero",
+    "08": "YAML 1.1 reads it as text, YAML 1.2 as 8; write 8, without the leading zero",
+    "1:30": "YAML 1.1 reads it as 90 (base 60), YAML 1.2 as text; write 90, or quote it for text",
+    "190:20:30.15": "YAML 1.1 reads it as 685230.15 (base 60), YAML 1.2 as text; write 685230.15, or quote it for "
+                    "text",
+    "1_000": "YAML 1.1 reads it as 1000, YAML 1.2 as text; write 1000, without the _",
+    "1_000.5": "YAML 1.1 reads it as 1000.5, YAML 1.2 as text; write 1000.5, without the _",
+    "0b1010": "YAML 1.1 reads it as 10 (binary), YAML 1.2 as text; write 10",
+    "-0x1F": "YAML 1.1 reads it as -31, YAML 1.2 as text; write -31",
+}
+
+
+@pytest.mark.parametrize("text", READ_APART)
+def test_a_number_yaml_1_1_and_1_2_read_apart_is_refused_saying_what_to_write(tmp_path, text):
+    """``wait: 010`` was 8 s (octal) and ``wait: 1:30`` 90 s (base 60), where YAML 1.2 reads 10 and text."""
+    path = tmp_path / "a.yaml"
+    path.write_text(f"name: x\nwait: {text}\n")
+    with pytest.raises(SourceErrors) as raised:
+        read_document(path, "test")
+    assert str(raised.value) == f"{path}:2:7: '{text}' is not allowed: {READ_APART[text]}"
+    path.write_text(f"{text}: x\n")  # on a key too
+    with pytest.raises(SourceErrors, match=f"^{re.escape(str(path))}:1:1: '{re.escape(text)}' is not allowed: "):
+        read_document(path, "test")
+
+
+def test_numbers_both_yaml_versions_read_alike_are_read_and_quoted_ones_are_text(tmp_path):
+    path = tmp_path / "a.yaml"
+    path.write_text("[0, -0, +12, 10, 0x1F, 0.5, .5, 01.5, 1., 1.5e+3, -.inf, '010', \"1:30\", '1_000', 1e3, 0o17, "
+                    "-.5]\n")
+    assert read_document(path, "test").data == [0, 0, 12, 10, 31, 0.5, 0.5, 1.5, 1.0, 1500.0, -math.inf, "010",
+                                                "1:30", "1_000", "1e3", "0o17", "-.5"]
+
+
+def test_what_cookbot_writes_reads_back_even_text_that_yaml_1_2_reads_as_a_number(tmp_path):
+    """PyYAML's dumper leaves ``08`` unquoted, as YAML 1.1 reads it as text; the reader refuses it as a number
+    with a leading zero, so cookbot's own writers quote it."""
+    from cookbot.perception.prompts import Prompt, load_prompt_set, save_prompt_set
+
+    data = {"08": ["-09", "010", "1:30", "1_000", "0b1", "1e3", "0o17", "x08"]}
+    path = tmp_path / "a.yaml"
+    path.write_text(yamlsource.dump(data))
+    assert read_document(path, "test").data == data
+    prompts = [Prompt(text="08", polarity=1), Prompt(text="0099", polarity=-1)]
+    save_prompt_set(tmp_path / "p.yaml", prompts)
+    assert load_prompt_set(tmp_path / "p.yaml") == prompts

@@ -4,7 +4,8 @@ Each subcommand is a small function taking parsed arguments, registered
 with its parser in the module of its group (`perception`, `recipes`,
 `sim`, `ros2`); heavy modules are imported inside them so ``cookbot --help``
 answers at once. Bad input raises `CookbotError`, which `main` prints as
-one line with exit status 2.
+one line with exit status 2. A reader of stdout that has gone (``| head``)
+is no failure of any command: the work alone sets the exit status.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from typing import TextIO
 
 from cookbot import __version__
 from cookbot.cli import perception, recipes, ros2, sim
@@ -23,6 +25,35 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+class _Stdout:
+    """stdout while a command runs: once its reader has gone (a closed pipe), what follows goes to /dev/null, so
+    the command finishes its work and exits with the work's status, as `run` does (F-27)."""
+
+    def __init__(self, stream: TextIO):
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self.stream.write(text)
+        except BrokenPipeError:
+            self._reader_gone()
+            return len(text)
+
+    def flush(self) -> None:
+        try:
+            self.stream.flush()
+        except BrokenPipeError:
+            self._reader_gone()
+
+    def _reader_gone(self) -> None:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, self.stream.fileno())
+        os.close(devnull)
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self.stream, name)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -38,8 +69,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    stdout = sys.stdout
+    if stdout is not None:  # None where the command started with stdout closed (`>&-`): print writes nothing
+        sys.stdout = _Stdout(stdout)
     try:
+        args = build_parser().parse_args(argv)
         return args.run(args)
     except CookbotError as err:
         from cookbot.yamlsource import SourceErrors
@@ -49,6 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("cookbot: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:  # output piped into `head` and the like: not an error of ours
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 1
+    finally:
+        if stdout is not None:
+            sys.stdout.flush()  # what is still buffered meets a closed pipe here, where it is quiet, not at exit
+            sys.stdout = stdout

@@ -181,7 +181,7 @@ def _run(args: argparse.Namespace) -> int:
         recipe_run = RecipeRun(loaded, backend, watchers, log, args.camera_timeout, _operator(args, backend))
     except BaseException:
         if log:
-            log.close()
+            log.discard()
         raise
     live = not args.plain and sys.stdout.isatty()
     view = LiveView(recipe_run.root, recipe_run.ctx) if live else PlainView()

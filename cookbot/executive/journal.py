@@ -43,8 +43,14 @@ class JournalFile:
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
+        flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_CLOEXEC
         try:
-            self._fd: int | None = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_CLOEXEC, 0o644)
+            try:
+                self._fd: int | None = os.open(self.path, flags | os.O_EXCL, 0o644)
+                #: Whether this open made the file, so that `discard` may take it away again.
+                self.created = True
+            except FileExistsError:
+                self._fd, self.created = os.open(self.path, flags, 0o644), False
         except IsADirectoryError:
             raise CookbotError(f"journal {self.path}: is a directory; name a file in it") from None
         except FileNotFoundError:
@@ -86,6 +92,18 @@ class JournalFile:
             except OSError:
                 pass
             self._fd = None
+
+    def discard(self) -> None:
+        """Close the file, removing it if this open made it and nothing was written: a run that fails before it
+        starts (a model that does not load) leaves no empty journal behind. Never raises."""
+        if self._fd is not None and self.created:
+            try:
+                held, named = os.fstat(self._fd), os.stat(self.path)
+                if held.st_size == 0 and (held.st_dev, held.st_ino) == (named.st_dev, named.st_ino):
+                    os.unlink(self.path)  # still locked: no other cookbot run is writing it
+            except OSError:
+                pass
+        self.close()
 
 
 def _json_safe(value: object) -> object:

@@ -90,6 +90,10 @@ class SimilarityData:
         return self
 
 
+#: How the files numpy reads begin: a zip (an .npz; an empty one), a .npy array, a pickle (protocol 2 or later).
+#: numpy tries anything else as a pickle, so a text file would be said to hold pickled objects.
+_STARTS = (b"PK\x03\x04", b"PK\x05\x06", b"\x93NUMPY", b"\x80")
+
 _KINDS = {0: "one real number", 1: "a list of real numbers", 2: "a T x N matrix of real numbers"}
 
 
@@ -124,6 +128,11 @@ def load_similarities(path: str | Path) -> SimilarityData:
     if not path.is_file():  # a folder, or a pipe whose read would wait for a writer
         raise CookbotError(f"{path}: not a file (a folder, pipe, socket or device); a similarity file is a .npz")
     try:
+        with open(path, "rb") as handle:
+            start = handle.read(max(map(len, _STARTS)))
+        if start and not start.startswith(_STARTS):
+            raise CookbotError(f"{path}: not a readable .npz similarity file (it is not an .npz archive, which is a "
+                               f"zip of .npy arrays)")
         loaded = np.load(path, allow_pickle=False)
         if not isinstance(loaded, np.lib.npyio.NpzFile):
             raise CookbotError(f"{path}: a single .npy array, not a .npz similarity file")
