@@ -293,6 +293,17 @@ def test_a_command_polled_in_wall_time_is_given_up_and_cancelled_after_its_secon
     assert 0.3 <= time.monotonic() - wall < 3 and closed == [ctx.now()]  # the virtual clock never moved
 
 
+def test_a_failed_run_gives_its_step_s_reason_even_when_the_safe_stop_fails_too(ctx):
+    def broken():
+        raise HardwareFault("stove bus timeout")
+
+    ctx.backend.stove.all_off = broken
+    outcome, reason, _ = run(Sequence("root", [StoveAction("bad", "nowhere", "high")]), ctx, "r.yaml")
+    assert outcome is Outcome.FAILED and reason.startswith("this stove has no burner 'nowhere'")
+    assert ctx.journal.events[-1]["reason"] == reason
+    assert [e.get("reason") for e in ctx.journal.events if e["event"] == "safe_stop"] == ["stove bus timeout", None]
+
+
 def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
     class Buggy(State):
         def tick(self, ctx):

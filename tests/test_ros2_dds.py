@@ -200,6 +200,73 @@ def test_ctrl_c_while_a_burner_waits_for_its_driver_stops_at_once_and_never_swit
     assert time.monotonic() - signalled < 30
 
 
+@contextmanager
+def service_stove(refuse: str | None = None):
+    """A stove driver of the other interface, one `std_srvs/SetBool` per burner (on for any power but off), in
+    this process; it refuses every command with ``refuse`` where given. Yields the requests' ``data``."""
+    import rclpy
+    from std_msgs.msg import Empty
+    from std_srvs.srv import SetBool
+
+    from cookbot.hal.ros2.spinner import Spinner
+
+    asked: list[bool] = []
+
+    def answer(request, response):
+        asked.append(request.data)
+        response.success, response.message = refuse is None, refuse or "done"
+        return response
+
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=int(ENV["ROS_DOMAIN_ID"]))
+    node = rclpy.create_node("service_stove_driver", context=context)
+    node.create_service(SetBool, "/svc/front_left", answer)
+    node.create_subscription(Empty, "/svc/heartbeat", lambda m: None, 10)
+    spinner = Spinner(node)
+    try:
+        yield asked
+    finally:
+        spinner.stop()
+        rclpy.shutdown(context=context)
+
+
+def service_config(tmp_path: Path) -> Path:
+    config = tmp_path / "robot.yaml"
+    config.write_text("cookbot_robot: 1\nstove: {front_left: {interface: service, name: /svc/front_left}}\n"
+                      "heartbeat: {topic: /svc/heartbeat}\nserver_timeout: 20\n")
+    return config
+
+
+def test_a_service_stove_is_switched_on_and_off_through_its_service(tmp_path):
+    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: medium}", "stove: {burner: front_left, power: 'off'}")
+    with service_stove() as asked:
+        process, journal_path = start_recipe(tmp_path, recipe, service_config(tmp_path))
+        try:
+            process.wait(60)
+        finally:
+            if process.poll() is None:
+                process.kill()
+    events = journal(journal_path)
+    assert process.returncode == 0 and events[-1]["outcome"] == "succeeded", process.stderr.read()[-2000:]
+    assert asked == [True, False]
+
+
+def test_a_service_stove_that_refuses_fails_the_run_with_its_message_and_is_still_told_off(tmp_path):
+    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "wait: 10min")
+    with service_stove(refuse="the lid sensor is open") as asked:
+        process, journal_path = start_recipe(tmp_path, recipe, service_config(tmp_path))
+        try:
+            process.wait(60)
+        finally:
+            if process.poll() is None:
+                process.kill()
+    events = journal(journal_path)
+    assert process.returncode == 1 and events[-1]["reason"] == "stove refused front_left high: the lid sensor is open"
+    stops = {e["device"]: (e["done"], e.get("reason")) for e in events if e["event"] == "safe_stop"}
+    assert stops["stove"] == (False, "stove refused front_left off: the lid sensor is open")
+    assert asked == [True, False]  # the safe stop asked for off even so
+
+
 def test_a_killed_executive_leaves_the_burner_on_for_at_most_dead_man_seconds(tmp_path):
     recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "wait: 10min")
     with kitchen(tmp_path, "--dead-man", "2") as (_, log):

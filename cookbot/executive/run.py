@@ -168,7 +168,8 @@ def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None]
         if record_state is not None:
             record_state()
         if reason is None and outcome is not Outcome.SUCCEEDED:
-            reason = next((e.get("reason") for e in reversed(journal.events) if e.get("reason")), None)
+            reason = next((e["reason"] for e in reversed(journal.events)  # the step's, not the safe stop's
+                           if e.get("reason") and e["event"] != "safe_stop"), None)
         journal.emit("run_finished", outcome=outcome.value, **({"reason": reason} if reason else {}))
     signum = received[0] if outcome is Outcome.PREEMPTED and received else None
     return Ending(outcome, reason, signum)
