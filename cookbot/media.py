@@ -21,11 +21,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import yaml
 from pydantic import ConfigDict
 
 from cookbot.errors import CookbotError
 from cookbot.limits import FrameRate, Strict
-from cookbot.yamlsource import SourceErrors, dump, read_document, validated
+from cookbot.yamlsource import SourceErrors, read_document, validated
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
 #: The most pixels a frame may have (4096 x 4096): a small file that decodes to more is a bomb.
@@ -382,7 +383,7 @@ class FolderWriter:
     def close(self, fps: float | None = None, t_data: float | None = None, **meta: object) -> Path:
         self._sidecar.close()
         fields = {key: value for key, value in {"fps": fps, "t_data": t_data, **meta}.items() if value is not None}
-        (self.folder / "meta.yaml").write_text(dump(fields, sort_keys=False))
+        (self.folder / "meta.yaml").write_text(yaml.safe_dump(fields, sort_keys=False))
         return self.folder
 
 

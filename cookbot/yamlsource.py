@@ -17,9 +17,9 @@ Scalars are plain: strings, numbers, ``null`` and, as in YAML 1.2, only
 ``true``/``false`` as booleans (``power: off`` stays the word); dates stay
 strings and ``<<`` is an ordinary key. A plain number that YAML 1.1 (PyYAML,
 ROS 1) and YAML 1.2 read as different values is refused, saying both readings
-and what to write (`_read_apart`): a leading zero (``010`` is 8 to one, 10 to
-the other; ``08`` text to one, 8 to the other), base 60 (``1:30``, 90 or
-text), ``_`` between digits, binary and a signed hexadecimal.
+and what to write (`_read_apart`): an octal leading zero (``010`` is 8 to
+one, 10 to the other), base 60 (``1:30``, 90 or text), ``_`` between
+digits, binary and a signed hexadecimal.
 """
 
 from __future__ import annotations
@@ -89,19 +89,6 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|Tr
                               list("tTfF"))
 
 
-class _Dumper(yaml.SafeDumper):
-    """PyYAML's safe dumper, taking ``08`` for a number, so that it quotes the text: left plain, as YAML 1.1
-    allows, the reader would refuse it (`_read_apart`)."""
-
-
-_Dumper.add_implicit_resolver("tag:yaml.org,2002:int", _LEADING_ZERO, list("-+0"))
-
-
-def dump(data: object, **options: object) -> str:
-    """``data`` as YAML that `read_document` reads back as it is (``options``: `yaml.dump`'s)."""
-    return yaml.dump(data, Dumper=_Dumper, **options)
-
-
 @dataclass(frozen=True)
 class Problem:
     file: Path
@@ -137,13 +124,12 @@ def _read_apart(text: str, value: object) -> str | None:
     wait of 8 s or of 10 s that the file's other readers (PyYAML, a YAML 1.2
     editor) would not agree on; one edit at the line named ends that. Forms
     that only YAML 1.2 reads as numbers (``1e3``, ``0o17``, ``-.5``) stay
-    text, as YAML 1.1 reads them, for the field to convert or refuse; but a
-    leading zero is refused either way, so that ``08`` and ``010`` read alike.
+    text, as YAML 1.1 reads them, for the field to convert or refuse, and so
+    does ``08`` (not octal, so text to YAML 1.1): PyYAML writes it plain, and
+    files cookbot wrote so (a recognizer named ``08``) must read back.
     """
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
-    if isinstance(value, str) and _LEADING_ZERO.match(text):  # 08: not octal, so text to YAML 1.1
-        one, two, write = "text", _cut(int(text)), f"{_cut(int(text))}, without the leading zero"
-    elif number and ":" in text:
+    if number and ":" in text:
         one, two, write = f"{_cut(value)} (base 60)", "text", f"{_cut(value)}, or quote it for text"
     elif number and "_" in text:
         one, two, write = _cut(value), "text", f"{_cut(value)}, without the _"

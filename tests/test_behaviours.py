@@ -626,3 +626,41 @@ def test_a_signal_while_a_burner_waits_for_its_driver_stops_the_run_within_a_tic
     stop = next(e for e in ctx.journal.events if e["event"] == "safe_stop_started")
     assert sender.at == 1.0 and stop["t"] == pytest.approx(sender.at + MOTION_POLL)  # the next poll
     assert set(ctx.backend.stove.power.values()) == {"off"}
+
+
+class OneBurnerFails(ReplayStove):
+    """Every burner's command waits for its driver (a `PlannedMotion` that needs many polls); ``failing``'s
+    driver refuses the command at the first poll."""
+
+    def __init__(self, failing):
+        super().__init__()
+        self.failing, self.commands = failing, {}
+
+    def set_power(self, burner, power):
+        def plan():
+            yield
+            if burner == self.failing:
+                raise HardwareFault(f"stove refused {burner} {power}")
+            for _ in range(100):
+                yield
+            ReplayStove.set_power(self, burner, power)
+
+        self.commands[burner] = PlannedMotion(plan())
+        return self.commands[burner]
+
+
+def test_a_stove_step_that_fails_leaves_none_of_its_commands_running(ctx):
+    """`stove: all, power: high` where one burner's driver refuses: the step fails and cancels the other
+    burners' commands (no later cancel would reach a step that has ended, and a handle polled later would
+    still switch its burner on)."""
+    backend = ctx.backend
+    backend.stove = OneBurnerFails(failing="front_right")
+    action = StoveAction("all high", "all", "high")
+    assert action.run_tick(ctx) is None
+    for command in backend.stove.commands.values():
+        command.advance()
+    assert action.run_tick(ctx) is Outcome.FAILED
+    action.run_cancel(ctx)  # the recipe's stop: nothing reaches a step that is not running
+    left = {burner: command.status for burner, command in backend.stove.commands.items()
+            if command.status is MotionStatus.RUNNING}
+    assert left == {}

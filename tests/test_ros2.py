@@ -1,14 +1,19 @@
-"""The ROS 2 backend's parts that run without ROS: config checking, message conversions, the missing-rclpy path."""
+"""The ROS 2 backend's parts that run without ROS: config checking, message conversions, the missing-rclpy path,
+the goal and stove plans on stand-in futures, publishers and service clients."""
 
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
+from cookbot.executive.run import SAFE_STOVE_SECONDS, settle
 from cookbot.hal import HardwareFault
-from cookbot.hal.ros2.config import load_robot_config
+from cookbot.hal.clocks import VirtualClock
+from cookbot.hal.ros2.backend import RosStove
+from cookbot.hal.ros2.config import MAX_SERVER_TIMEOUT, RobotConfig, load_robot_config
 from cookbot.hal.ros2.messages import (
     TrajectoryTypes, frame_from_message, joint_trajectory, trajectory_end, waypoints,
 )
@@ -266,3 +271,113 @@ def test_a_ros_motion_fails_with_the_reason_and_cancels_a_goal_out_of_time(clien
         time.sleep(0.01)
     assert (motion.status, motion.reason) == (MotionStatus.FAILED, reason)
     assert client.handle.cancels == (1 if "result" in reason else 0)
+
+
+class Publisher:
+    """Stands in for an rclpy publisher: ``listeners`` subscriptions matched, and what it published."""
+
+    def __init__(self, listeners=1):
+        self.listeners, self.sent = listeners, []
+
+    def get_subscription_count(self):
+        return self.listeners
+
+    def publish(self, message):
+        self.sent.append(message)
+
+
+class Answer:
+    """An rclpy future that completes, with a success, at its ``polls``-th poll (None: never)."""
+
+    def __init__(self, polls):
+        self.polls = polls
+
+    def done(self):
+        if self.polls is not None:
+            self.polls -= 1
+        return self.polls is not None and self.polls <= 0
+
+    def result(self):
+        return SimpleNamespace(success=True, message="")
+
+
+class Service:
+    """Stands in for an rclpy client of a std_srvs/SetBool stove whose server is up and answers each call at
+    its ``polls``-th poll (None: takes the call and never answers)."""
+
+    def __init__(self, polls=None):
+        self.polls, self.sent = polls, []
+
+    def service_is_ready(self):
+        return True
+
+    def call_async(self, request):
+        self.sent.append(request)
+        return Answer(self.polls)
+
+
+def ros_stove(burners: dict, server_timeout: float) -> RosStove:
+    """A real `RosStove` (its plans, deadlines and `RosMotion`s) on stand-ins: ``burners`` maps each name to
+    a `Publisher` (a topic burner) or a `Service`."""
+    config = RobotConfig(server_timeout=server_timeout, stove={
+        name: {"interface": "topic" if isinstance(end, Publisher) else "service", "name": f"/stove/{name}"}
+        for name, end in burners.items()})
+    stove = object.__new__(RosStove)  # its __init__ makes rclpy publishers and clients
+    stove.config, stove.burners = config, tuple(config.stove)
+    stove._String, stove._Empty, stove._SetBool = dict, dict, SimpleNamespace(Request=dict)
+    stove._beat = Publisher()
+    stove._topics = {name: end for name, end in burners.items() if isinstance(end, Publisher)}
+    stove._services = {name: end for name, end in burners.items() if isinstance(end, Service)}
+    return stove
+
+
+def test_all_off_commands_every_burner_at_once_and_ends_within_one_server_timeout():
+    """A driver that is missing or hangs holds up no other burner: each is sent its off at once, and the
+    command ends when its shared deadline does, however many burners hang."""
+    import time
+
+    from cookbot.hal import MotionStatus
+
+    dead, hung, other, answering, alive = Publisher(0), Service(), Service(), Service(polls=2), Publisher()
+    stove = ros_stove({"a": dead, "b": hung, "c": other, "d": answering, "e": alive}, server_timeout=0.3)
+    started = time.monotonic()
+    command = stove.all_off()
+    assert alive.sent == [{"data": "off"}] and [len(s.sent) for s in (hung, other, answering)] == [1, 1, 1]
+    while command.status is MotionStatus.RUNNING:
+        time.sleep(0.01)
+    assert 0.3 <= time.monotonic() - started < 0.45  # one server_timeout for all, not one per hung service
+    assert command.status is MotionStatus.FAILED and "/stove/" in command.reason
+    assert answering.sent == [{"data": False}] and dead.sent == []
+
+
+def test_the_stove_s_own_deadline_ends_the_safe_stop_s_wait_before_the_safe_stop_gives_up():
+    """The safe stop waits `SAFE_STOVE_SECONDS` for the burners' off, no less than any `server_timeout`: the
+    stove ends its command with its driver's reason before the wait is cut (both scaled down 200 times)."""
+    assert SAFE_STOVE_SECONDS >= MAX_SERVER_TIMEOUT
+    stove = ros_stove({"a": Publisher(0), "b": Publisher()}, server_timeout=MAX_SERVER_TIMEOUT / 200)
+    backend = SimpleNamespace(clock=VirtualClock())
+    with pytest.raises(HardwareFault, match="^no stove driver listens on /stove/a$"):
+        settle(backend, stove.all_off(), SAFE_STOVE_SECONDS / 200, on_clock=False, what="the stove's all off")
+    assert stove._topics["b"].sent == [{"data": "off"}]
+
+
+def test_a_burner_goes_on_only_once_its_driver_hears_the_heartbeat_and_has_had_a_beat():
+    import time
+
+    from cookbot.hal import MotionStatus
+
+    burner = Publisher()
+    stove = ros_stove({"a": burner}, server_timeout=5.0)
+    stove._beat.listeners = 0
+    command = stove.set_power("a", "high")
+    assert command.status is MotionStatus.RUNNING and burner.sent == [] and stove._beat.sent == []
+    stove._beat.listeners = 1
+    assert command.status is MotionStatus.SUCCEEDED
+    assert stove._beat.sent == [{}] and burner.sent == [{"data": "high"}]
+    unheard = ros_stove({"a": Publisher()}, server_timeout=0.05)
+    unheard._beat.listeners = 0
+    refused = unheard.set_power("a", "low")
+    time.sleep(0.1)
+    assert (refused.status, refused.reason) == (MotionStatus.FAILED, (
+        "no stove driver listens to the heartbeat on /cookbot/heartbeat: its dead man's switch would not hold, "
+        "so no burner is switched on"))

@@ -85,7 +85,7 @@ documents = st.recursive(scalars, lambda inner: st.one_of(st.lists(inner, max_si
 @given(data=documents, flow=st.booleans())
 def test_plain_data_written_by_a_safe_dumper_reads_back_the_same(tmp_path_factory, data, flow):
     path = tmp_path_factory.mktemp("doc") / "doc.yaml"
-    path.write_text(yamlsource.dump(data, default_flow_style=flow, allow_unicode=True), encoding="utf-8")
+    path.write_text(yaml.safe_dump(data, default_flow_style=flow, allow_unicode=True), encoding="utf-8")
     try:
         read = read_document(path, "test").data
     except SourceErrors as err:
@@ -124,7 +124,6 @@ READ_APART = {
     "010": "YAML 1.1 reads it as 8 (octal), YAML 1.2 as 10; write 10 or 8, without the leading zero",
     "-010": "YAML 1.1 reads it as -8 (octal), YAML 1.2 as -10; write -10 or -8, without the leading zero",
     "007": "YAML 1.1 reads it as 7 (octal), YAML 1.2 as 7; write 7, without the leading zero",
-    "08": "YAML 1.1 reads it as text, YAML 1.2 as 8; write 8, without the leading zero",
     "1:30": "YAML 1.1 reads it as 90 (base 60), YAML 1.2 as text; write 90, or quote it for text",
     "190:20:30.15": "YAML 1.1 reads it as 685230.15 (base 60), YAML 1.2 as text; write 685230.15, or quote it for "
                     "text",
@@ -157,14 +156,19 @@ def test_numbers_both_yaml_versions_read_alike_are_read_and_quoted_ones_are_text
 
 
 def test_what_cookbot_writes_reads_back_even_text_that_yaml_1_2_reads_as_a_number(tmp_path):
-    """PyYAML's dumper leaves ``08`` unquoted, as YAML 1.1 reads it as text; the reader refuses it as a number
-    with a leading zero, so cookbot's own writers quote it."""
+    """PyYAML's safe dumper leaves ``08`` plain (YAML 1.1 reads it as text) and quotes what YAML 1.1 reads as
+    a number: every file cookbot wrote, before the refusals as since, reads back (a recognizer named ``08``,
+    as `calibrate --out 08.yaml` names it; prompts of digits)."""
+    from conftest import exact_spec
     from cookbot.perception.prompts import Prompt, load_prompt_set, save_prompt_set
+    from cookbot.perception.recognizer import load_recognizer
 
-    data = {"08": ["-09", "010", "1:30", "1_000", "0b1", "1e3", "0o17", "x08"]}
+    data = {"08": ["-09", "010", "1:30", "1_000", "0b1", "1e3", "0o17", "x08", "0099"]}
     path = tmp_path / "a.yaml"
-    path.write_text(yamlsource.dump(data))
-    assert read_document(path, "test").data == data
+    path.write_text(yaml.safe_dump(data))
+    assert "08:" in path.read_text() and read_document(path, "test").data == data
     prompts = [Prompt(text="08", polarity=1), Prompt(text="0099", polarity=-1)]
     save_prompt_set(tmp_path / "p.yaml", prompts)
     assert load_prompt_set(tmp_path / "p.yaml") == prompts
+    exact_spec().model_copy(update={"name": "08"}).save(tmp_path / "08.yaml")
+    assert "name: 08\n" in (tmp_path / "08.yaml").read_text() and load_recognizer(tmp_path / "08.yaml").name == "08"

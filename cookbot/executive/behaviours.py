@@ -29,6 +29,7 @@ class DeviceAction(State):
         statuses = [command.status for command in self.commands]
         for command, status in zip(self.commands, statuses):
             if status not in (MotionStatus.RUNNING, MotionStatus.SUCCEEDED):
+                self.cancel(ctx)  # the others (every burner's) end with the step
                 raise HardwareFault(command.reason or f"{self.what} ended {status.value}")
         if all(status is MotionStatus.SUCCEEDED for status in statuses):
             return Outcome.SUCCEEDED

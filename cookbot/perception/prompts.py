@@ -13,11 +13,12 @@ from string import Formatter
 from typing import Literal
 
 import numpy as np
+import yaml
 from pydantic import Field, field_validator
 
 from cookbot.files import read_versioned_yaml, write_atomically
 from cookbot.limits import Strict
-from cookbot.yamlsource import dump, validated
+from cookbot.yamlsource import validated
 
 #: The paper's five articles, the last being none.
 ARTICLES = ("a", "the", "this", "that", "")
@@ -112,7 +113,7 @@ def save_prompt_set(path: str | Path, prompts: list[Prompt], spec: PromptSpec | 
     if spec is not None:
         body["spec"] = spec.model_dump()
     body["prompts"] = [p.model_dump() for p in prompts]
-    write_atomically(path, dump(body, sort_keys=False, allow_unicode=True))
+    write_atomically(path, yaml.safe_dump(body, sort_keys=False, allow_unicode=True))
 
 
 class PromptSet(Strict):

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
+import yaml
 from pydantic import Field, ValidationInfo, field_validator
 
 from cookbot.errors import CookbotError
@@ -31,7 +32,7 @@ from cookbot.perception.curves import (
     EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, moving_average, window_starts,
 )
 from cookbot.perception.similarity import SimilarityData
-from cookbot.yamlsource import dump, validated
+from cookbot.yamlsource import validated
 
 FORMAT_VERSION = 1
 
@@ -132,7 +133,7 @@ class RecognizerSpec(Strict):
 
     def save(self, path: str | Path) -> None:
         """Write the file atomically, so a failed run leaves no half-written recognizer."""
-        write_atomically(path, dump(self.model_dump(mode="json"), sort_keys=False, allow_unicode=True))
+        write_atomically(path, yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False, allow_unicode=True))
 
 
 def load_recognizer(path: str | Path) -> RecognizerSpec:

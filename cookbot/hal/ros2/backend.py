@@ -150,14 +150,17 @@ class RosStove:
         return RosMotion(self._all_off())
 
     def _all_off(self) -> Plan:
-        """Every burner off, each tried whatever the others do, all within one ``server_timeout``; then
-        the first failure, if any."""
+        """Every burner off at once, each whatever the others do (a missing driver holds up no other
+        burner), all within one ``server_timeout``; then the first failure, if any."""
         failures, deadline = [], time.monotonic() + self.config.server_timeout
-        for burner in self.burners:
+
+        def off(burner: str) -> Plan:
             try:
                 yield from self._command(burner, "off", deadline)
             except HardwareFault as err:
                 failures.append(err)
+
+        yield from together(*(off(burner) for burner in self.burners))
         if failures:
             raise failures[0]
 
@@ -180,8 +183,10 @@ class RosStove:
             return
         client = self._services[burner]
         yield from until(client.service_is_ready, deadline, f"stove service {name} is not available")
-        reply = yield from answer(client.call_async(self._SetBool.Request(data=power != "off")),
-                                  self.config.server_timeout, f"stove service {name}")
+        future = client.call_async(self._SetBool.Request(data=power != "off"))
+        yield from until(future.done, deadline,
+                         f"stove service {name}: no answer within {self.config.server_timeout:g} s")
+        reply = future.result()
         if not reply.success:
             raise HardwareFault(f"stove refused {burner} {power}: {reply.message}")
 
