@@ -23,6 +23,10 @@ MAX_STROKES = 1000
 #: The most passes a ``repeat`` may make, and attempts a ``retry``: more is a typo, not a recipe.
 MAX_PASSES = 10000
 MAX_ATTEMPTS = 100
+#: The largest similarity either side of 0, raw or weighted (a recognizer's ``a_min``, ``a_max`` and
+#: baseline level): a cosine is at most 1 in size, so this leaves room for unnormalised scores (logits),
+#: while numbers near the float limit (similarities times 1e300) overflow the fit's squares.
+MAX_SIMILARITY = 1e6
 
 
 class Strict(BaseModel):
@@ -37,6 +41,8 @@ Probability = Annotated[float, Field(gt=0.0, le=1.0)]
 Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 #: A span of time in seconds: 0 <= s <= MAX_SECONDS.
 Seconds = Annotated[float, Field(ge=0.0, le=MAX_SECONDS)]
+#: A similarity, raw or weighted: -MAX_SIMILARITY <= s <= MAX_SIMILARITY.
+Similarity = Annotated[float, Field(ge=-MAX_SIMILARITY, le=MAX_SIMILARITY)]
 #: Frames per second: 0 < fps <= MAX_FPS.
 FrameRate = Annotated[float, Field(gt=0.0, le=MAX_FPS)]
 #: Strokes of a stir: 1 to MAX_STROKES.

@@ -35,6 +35,9 @@ def test_file_round_trip(spec, tmp_path):
     (lambda d: d.pop("fit"), "fit"),
     (lambda d: d.update(surprise=1), "surprise"),
     (lambda d: d.update(cookbot_recognizer=9), "format version 9"),
+    (lambda d: d.update(a_min=-1e300), "a_min: Input should be greater than or equal to -1000000"),
+    (lambda d: d.update(a_max=1e300), "a_max: Input should be less than or equal to 1000000"),
+    (lambda d: d.update(baseline={"seconds": 3.0, "level": 1e308}), "baseline.level: Input should be less than"),
 ])
 def test_invalid_file_names_the_field(spec, tmp_path, change, message):
     raw = spec.model_dump(mode="json")

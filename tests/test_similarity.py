@@ -53,6 +53,9 @@ GOOD = dict(similarities=np.ones((5, 2)), polarity=[1, -1], fps=10.0)
     ("fps", 1e300, "field 'fps' must be a positive number of at most 1000, got 1e+300"),
     ("t_data", np.nan, "field 't_data' must be a finite number of seconds, got nan"),
     ("similarities", np.array([["a", "b"]] * 5), "field 'similarities' must be a T x N matrix of real numbers"),
+    ("similarities", np.array([[0.1, 0.2]] * 3 + [[0.3, -1e300]] * 2), "field 'similarities' holds numbers past "
+                                                                        "1e+06 either side of 0 (first at frame 3), "
+                                                                        "which no similarity reaches"),
 ])
 def test_malformed_fields_are_named(tmp_path, field, value, message):
     """F-19: each of these crashed (TypeError, a pydantic traceback after the GA) or was silently kept."""

@@ -27,7 +27,7 @@ from pydantic import Field, ValidationInfo, field_validator
 
 from cookbot.errors import CookbotError
 from cookbot.files import read_versioned_yaml, write_atomically
-from cookbot.limits import MAX_SECONDS, Box, Fraction, FrameRate, Probability, Seconds, Strict
+from cookbot.limits import MAX_SECONDS, Box, Fraction, FrameRate, Probability, Seconds, Similarity, Strict
 from cookbot.perception.curves import (
     EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, moving_average, window_starts,
 )
@@ -58,7 +58,7 @@ class Baseline(Strict):
     """The run-time baseline: the scaling is re-anchored on each run's first ``seconds``."""
 
     seconds: float = Field(gt=0.0, le=MAX_SECONDS)
-    level: float = Field(description="the calibration recordings' mean weighted similarity over their first "
+    level: Similarity = Field(description="the calibration recordings' mean weighted similarity over their first "
                                      "seconds, the level a_min and a_max go with")
     follow: Fraction = Field(default=1.0, description="how far a_max moves with a_min (1: as far; 0: not at all)")
 
@@ -101,8 +101,8 @@ class RecognizerSpec(Strict):
     prompts: list[WeightedPrompt] = Field(min_length=1)
     window_seconds: Seconds
     fps: FrameRate | None = None
-    a_min: float
-    a_max: float
+    a_min: Similarity
+    a_max: Similarity
     baseline: Baseline | None = None
     threshold: Probability = THRESHOLD
     fit: SigmoidSummary

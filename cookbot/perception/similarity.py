@@ -16,7 +16,7 @@ import numpy as np
 
 from cookbot.errors import CookbotError
 from cookbot.files import atomic_output
-from cookbot.limits import MAX_FPS, check_box
+from cookbot.limits import MAX_FPS, MAX_SIMILARITY, check_box
 
 
 @dataclass(frozen=True)
@@ -68,6 +68,10 @@ class SimilarityData:
         if not np.all(np.isfinite(s)):
             row = int(np.argwhere(~np.isfinite(s))[0, 0])
             raise CookbotError(f"{source}: field 'similarities' holds NaN or infinity (first at frame {row})")
+        if np.abs(s).max() > MAX_SIMILARITY:
+            row = int(np.argwhere(np.abs(s) > MAX_SIMILARITY)[0, 0])
+            raise CookbotError(f"{source}: field 'similarities' holds numbers past {MAX_SIMILARITY:g} either side of 0 "
+                               f"(first at frame {row}), which no similarity reaches")
         if p.shape != (s.shape[1],):
             raise CookbotError(f"{source}: field 'polarity' must have one entry per prompt ({s.shape[1]}), got shape {p.shape}")
         if not np.all(np.isin(p, (-1, 1))):
