@@ -304,6 +304,29 @@ def test_a_failed_run_gives_its_step_s_reason_even_when_the_safe_stop_fails_too(
     assert [e.get("reason") for e in ctx.journal.events if e["event"] == "safe_stop"] == ["stove bus timeout", None]
 
 
+def test_a_motion_is_given_up_at_its_clock_deadline_on_a_clock_faster_than_wall_time(ctx):
+    class FastClock:  # a simulator running 100 times real time: each reading a newly computed float
+        def __init__(self):
+            self.start = time.monotonic()
+
+        def now(self):
+            return (time.monotonic() - self.start) * 100.0
+
+        def sleep_until(self, t):
+            time.sleep(max(min(t - self.now(), 5.0) / 100.0, 0.0))
+
+    ctx.backend.clock, closed, wall = FastClock(), [], time.monotonic()
+    with pytest.raises(HardwareFault, match="did not end within 30 s"):
+        settle(ctx.backend, stuck_motion(closed, ctx.backend.clock), 30.0)
+    assert time.monotonic() - wall < 3 and 30.0 <= closed[0] < 31.0  # 0.3 s of wall time, not 30
+
+
+def test_a_command_waited_for_in_wall_time_is_polled_every_hundredth_of_a_second(ctx):
+    wall = time.monotonic()
+    settle(ctx.backend, AnsweredAfter(5, then=lambda: None), 5.0, on_clock=False, what="the stove's all off")
+    assert time.monotonic() - wall < 0.15  # answered at the fifth poll, 0.04 s in: the stop goes on at once
+
+
 def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
     class Buggy(State):
         def tick(self, ctx):
