@@ -58,8 +58,6 @@ class Clock(Protocol):
         ...
 
 
-
-
 class MotionStatus(str, enum.Enum):
     RUNNING = "running"
     SUCCEEDED = "succeeded"

@@ -5,8 +5,8 @@ goes through `cookbot.hal.ros2.messages`, which is tested without ROS. The
 node spins in a background thread; a robot motion holds its goal handle and
 moves on each time it is polled, as a stove command does while it waits for its
 driver, so the executive's tick never blocks on ROS.
-The goal plans (`goal`, `answer`) are tested with stand-in futures; the rest
-needs ROS 2 (see docs/ros2.md).
+The goal and stove plans are tested with stand-in futures, publishers and
+service clients; the rest needs ROS 2 (see docs/ros2.md).
 """
 
 from __future__ import annotations
