@@ -230,37 +230,32 @@ def service_stove(refuse: str | None = None):
         rclpy.shutdown(context=context)
 
 
-def service_config(tmp_path: Path) -> Path:
+def run_on_service_stove(tmp_path: Path, *steps: str, refuse: str | None = None):
+    """A recipe of ``steps`` run to its end against `service_stove`: the process, its journal and what the
+    driver was asked."""
     config = tmp_path / "robot.yaml"
     config.write_text("cookbot_robot: 1\nstove: {front_left: {interface: service, name: /svc/front_left}}\n"
                       "heartbeat: {topic: /svc/heartbeat}\nserver_timeout: 20\n")
-    return config
-
-
-def test_a_service_stove_is_switched_on_and_off_through_its_service(tmp_path):
-    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: medium}", "stove: {burner: front_left, power: 'off'}")
-    with service_stove() as asked:
-        process, journal_path = start_recipe(tmp_path, recipe, service_config(tmp_path))
+    with service_stove(refuse) as asked:
+        process, journal_path = start_recipe(tmp_path, recipe_file(tmp_path, *steps), config)
         try:
             process.wait(60)
         finally:
             if process.poll() is None:
                 process.kill()
-    events = journal(journal_path)
+    return process, journal(journal_path), asked
+
+
+def test_a_service_stove_is_switched_on_and_off_through_its_service(tmp_path):
+    process, events, asked = run_on_service_stove(tmp_path, "stove: {burner: front_left, power: medium}",
+                                                  "stove: {burner: front_left, power: 'off'}")
     assert process.returncode == 0 and events[-1]["outcome"] == "succeeded", process.stderr.read()[-2000:]
     assert asked == [True, False]
 
 
 def test_a_service_stove_that_refuses_fails_the_run_with_its_message_and_is_still_told_off(tmp_path):
-    recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "wait: 10min")
-    with service_stove(refuse="the lid sensor is open") as asked:
-        process, journal_path = start_recipe(tmp_path, recipe, service_config(tmp_path))
-        try:
-            process.wait(60)
-        finally:
-            if process.poll() is None:
-                process.kill()
-    events = journal(journal_path)
+    process, events, asked = run_on_service_stove(tmp_path, "stove: {burner: front_left, power: high}",
+                                                  "wait: 10min", refuse="the lid sensor is open")
     assert process.returncode == 1 and events[-1]["reason"] == "stove refused front_left high: the lid sensor is open"
     stops = {e["device"]: (e["done"], e.get("reason")) for e in events if e["event"] == "safe_stop"}
     assert stops["stove"] == (False, "stove refused front_left off: the lid sensor is open")
