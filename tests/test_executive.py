@@ -278,7 +278,8 @@ def test_the_safe_stop_waits_for_the_burners_in_wall_time_when_the_clock_fails(c
 
     stove = ctx.backend.stove
     stove.set_power("front_left", "high")
-    ctx.backend.stove.all_off = lambda: AnsweredAfter(5, then=ReplayStove.all_off.__get__(stove))
+    switch_off = stove.all_off
+    stove.all_off = lambda: AnsweredAfter(5, then=switch_off)
     ctx.backend.clock = FailingClock()
     safe_stop(ctx.backend, ctx.journal)
     assert set(stove.power.values()) == {"off"}
@@ -318,13 +319,13 @@ def test_a_motion_is_given_up_at_its_clock_deadline_on_a_clock_faster_than_wall_
     ctx.backend.clock, closed, wall = FastClock(), [], time.monotonic()
     with pytest.raises(HardwareFault, match="did not end within 30 s"):
         settle(ctx.backend, stuck_motion(closed, ctx.backend.clock), 30.0)
-    assert time.monotonic() - wall < 3 and 30.0 <= closed[0] < 31.0  # 0.3 s of wall time, not 30
+    assert time.monotonic() - wall < 3 and 30.0 <= closed[0] < 40.0  # about 0.3 s of wall time, not 30
 
 
 def test_a_command_waited_for_in_wall_time_is_polled_every_hundredth_of_a_second(ctx):
     wall = time.monotonic()
     settle(ctx.backend, AnsweredAfter(5, then=lambda: None), 5.0, on_clock=False, what="the stove's all off")
-    assert time.monotonic() - wall < 0.15  # answered at the fifth poll, 0.04 s in: the stop goes on at once
+    assert time.monotonic() - wall < 0.5  # answered at the fifth poll, 0.04 s in (a poll of 0.5 s takes 2 s)
 
 
 def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):

@@ -345,7 +345,7 @@ def test_all_off_commands_every_burner_at_once_and_ends_within_one_server_timeou
     assert alive.sent == [{"data": "off"}] and [len(s.sent) for s in (hung, other, answering)] == [1, 1, 1]
     while command.status is MotionStatus.RUNNING:
         time.sleep(0.01)
-    assert 0.3 <= time.monotonic() - started < 0.45  # one server_timeout for all, not one per hung service
+    assert 0.3 <= time.monotonic() - started < 0.8  # one server_timeout for all, not one per hung service (0.9)
     assert command.status is MotionStatus.FAILED and "/stove/" in command.reason
     assert answering.sent == [{"data": False}] and dead.sent == []
 

@@ -58,8 +58,8 @@ class Baseline(Strict):
     """The run-time baseline: the scaling is re-anchored on each run's first ``seconds``."""
 
     seconds: float = Field(gt=0.0, le=MAX_SECONDS)
-    level: Similarity = Field(description="the calibration recordings' mean weighted similarity over their first "
-                                     "seconds, the level a_min and a_max go with")
+    level: Similarity = Field(description="the calibration recordings' mean weighted similarity over their "
+                                          "first seconds, the level a_min and a_max go with")
     follow: Fraction = Field(default=1.0, description="how far a_max moves with a_min (1: as far; 0: not at all)")
 
 
