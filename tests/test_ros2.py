@@ -328,6 +328,7 @@ def ros_stove(burners: dict, server_timeout: float) -> RosStove:
     stove._beat = Publisher()
     stove._topics = {name: end for name, end in burners.items() if isinstance(end, Publisher)}
     stove._services = {name: end for name, end in burners.items() if isinstance(end, Service)}
+    stove._confirmed_on = set()
     return stove
 
 
@@ -359,6 +360,37 @@ def test_the_stove_s_own_deadline_ends_the_safe_stop_s_wait_before_the_safe_stop
     with pytest.raises(HardwareFault, match="^no stove driver listens on /stove/a$"):
         settle(backend, stove.all_off(), SAFE_STOVE_SECONDS / 200, on_clock=False, what="the stove's all off")
     assert stove._topics["b"].sent == [{"data": "off"}]
+
+
+def test_a_service_call_to_switch_a_burner_on_that_is_cut_short_is_followed_by_off():
+    """A ROS 2 service call cannot be taken back: a burner's on that is cancelled (a stop signal, a time
+    limit that continues) or unanswered may still be carried out, so off follows it, unless the driver had
+    confirmed the burner on before (low to high); an off cut short needs nothing after it."""
+    import time
+
+    from cookbot.hal import MotionStatus
+
+    hung = Service()
+    stove = ros_stove({"a": hung}, server_timeout=0.05)
+    stove.set_power("a", "high").cancel()
+    assert hung.sent == [{"data": True}, {"data": False}]
+    unanswered = stove.set_power("a", "low")
+    time.sleep(0.1)
+    assert unanswered.status is MotionStatus.FAILED and "no answer within 0.05 s" in unanswered.reason
+    assert hung.sent[2:] == [{"data": True}, {"data": False}]
+    hung.sent.clear()
+    stove.set_power("a", "off").cancel()
+    assert hung.sent == [{"data": False}]
+
+    answering = Service(polls=1)
+    confirmed = ros_stove({"a": answering}, server_timeout=5.0)
+    assert confirmed.set_power("a", "low").status is MotionStatus.SUCCEEDED
+    answering.polls = None
+    confirmed.set_power("a", "high").cancel()
+    assert answering.sent == [{"data": True}, {"data": True}]  # it was on, and stays on
+    confirmed.set_power("a", "off").cancel()
+    confirmed.set_power("a", "high").cancel()  # the off may have been carried out: no longer confirmed on
+    assert answering.sent[2:] == [{"data": False}, {"data": True}, {"data": False}]
 
 
 def test_a_burner_goes_on_only_once_its_driver_hears_the_heartbeat_and_has_had_a_beat():

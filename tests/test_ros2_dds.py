@@ -201,9 +201,10 @@ def test_ctrl_c_while_a_burner_waits_for_its_driver_stops_at_once_and_never_swit
 
 
 @contextmanager
-def service_stove(refuse: str | None = None):
+def service_stove(refuse: str | None = None, answer_after: float = 0.0):
     """A stove driver of the other interface, one `std_srvs/SetBool` per burner (on for any power but off), in
-    this process; it refuses every command with ``refuse`` where given. Yields the requests' ``data``."""
+    this process; it refuses every command with ``refuse`` where given, and takes ``answer_after`` seconds
+    over each answer. Yields the requests' ``data``."""
     import rclpy
     from std_msgs.msg import Empty
     from std_srvs.srv import SetBool
@@ -214,6 +215,7 @@ def service_stove(refuse: str | None = None):
 
     def answer(request, response):
         asked.append(request.data)
+        time.sleep(answer_after)
         response.success, response.message = refuse is None, refuse or "done"
         return response
 
@@ -230,13 +232,13 @@ def service_stove(refuse: str | None = None):
         rclpy.shutdown(context=context)
 
 
-def run_on_service_stove(tmp_path: Path, *steps: str, refuse: str | None = None):
+def run_on_service_stove(tmp_path: Path, *steps: str, refuse: str | None = None, answer_after: float = 0.0):
     """A recipe of ``steps`` run to its end against `service_stove`: the process, its journal and what the
     driver was asked."""
     config = tmp_path / "robot.yaml"
     config.write_text("cookbot_robot: 1\nstove: {front_left: {interface: service, name: /svc/front_left}}\n"
                       "heartbeat: {topic: /svc/heartbeat}\nserver_timeout: 20\n")
-    with service_stove(refuse) as asked:
+    with service_stove(refuse, answer_after) as asked:
         process, journal_path = start_recipe(tmp_path, recipe_file(tmp_path, *steps), config)
         try:
             process.wait(60)
@@ -260,6 +262,17 @@ def test_a_service_stove_that_refuses_fails_the_run_with_its_message_and_is_stil
     stops = {e["device"]: (e["done"], e.get("reason")) for e in events if e["event"] == "safe_stop"}
     assert stops["stove"] == (False, "stove refused front_left off: the lid sensor is open")
     assert asked == [True, False]  # the safe stop asked for off even so
+
+
+def test_a_service_stove_s_on_cut_short_by_a_time_limit_that_continues_is_followed_by_off(tmp_path):
+    """The driver takes 3 s over each answer; the step's time limit (1 s) cancels the on while its call is in
+    flight. The call cannot be taken back, so off follows it, and the run goes on to its end."""
+    process, events, asked = run_on_service_stove(
+        tmp_path, "repeat: {steps: [{stove: {burner: front_left, power: high}}], max: 1, timeout: 1s, "
+                  "on_timeout: continue}", "wait: 5s", answer_after=3.0)
+    assert process.returncode == 0 and events[-1]["outcome"] == "succeeded", process.stderr.read()[-2000:]
+    assert any(e["event"] == "timeout" for e in events)
+    assert asked == [True, False]
 
 
 def test_a_killed_executive_leaves_the_burner_on_for_at_most_dead_man_seconds(tmp_path):

@@ -125,7 +125,8 @@ class RosStove:
     heartbeat its driver's dead man's switch listens to, every ``period`` s of wall time while the run is
     alive (the beat must not stop when simulated time does). No burner is switched on before the driver
     hears the heartbeat. Each command is a `RosMotion`, so one cancelled while it waits for its driver is
-    never sent."""
+    never sent; a service call to switch a burner on that is cancelled or unanswered, which cannot be
+    taken back, is followed by a call to switch it off, unless the driver had confirmed it on before."""
 
     def __init__(self, node, config: RobotConfig):
         from rclpy.clock import Clock, ClockType
@@ -141,6 +142,8 @@ class RosStove:
                         for n, b in config.stove.items() if b.interface == "topic"}
         self._services = {n: node.create_client(SetBool, b.name)
                           for n, b in config.stove.items() if b.interface == "service"}
+        #: Service burners whose driver has confirmed them on, and no off sent since.
+        self._confirmed_on: set[str] = set()
 
     def set_power(self, burner: str, power: str) -> RosMotion:
         """Command one burner; the command waits, at most ``server_timeout``, for its driver."""
@@ -181,14 +184,25 @@ class RosStove:
                              f"no stove driver listens on {name}")
             publisher.publish(self._String(data=power))  # reliable QoS
             return
-        client = self._services[burner]
+        client, on = self._services[burner], power != "off"
         yield from until(client.service_is_ready, deadline, f"stove service {name} is not available")
-        future = client.call_async(self._SetBool.Request(data=power != "off"))
-        yield from until(future.done, deadline,
-                         f"stove service {name}: no answer within {self.config.server_timeout:g} s")
+        if not on:
+            self._confirmed_on.discard(burner)
+        future = client.call_async(self._SetBool.Request(data=on))
+        answered = False
+        try:
+            yield from until(future.done, deadline,
+                             f"stove service {name}: no answer within {self.config.server_timeout:g} s")
+            answered = True
+        finally:
+            if on and not answered and burner not in self._confirmed_on:
+                # A call cannot be taken back: the driver may yet switch the burner on, so off follows it.
+                client.call_async(self._SetBool.Request(data=False))
         reply = future.result()
         if not reply.success:
             raise HardwareFault(f"stove refused {burner} {power}: {reply.message}")
+        if on:
+            self._confirmed_on.add(burner)
 
 
 class RosMotion(PlannedMotion):
