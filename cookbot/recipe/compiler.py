@@ -9,7 +9,7 @@ from cookbot.executive.state import State
 from cookbot.hal.verbs import VERBS
 from cookbot.recipe.loader import LoadedRecipe
 from cookbot.recipe.schema import (
-    ConfirmStep, ParallelStep, RepeatStep, RetryStep, RobotStep, SequenceStep, Step, StoveStep, WaitStep,
+    ConfirmStep, RepeatStep, RetryStep, RobotStep, SequenceStep, Step, StoveStep, WaitStep,
     WaitUntilStep,
 )
 

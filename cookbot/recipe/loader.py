@@ -203,9 +203,9 @@ def _check_names(document: Document, step: Step, location: Location, vocabulary:
     if isinstance(step, StoveStep) and step.stove.burner != "all":
         named.append((("stove", "burner"), "burner", step.stove.burner, vocabulary.burners))
     if isinstance(step, RobotStep):
-        for field in _OBJECT_FIELDS:
-            if getattr(step.robot, field) is not None:
-                named.append((("robot", field), "object", getattr(step.robot, field), vocabulary.objects))
+        for name in _OBJECT_FIELDS:
+            if getattr(step.robot, name) is not None:
+                named.append((("robot", name), "object", getattr(step.robot, name), vocabulary.objects))
         if step.robot.pose is not None:
             named.append((("robot", "pose"), "pose", step.robot.pose, vocabulary.poses))
     for where, kind, name, known in named:
