@@ -185,3 +185,26 @@ def test_a_reader_that_has_gone_is_no_failure_of_any_command(tmp_path, args, sta
     else:
         assert err.startswith("bad.yaml:3:5: wait: bad duration 'soon'") and err.count("\n") == 1, err
     assert (tmp_path / "s.npz").exists() == ("synthesize" in args)
+
+
+@pytest.mark.parametrize("args, status", [
+    (("schema",), 1),
+    (("--help",), 1),
+    (("validate", ROOT / "recipes" / "broccoli.yaml", "bad.yaml"), 2),
+    (("run", "short.yaml", "--backend", "sim", "--log", "run.jsonl"), 1),
+])
+def test_output_lost_to_a_full_disk_is_one_line_and_a_failure_but_no_run_is_cut_short(tmp_path, args, status):
+    """A stdout that cannot be written (``> /dev/full``) ended in a traceback. Output someone wanted is
+    lost: one line says so, and exit status 1 where the work had succeeded (a bad file's 2 stands); a run
+    still goes to its end, its outcome in the journal."""
+    (tmp_path / "bad.yaml").write_text("name: bad\nsteps:\n  - wait: soon\n")
+    (tmp_path / "short.yaml").write_text("name: short\nsteps:\n  - stove: {burner: front_left, power: high}\n"
+                                         "  - wait: 2s\n  - stove: {burner: front_left, power: 'off'}\n")
+    with open("/dev/full", "w") as full:
+        result = subprocess.run([sys.executable, "-m", "cookbot.cli", *map(str, args)], cwd=tmp_path,
+                                stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
+    assert result.returncode == status, result.stderr
+    assert result.stderr.endswith("cookbot: error: the output to stdout was lost (No space left on device)\n")
+    assert "Traceback" not in result.stderr and result.stderr.count("\n") == (2 if status == 2 else 1)
+    if "run" in args:
+        assert json.loads((tmp_path / "run.jsonl").read_text().splitlines()[-1])["outcome"] == "succeeded"

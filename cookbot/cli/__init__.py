@@ -5,7 +5,9 @@ with its parser in the module of its group (`perception`, `recipes`,
 `sim`, `ros2`); heavy modules are imported inside them so ``cookbot --help``
 answers at once. Bad input raises `CookbotError`, which `main` prints as
 one line with exit status 2. A reader of stdout that has gone (``| head``)
-is no failure of any command: the work alone sets the exit status.
+is no failure of any command: the work alone sets the exit status. Output
+lost otherwise (``> /dev/full``) is one line too, and exit status 1 where
+the work had succeeded.
 """
 
 from __future__ import annotations
@@ -28,26 +30,31 @@ class _Parser(argparse.ArgumentParser):
 
 
 class _Stdout:
-    """stdout while a command runs: once its reader has gone (a closed pipe), what follows goes to /dev/null, so
-    the command finishes its work and exits with the work's status, as `run` does (F-27)."""
+    """stdout while a command runs: once a write fails, what follows goes to /dev/null, so the command finishes
+    its work (a run is never cut short by its printout). A reader that has gone (a closed pipe) wanted no more,
+    so the work alone sets the exit status, as `run`'s does (F-27); any other failure (a full disk) lost
+    output someone wanted, and `lost` keeps it for `main` to report."""
 
     def __init__(self, stream: TextIO):
         self.stream = stream
+        self.lost: OSError | None = None
 
     def write(self, text: str) -> int:
         try:
             return self.stream.write(text)
-        except BrokenPipeError:
-            self._reader_gone()
+        except OSError as err:
+            self._failed(err)
             return len(text)
 
     def flush(self) -> None:
         try:
             self.stream.flush()
-        except BrokenPipeError:
-            self._reader_gone()
+        except OSError as err:
+            self._failed(err)
 
-    def _reader_gone(self) -> None:
+    def _failed(self, err: OSError) -> None:
+        if not isinstance(err, BrokenPipeError):
+            self.lost = self.lost or err
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, self.stream.fileno())
         os.close(devnull)
@@ -70,8 +77,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     stdout = sys.stdout
-    if stdout is not None:  # None where the command started with stdout closed (`>&-`): print writes nothing
-        sys.stdout = _Stdout(stdout)
+    if stdout is None:  # the command started with stdout closed (`>&-`): print writes nothing
+        return _run(argv)
+    sys.stdout = guarded = _Stdout(stdout)
+    try:
+        status = _run(argv)
+    except SystemExit as done:  # argparse's --help and --version
+        status = done.code
+    finally:
+        guarded.flush()  # what is still buffered meets a closed pipe here, where it is quiet, not at exit
+        sys.stdout = stdout
+    if guarded.lost is not None:
+        print(f"cookbot: error: the output to stdout was lost ({guarded.lost.strerror or guarded.lost})",
+              file=sys.stderr)
+        return status or 1
+    return status
+
+
+def _run(argv: list[str] | None) -> int:
     try:
         args = build_parser().parse_args(argv)
         return args.run(args)
@@ -83,7 +106,3 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("cookbot: interrupted", file=sys.stderr)
         return 130
-    finally:
-        if stdout is not None:
-            sys.stdout.flush()  # what is still buffered meets a closed pipe here, where it is quiet, not at exit
-            sys.stdout = stdout
