@@ -208,3 +208,14 @@ def test_output_lost_to_a_full_disk_is_one_line_and_a_failure_but_no_run_is_cut_
     assert "Traceback" not in result.stderr and result.stderr.count("\n") == (2 if status == 2 else 1)
     if "run" in args:
         assert json.loads((tmp_path / "run.jsonl").read_text().splitlines()[-1])["outcome"] == "succeeded"
+
+
+def test_a_stderr_that_cannot_be_written_leaves_the_exit_status_to_the_work(tmp_path):
+    """With stderr on a full disk, a bad recipe's one line is lost, but its status 2 stands (it was a
+    traceback and 1), and output lost on stdout too still fails a command that had succeeded."""
+    (tmp_path / "bad.yaml").write_text("name: bad\nsteps:\n  - wait: soon\n")
+    with open("/dev/full", "w") as full:
+        refused, lost = (subprocess.run([sys.executable, "-m", "cookbot.cli", *args], cwd=tmp_path, stdout=out,
+                                        stderr=full, timeout=120).returncode
+                         for args, out in ((["validate", "bad.yaml"], subprocess.DEVNULL), (["schema"], full)))
+    assert (refused, lost) == (2, 1)

@@ -373,6 +373,40 @@ def test_each_stop_signal_interrupts_a_long_sim_wait_and_stops_safely(kitchen, t
     assert "days: preempted at t =" in out
 
 
+def test_a_terminal_that_closes_under_the_live_view_stops_the_run_safely_with_sighup_s_status(kitchen, tmp_path):
+    """The run's own terminal (a pseudo-terminal here) hangs up while the live view draws on it: the kernel
+    sends SIGHUP, and every later write to stdout and stderr fails with EIO. The run stops safely and exits
+    129; before, the failing writes made it exit 1."""
+    import pty
+    import select
+
+    pytest.importorskip("pybullet")
+    _, _, days = kitchen
+    log = tmp_path / "hangup.jsonl"
+    pid, terminal = pty.fork()  # the child leads a session whose controlling terminal is the pty
+    if pid == 0:
+        os.execv(sys.executable, [sys.executable, "-m", "cookbot.cli", "run", str(days), "--backend", "sim",
+                                  "--log", str(log)])
+    drawn, deadline = b"", time.monotonic() + 90
+    try:
+        while b"wait 24h" not in drawn and time.monotonic() < deadline:  # the live view's bar for the wait
+            if select.select([terminal], [], [], 0.5)[0]:
+                drawn += os.read(terminal, 65536)
+    finally:
+        os.close(terminal)  # the terminal hangs up
+    closed = time.monotonic()
+    while (ended := os.waitpid(pid, os.WNOHANG))[0] == 0:
+        if time.monotonic() - closed > 30:
+            os.kill(pid, signal.SIGKILL)
+        time.sleep(0.05)
+    events = journal(log)
+    assert b"wait 24h" in drawn, drawn[-500:]
+    assert os.waitstatus_to_exitcode(ended[1]) == 128 + signal.SIGHUP
+    assert time.monotonic() - closed < 5
+    assert [(e["device"], e["done"]) for e in events if e["event"] == "safe_stop"] == [("stove", True), ("robot", True)]
+    assert events[-1]["reason"] == "stopped by SIGHUP"
+
+
 def test_the_sim_clock_returns_to_the_loop_within_a_slice_and_lands_exactly():
     pytest.importorskip("pybullet")
     from cookbot.hal import SLEEP_SLICE

@@ -4,15 +4,17 @@ Each subcommand is a small function taking parsed arguments, registered
 with its parser in the module of its group (`perception`, `recipes`,
 `sim`, `ros2`); heavy modules are imported inside them so ``cookbot --help``
 answers at once. Bad input raises `CookbotError`, which `main` prints as
-one line with exit status 2. A reader of stdout that has gone (``| head``)
-is no failure of any command: the work alone sets the exit status. Output
-lost otherwise (``> /dev/full``) is one line too, and exit status 1 where
-the work had succeeded.
+one line with exit status 2. A reader of stdout that has gone (``| head``,
+a terminal that hung up) is no failure of any command, nor is a stderr
+that cannot be written: the work alone sets the exit status. Output lost
+otherwise (``> /dev/full``) is one line too, and exit status 1 where the
+work had succeeded.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import sys
 from typing import TextIO
@@ -29,11 +31,11 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-class _Stdout:
-    """stdout while a command runs: once a write fails, what follows goes to /dev/null, so the command finishes
-    its work (a run is never cut short by its printout). A reader that has gone (a closed pipe) wanted no more,
-    so the work alone sets the exit status, as `run`'s does (F-27); any other failure (a full disk) lost
-    output someone wanted, and `lost` keeps it for `main` to report."""
+class _Guarded:
+    """stdout or stderr while a command runs: once a write fails, what follows goes to /dev/null, so the
+    command finishes its work (a run is never cut short by its printout). A reader that has gone (a closed
+    pipe, a terminal that hung up) wanted no more, so the work alone sets the exit status, as `run`'s does
+    (F-27); any other failure (a full disk) lost output someone wanted, and `lost` keeps it for `main`."""
 
     def __init__(self, stream: TextIO):
         self.stream = stream
@@ -53,7 +55,8 @@ class _Stdout:
             self._failed(err)
 
     def _failed(self, err: OSError) -> None:
-        if not isinstance(err, BrokenPipeError):
+        reader_gone = isinstance(err, BrokenPipeError) or (err.errno == errno.EIO and self.stream.isatty())
+        if not reader_gone:
             self.lost = self.lost or err
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, self.stream.fileno())
@@ -76,22 +79,25 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    stdout = sys.stdout
-    if stdout is None:  # the command started with stdout closed (`>&-`): print writes nothing
-        return _run(argv)
-    sys.stdout = guarded = _Stdout(stdout)
+    saved = sys.stdout, sys.stderr
+    # None where the command started with that stream closed (`>&-`): print writes nothing there.
+    sys.stdout, sys.stderr = out, err = [None if stream is None else _Guarded(stream) for stream in saved]
     try:
-        status = _run(argv)
-    except SystemExit as done:  # argparse's --help and --version
-        status = done.code
+        try:
+            status = _run(argv)
+        except SystemExit as done:  # argparse's --help and --version
+            status = done.code
+        if out is not None:
+            out.flush()  # what is still buffered meets a closed pipe here, where it is quiet, not at exit
+            if out.lost is not None and err is not None:
+                print(f"cookbot: error: the output to stdout was lost ({out.lost.strerror or out.lost})", file=err)
+            if out.lost is not None:
+                status = status or 1
+        return status
     finally:
-        guarded.flush()  # what is still buffered meets a closed pipe here, where it is quiet, not at exit
-        sys.stdout = stdout
-    if guarded.lost is not None:
-        print(f"cookbot: error: the output to stdout was lost ({guarded.lost.strerror or guarded.lost})",
-              file=sys.stderr)
-        return status or 1
-    return status
+        if err is not None:
+            err.flush()
+        sys.stdout, sys.stderr = saved
 
 
 def _run(argv: list[str] | None) -> int:

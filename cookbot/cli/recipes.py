@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -150,17 +149,6 @@ def _operator(args: argparse.Namespace, backend):
     return getattr(backend, "operator", None) or TerminalOperator()
 
 
-def _print_results(lines: list[str]) -> None:
-    """The summary on stdout. A reader that has gone (``| head``, a closed terminal) is no failure of the
-    run: the outcome alone sets the exit status, so stdout is quietly pointed at /dev/null."""
-    try:
-        for line in lines:
-            print(line)
-        sys.stdout.flush()
-    except OSError:
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-
-
 def _run(args: argparse.Namespace) -> int:
     from cookbot.executive.journal import JournalFile
     from cookbot.executive.run import signal_exit_status
@@ -195,7 +183,7 @@ def _run(args: argparse.Namespace) -> int:
     lines = [f"{e['recognizer']} fired at t = {e['t']:.1f} s" for e in journal.events if e["event"] == "recognized"]
     lines.append(f"{loaded.recipe.name}: {ending.outcome.value} at t = {backend.clock.now():.1f} s"
                  + (f" ({ending.reason})" if ending.reason else ""))
-    _print_results(lines)
+    print("\n".join(lines))  # a reader that has gone is no failure of the run (`cookbot.cli.main`)
     if ending.outcome is Outcome.SUCCEEDED:
         return 1 if journal.failure else 0  # the cooking went well, its record did not
     return signal_exit_status(ending.signum) if ending.signum is not None else 1
