@@ -197,6 +197,8 @@ def test_output_lost_to_a_full_disk_is_one_line_and_a_failure_but_no_run_is_cut_
     """A stdout that cannot be written (``> /dev/full``) ended in a traceback. Output someone wanted is
     lost: one line says so, and exit status 1 where the work had succeeded (a bad file's 2 stands); a run
     still goes to its end, its outcome in the journal."""
+    if "run" in args:
+        pytest.importorskip("pybullet")
     (tmp_path / "bad.yaml").write_text("name: bad\nsteps:\n  - wait: soon\n")
     (tmp_path / "short.yaml").write_text("name: short\nsteps:\n  - stove: {burner: front_left, power: high}\n"
                                          "  - wait: 2s\n  - stove: {burner: front_left, power: 'off'}\n")

@@ -3,6 +3,7 @@ the goal and stove plans on stand-in futures, publishers and service clients."""
 
 import subprocess
 import sys
+import threading
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -287,15 +288,30 @@ class Publisher:
 
 
 class Answer:
-    """An rclpy future that completes, with a success, at its ``polls``-th poll (None: never)."""
+    """An rclpy future that completes, with a success, at its ``polls``-th poll (None: once `finish`ed), and
+    then runs its done callbacks, as rclpy's executor does."""
 
     def __init__(self, polls):
-        self.polls = polls
+        self.polls, self.finished, self.callbacks = polls, False, []
 
     def done(self):
         if self.polls is not None:
             self.polls -= 1
-        return self.polls is not None and self.polls <= 0
+            if self.polls <= 0:
+                self.finish()
+        return self.finished
+
+    def finish(self):
+        if not self.finished:
+            self.finished = True
+            for callback in self.callbacks:
+                callback(self)
+
+    def add_done_callback(self, callback):
+        if self.finished:
+            callback(self)
+        else:
+            self.callbacks.append(callback)
 
     def result(self):
         return SimpleNamespace(success=True, message="")
@@ -303,17 +319,18 @@ class Answer:
 
 class Service:
     """Stands in for an rclpy client of a std_srvs/SetBool stove whose server is up and answers each call at
-    its ``polls``-th poll (None: takes the call and never answers)."""
+    its ``polls``-th poll (None: takes the call and answers only when the test `finish`es it)."""
 
     def __init__(self, polls=None):
-        self.polls, self.sent = polls, []
+        self.polls, self.sent, self.answers = polls, [], []
 
     def service_is_ready(self):
         return True
 
     def call_async(self, request):
         self.sent.append(request)
-        return Answer(self.polls)
+        self.answers.append(Answer(self.polls))
+        return self.answers[-1]
 
 
 def ros_stove(burners: dict, server_timeout: float) -> RosStove:
@@ -328,7 +345,8 @@ def ros_stove(burners: dict, server_timeout: float) -> RosStove:
     stove._beat = Publisher()
     stove._topics = {name: end for name, end in burners.items() if isinstance(end, Publisher)}
     stove._services = {name: end for name, end in burners.items() if isinstance(end, Service)}
-    stove._confirmed_on = set()
+    stove._confirmed_on, stove._cut_short, stove._calls = set(), {}, threading.Lock()
+    stove._logger = SimpleNamespace(warning=print)
     return stove
 
 
@@ -362,10 +380,10 @@ def test_the_stove_s_own_deadline_ends_the_safe_stop_s_wait_before_the_safe_stop
     assert stove._topics["b"].sent == [{"data": "off"}]
 
 
-def test_a_service_call_to_switch_a_burner_on_that_is_cut_short_is_followed_by_off():
+def test_a_service_call_to_switch_a_burner_on_that_is_cut_short_is_followed_by_off_once_answered():
     """A ROS 2 service call cannot be taken back: a burner's on that is cancelled (a stop signal, a time
-    limit that continues) or unanswered may still be carried out, so off follows it, unless the driver had
-    confirmed the burner on before (low to high); an off cut short needs nothing after it."""
+    limit that continues) or unanswered may still be carried out, so off follows it, sent once the driver
+    has answered the on (a driver serving calls side by side could carry out an earlier off first)."""
     import time
 
     from cookbot.hal import MotionStatus
@@ -373,23 +391,52 @@ def test_a_service_call_to_switch_a_burner_on_that_is_cut_short_is_followed_by_o
     hung = Service()
     stove = ros_stove({"a": hung}, server_timeout=0.05)
     stove.set_power("a", "high").cancel()
+    assert hung.sent == [{"data": True}]
+    hung.answers[0].finish()
     assert hung.sent == [{"data": True}, {"data": False}]
     unanswered = stove.set_power("a", "low")
     time.sleep(0.1)
     assert unanswered.status is MotionStatus.FAILED and "no answer within 0.05 s" in unanswered.reason
+    hung.answers[2].finish()
     assert hung.sent[2:] == [{"data": True}, {"data": False}]
     hung.sent.clear()
     stove.set_power("a", "off").cancel()
-    assert hung.sent == [{"data": False}]
+    assert hung.sent == [{"data": False}]  # an off cut short needs nothing after it
+
+
+def test_the_off_due_after_an_on_cut_short_gives_way_to_a_later_on_but_not_to_a_later_off():
+    """An on sent since decides the burner's state; an off sent since (the safe stop's) is sent at once,
+    and the due off still follows the on's answer, in case the driver carried the off out first."""
+    driver = Service()
+    stove = ros_stove({"a": driver}, server_timeout=5.0)
+    stove.set_power("a", "high").cancel()
+    stove.set_power("a", "low")
+    driver.answers[0].finish()
+    assert driver.sent == [{"data": True}, {"data": True}]
+    again = Service()
+    stopped = ros_stove({"a": again}, server_timeout=5.0)
+    stopped.set_power("a", "high").cancel()
+    stopped.all_off()
+    assert again.sent == [{"data": True}, {"data": False}]
+    again.answers[0].finish()
+    assert again.sent == [{"data": True}, {"data": False}, {"data": False}]
+
+
+def test_an_on_cut_short_leaves_a_burner_the_driver_had_confirmed_on_as_it_is():
+    """``low`` then ``high`` are both true to a SetBool: a burner confirmed on stays on when its next on is
+    cut short; once an off has been sent it is no longer confirmed on, whatever became of that off."""
+    from cookbot.hal import MotionStatus
 
     answering = Service(polls=1)
-    confirmed = ros_stove({"a": answering}, server_timeout=5.0)
-    assert confirmed.set_power("a", "low").status is MotionStatus.SUCCEEDED
+    stove = ros_stove({"a": answering}, server_timeout=5.0)
+    assert stove.set_power("a", "low").status is MotionStatus.SUCCEEDED
     answering.polls = None
-    confirmed.set_power("a", "high").cancel()
+    stove.set_power("a", "high").cancel()
+    answering.answers[1].finish()
     assert answering.sent == [{"data": True}, {"data": True}]  # it was on, and stays on
-    confirmed.set_power("a", "off").cancel()
-    confirmed.set_power("a", "high").cancel()  # the off may have been carried out: no longer confirmed on
+    stove.set_power("a", "off").cancel()
+    stove.set_power("a", "high").cancel()
+    answering.answers[3].finish()
     assert answering.sent[2:] == [{"data": False}, {"data": True}, {"data": False}]
 
 

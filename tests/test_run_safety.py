@@ -407,6 +407,38 @@ def test_a_terminal_that_closes_under_the_live_view_stops_the_run_safely_with_si
     assert events[-1]["reason"] == "stopped by SIGHUP"
 
 
+def test_a_run_whose_terminal_hangs_up_without_a_sighup_goes_on_and_keeps_its_exit_status(tmp_path):
+    """A run in a session of its own (``setsid``) draws on a terminal that then hangs up: no SIGHUP comes,
+    every later write fails with EIO, and the run goes to its end. A terminal that has gone is a reader that
+    has gone, so the run's success stands (it exited 1: once hung up, the terminal was no longer a tty)."""
+    import pty
+    import select
+
+    pytest.importorskip("pybullet")
+    recipe, log = tmp_path / "day.yaml", tmp_path / "day.jsonl"
+    recipe.write_text("name: day\nsteps:\n  - stove: {burner: front_left, power: high}\n  - wait: 24h\n"
+                      "  - stove: {burner: front_left, power: 'off'}\n")
+    terminal, its_end = pty.openpty()
+    process = subprocess.Popen([sys.executable, "-m", "cookbot.cli", "run", str(recipe), "--backend", "sim",
+                                "--log", str(log)], stdin=subprocess.DEVNULL, stdout=its_end, stderr=its_end,
+                               start_new_session=True)
+    os.close(its_end)
+    drawn, deadline = b"", time.monotonic() + 90
+    try:
+        while b"wait 24h" not in drawn and time.monotonic() < deadline:
+            if select.select([terminal], [], [], 0.5)[0]:
+                drawn += os.read(terminal, 65536)
+    finally:
+        os.close(terminal)  # the terminal hangs up
+        try:
+            process.wait(90)
+        finally:
+            process.kill()
+    events = journal(log)
+    assert b"wait 24h" in drawn and "step_cancelled" not in {e["event"] for e in events}  # hung up mid-wait
+    assert process.returncode == 0 and events[-1]["outcome"] == "succeeded"
+
+
 def test_the_sim_clock_returns_to_the_loop_within_a_slice_and_lands_exactly():
     pytest.importorskip("pybullet")
     from cookbot.hal import SLEEP_SLICE

@@ -34,12 +34,14 @@ class _Parser(argparse.ArgumentParser):
 class _Guarded:
     """stdout or stderr while a command runs: once a write fails, what follows goes to /dev/null, so the
     command finishes its work (a run is never cut short by its printout). A reader that has gone (a closed
-    pipe, a terminal that hung up) wanted no more, so the work alone sets the exit status, as `run`'s does
-    (F-27); any other failure (a full disk) lost output someone wanted, and `lost` keeps it for `main`."""
+    pipe or socket, a terminal that hung up) wanted no more, so the work alone sets the exit status, as
+    `run`'s does (F-27); any other failure (a full disk) lost output someone wanted, and `lost` keeps it
+    for `main`."""
 
     def __init__(self, stream: TextIO):
         self.stream = stream
         self.lost: OSError | None = None
+        self._terminal = stream.isatty()  # asked now: a terminal that has hung up is no longer one
 
     def write(self, text: str) -> int:
         try:
@@ -55,7 +57,7 @@ class _Guarded:
             self._failed(err)
 
     def _failed(self, err: OSError) -> None:
-        reader_gone = isinstance(err, BrokenPipeError) or (err.errno == errno.EIO and self.stream.isatty())
+        reader_gone = isinstance(err, ConnectionError) or (err.errno == errno.EIO and self._terminal)
         if not reader_gone:
             self.lost = self.lost or err
         devnull = os.open(os.devnull, os.O_WRONLY)

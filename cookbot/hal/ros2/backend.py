@@ -125,8 +125,9 @@ class RosStove:
     heartbeat its driver's dead man's switch listens to, every ``period`` s of wall time while the run is
     alive (the beat must not stop when simulated time does). No burner is switched on before the driver
     hears the heartbeat. Each command is a `RosMotion`, so one cancelled while it waits for its driver is
-    never sent; a service call to switch a burner on that is cancelled or unanswered, which cannot be
-    taken back, is followed by a call to switch it off, unless the driver had confirmed it on before."""
+    never sent. A service call cannot be taken back: one to switch a burner on that is cut short
+    (cancelled, or unanswered in time) is followed by a call to switch it off once the driver has
+    answered it (`_off_after_cut_short`)."""
 
     def __init__(self, node, config: RobotConfig):
         from rclpy.clock import Clock, ClockType
@@ -142,8 +143,12 @@ class RosStove:
                         for n, b in config.stove.items() if b.interface == "topic"}
         self._services = {n: node.create_client(SetBool, b.name)
                           for n, b in config.stove.items() if b.interface == "service"}
+        self._logger = node.get_logger()
         #: Service burners whose driver has confirmed them on, and no off sent since.
         self._confirmed_on: set[str] = set()
+        #: Per service burner, the call to switch it on that was cut short, while its off is due.
+        self._cut_short: dict[str, object] = {}
+        self._calls = threading.Lock()  # the executor's thread answers calls while the run sends them
 
     def set_power(self, burner: str, power: str) -> RosMotion:
         """Command one burner; the command waits, at most ``server_timeout``, for its driver."""
@@ -184,11 +189,10 @@ class RosStove:
                              f"no stove driver listens on {name}")
             publisher.publish(self._String(data=power))  # reliable QoS
             return
-        client, on = self._services[burner], power != "off"
+        on, client = power != "off", self._services[burner]
         yield from until(client.service_is_ready, deadline, f"stove service {name} is not available")
-        if not on:
-            self._confirmed_on.discard(burner)
-        future = client.call_async(self._SetBool.Request(data=on))
+        with self._calls:
+            future = self._call(burner, on)
         answered = False
         try:
             yield from until(future.done, deadline,
@@ -196,13 +200,41 @@ class RosStove:
             answered = True
         finally:
             if on and not answered and burner not in self._confirmed_on:
-                # A call cannot be taken back: the driver may yet switch the burner on, so off follows it.
-                client.call_async(self._SetBool.Request(data=False))
+                with self._calls:
+                    self._cut_short[burner] = future
+                future.add_done_callback(lambda _: self._off_after_cut_short(burner, future))
         reply = future.result()
         if not reply.success:
             raise HardwareFault(f"stove refused {burner} {power}: {reply.message}")
         if on:
             self._confirmed_on.add(burner)
+
+    def _call(self, burner: str, on: bool):
+        """Send one SetBool call (holding ``_calls``). An on decides the burner's state from now on, so no
+        off is due any more; an off leaves one due, since a driver that serves calls side by side may
+        carry it out before an on cut short."""
+        if on:
+            self._cut_short.pop(burner, None)
+        else:
+            self._confirmed_on.discard(burner)
+        return self._services[burner].call_async(self._SetBool.Request(data=on))
+
+    def _off_after_cut_short(self, burner: str, cut_short) -> None:
+        """The driver has answered an on that was cut short, so it may have switched the burner on: off
+        follows, sent only now so that it comes after the on whatever the driver's threads (and after the
+        safe stop's own off, never delaying it), unless an on sent since decides. A refusal is logged,
+        as nothing waits for this call."""
+        with self._calls:
+            if self._cut_short.get(burner) is not cut_short:
+                return
+            off = self._call(burner, False)
+
+        def refused(done) -> None:
+            reply = done.result()
+            if reply is not None and not reply.success:
+                self._logger.warning(f"stove refused {burner} off after an on cut short: {reply.message}")
+
+        off.add_done_callback(refused)
 
 
 class RosMotion(PlannedMotion):
