@@ -1,6 +1,7 @@
 """The real `cookbot` command in subprocesses: the round trip and every bad input."""
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -210,6 +211,25 @@ def test_output_lost_to_a_full_disk_is_one_line_and_a_failure_but_no_run_is_cut_
     assert "Traceback" not in result.stderr and result.stderr.count("\n") == (2 if status == 2 else 1)
     if "run" in args:
         assert json.loads((tmp_path / "run.jsonl").read_text().splitlines()[-1])["outcome"] == "succeeded"
+
+
+@pytest.mark.parametrize("closed", [0, 1, 2])
+def test_a_command_started_with_a_standard_stream_closed_runs_as_with_dev_null_there(tmp_path, closed):
+    """``<&-``, ``>&-`` or ``2>&-``: a run ended in a traceback (stdin, stdout), leaving an empty journal, and
+    errors went to stdout (stderr). Now the closed stream is /dev/null, so a run's journal, opened first, never
+    takes the descriptor: all of it is JSON, PyBullet's banner goes nowhere."""
+    pytest.importorskip("pybullet")
+    (tmp_path / "short.yaml").write_text("name: short\nsteps:\n  - stove: {burner: front_left, power: high}\n"
+                                         "  - wait: 2s\n  - stove: {burner: front_left, power: 'off'}\n")
+    command = [sys.executable, "-m", "cookbot.cli"]
+    ran = subprocess.run([*command, "run", "short.yaml", "--backend", "sim", "--log", "run.jsonl"], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=120, preexec_fn=lambda: os.close(closed))
+    refused = subprocess.run([*command, "validate", "missing.yaml"], cwd=tmp_path, capture_output=True,
+                             text=True, timeout=120, preexec_fn=lambda: os.close(closed))
+    assert ran.returncode == 0 and "Traceback" not in ran.stderr, ran.stderr
+    events = [json.loads(line) for line in (tmp_path / "run.jsonl").read_text().splitlines()]
+    assert events[-1]["outcome"] == "succeeded"
+    assert refused.returncode == 2 and refused.stdout == ""
 
 
 def test_a_stderr_that_cannot_be_written_leaves_the_exit_status_to_the_work(tmp_path):

@@ -81,31 +81,39 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    _reopen_closed_streams()
     saved = sys.stdout, sys.stderr
-    # None where the command started with that stream closed (`>&-`): print writes nothing there.
-    sys.stdout, sys.stderr = out, err = [None if stream is None else _Guarded(stream) for stream in saved]
+    sys.stdout, sys.stderr = out, err = _Guarded(sys.stdout), _Guarded(sys.stderr)
     try:
-        try:
-            status = _run(argv)
-        except SystemExit as done:  # argparse's --help and --version
-            status = done.code
-        if out is not None:
-            out.flush()  # what is still buffered meets a closed pipe here, where it is quiet, not at exit
-            if out.lost is not None and err is not None:
-                print(f"cookbot: error: the output to stdout was lost ({out.lost.strerror or out.lost})", file=err)
-            if out.lost is not None:
-                status = status or 1
+        status = _run(argv)
+        if out.lost is not None:
+            print(f"cookbot: error: the output to stdout was lost ({out.lost.strerror or out.lost})", file=err)
+            status = status or 1
         return status
     finally:
-        if err is not None:
-            err.flush()
+        err.flush()
         sys.stdout, sys.stderr = saved
+
+
+def _reopen_closed_streams() -> None:
+    """A command started with stdin, stdout or stderr closed (``>&-``) gets /dev/null there: the next file
+    opened (the journal) would otherwise take that descriptor, and a library's output to it (PyBullet's
+    banner on stdout) would land inside it."""
+    for fd, name in enumerate(("stdin", "stdout", "stderr")):
+        if getattr(sys, name) is None:  # Python's stream for a descriptor closed at its start
+            devnull = os.open(os.devnull, os.O_RDONLY if fd == 0 else os.O_WRONLY)  # the lowest free: fd itself
+            setattr(sys, name, open(devnull, "r" if fd == 0 else "w"))
 
 
 def _run(argv: list[str] | None) -> int:
     try:
-        args = build_parser().parse_args(argv)
-        return args.run(args)
+        try:
+            args = build_parser().parse_args(argv)
+            return args.run(args)
+        finally:
+            sys.stdout.flush()  # what is still buffered meets a closed pipe here, where it is quiet, not at exit
+    except SystemExit as done:  # argparse's --help and --version, and bad options
+        return done.code
     except CookbotError as err:
         from cookbot.yamlsource import SourceErrors
 
