@@ -43,10 +43,10 @@ def cli(*args, cwd=None, timeout=120) -> subprocess.CompletedProcess:
 
 
 @contextmanager
-def started_cli(*args) -> Iterator[subprocess.Popen]:
+def started_cli(*args, preexec_fn=None) -> Iterator[subprocess.Popen]:
     """A `cookbot` subprocess, killed at the end of the block if it is still running (a failed test)."""
     process = subprocess.Popen([sys.executable, "-m", "cookbot.cli", *map(str, args)],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=preexec_fn)
     try:
         yield process
     finally:
@@ -371,6 +371,18 @@ def test_each_stop_signal_interrupts_a_long_sim_wait_and_stops_safely(kitchen, t
     assert set(events[last_truth]["burners"].values()) == {"off"} and last_truth > last_stop
     assert events[-1]["outcome"] == "preempted" and events[-1]["reason"] == f"stopped by {signum.name}"
     assert "days: preempted at t =" in out
+
+
+def test_a_run_started_under_nohup_still_stops_safely_on_sighup(kitchen, tmp_path):
+    """`nohup` ignores SIGHUP for the run; the run handles it all the same (docs/recipes.md, Signals)."""
+    pytest.importorskip("pybullet")
+    log = tmp_path / "nohup.jsonl"
+    with started_cli("run", kitchen[2], "--backend", "sim", "--log", log,
+                     preexec_fn=lambda: signal.signal(signal.SIGHUP, signal.SIG_IGN)) as process:
+        wait_for(has_started(log, "2. wait 24h"), 90, "the first wait")
+        process.send_signal(signal.SIGHUP)
+        process.communicate(timeout=30)
+    assert process.returncode == 128 + signal.SIGHUP and journal(log)[-1]["reason"] == "stopped by SIGHUP"
 
 
 def test_a_terminal_that_closes_under_the_live_view_stops_the_run_safely_with_sighup_s_status(kitchen, tmp_path):
