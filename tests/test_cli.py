@@ -43,6 +43,21 @@ def test_synthesize_calibrate_evaluate_round_trip(cookbot, tmp_path):
     assert "t_data = 50.0 s" in text
 
 
+def test_calibrate_writes_no_recognizer_whose_fit_describes_no_change(cookbot, tmp_path):
+    """E = 0 for the GA's best (here changed and unchanged swapped, so every curve falls; a recording cut
+    before the change does it too): the weights fire at once or never, so nothing is written, and the one
+    line says what to check. Before, a warning and exit 0. (ALL, which takes its weights without E, still
+    writes with a warning.)"""
+    cookbot("synthesize", "--frames", "1000", "--out", "s.npz")
+    data = dict(np.load(tmp_path / "s.npz"))
+    np.savez(tmp_path / "swapped.npz", **{**data, "polarity": -data["polarity"]})
+    result = cookbot("calibrate", "--similarities", "swapped.npz", "--generations", "10", "--out", "r.yaml")
+    assert result.returncode == 2 and result.stderr.count("\n") == 1, result.stderr
+    assert result.stderr.startswith("cookbot: error: swapped.npz: the best fit describes no change inside the "
+                                    "recording") and result.stderr.endswith("nothing written\n")
+    assert not (tmp_path / "r.yaml").exists()
+
+
 def test_never_detected_is_null_not_zero(cookbot, tmp_path):
     cookbot("synthesize", "--frames", "600", "--prompts", "6", "--out", "opt.npz")
     assert cookbot("calibrate", "--similarities", "opt.npz", "--method", "all", "--out", "r.yaml").returncode == 0

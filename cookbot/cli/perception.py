@@ -80,8 +80,13 @@ def _calibrate(args: argparse.Namespace) -> int:
     spec = calibrate(
         recordings, args.method, name=args.name or Path(args.out).stem, source=sources, window_seconds=args.window,
         threshold=args.threshold, settings=settings, seed=args.seed, look_at=args.look_at, baseline_seconds=args.baseline)
-    spec.save(args.out)
     caution = fit_caution(spec)
+    # Weights chosen for their E that score 0 follow no change of this recording: they fire at once or never.
+    # ALL takes its weights without E, which is often 0 for it (docs/recognition.md): a warning is enough.
+    if spec.fit.E == 0 and args.method != "all":
+        raise CookbotError(f"{spec.calibration.source}: {caution or 'E = 0'}; record from well before the change to well "
+                           f"after it, with the changed and unchanged states the right way round; nothing written")
+    spec.save(args.out)
     if caution:
         print(f"warning: {caution}", file=sys.stderr)
     fit = spec.fit
