@@ -67,7 +67,7 @@ def test_a_valid_recipe_gets_a_one_line_summary(corpus, tmp_path):
                       "  - wait_until: {recognizer: water_boiling, timeout: 1h 5min}\n")
     result = subprocess.run([sys.executable, "-m", "cookbot.cli", "validate", str(recipe)],
                             capture_output=True, text=True, timeout=120)
-    assert result.returncode == 0 and result.stdout.strip() == f"{recipe}: valid (2 steps, 1 recognizers)"
+    assert result.returncode == 0 and result.stdout.strip() == f"{recipe}: valid (2 steps, 1 recognizer)"
     loaded = load_recipe(recipe)
     assert loaded.recipe.steps[0].stove.power == "off"  # YAML 1.2 booleans: 'off' stays a word
     assert loaded.recipe.steps[1].wait_until.timeout == 3900.0
@@ -281,7 +281,7 @@ steps:
   - robot: {do: move, pose: dance}
   - stove: {burner: all, power: off}
   - stove: {burner: aft, power: low}
-needs: [pot, wok, butter]
+needs: [pot, wok, pan, butter, broccoli]
 """
 
 
@@ -303,6 +303,52 @@ def test_names_the_sim_does_not_have_are_refused_when_validated_for_it(tmp_path)
         f"{path}:8:14: the sim kitchen has no 'wok' to set out (it has: pot, pan, butter, egg, onion, broccoli, "
         f"spatula)"]
     load_recipe(Path(__file__).parents[1] / "recipes" / "broccoli.yaml", VOCABULARY, "sim")
+
+
+def test_what_a_recipe_s_kitchen_lacks_is_refused_when_validated_for_the_sim(tmp_path):
+    """The sim sets out only what ``needs:`` lists: an object a later step picks, a misspelt ``look_at`` (a
+    step's or its recognizer file's), or an egg with no pan to be in, failed only when reached, after the
+    wait (or in a traceback, for the egg). Each is refused at its line, all at once."""
+    from cookbot.hal.sim.backend import VOCABULARY
+
+    water = Path(__file__).parents[1] / "weights" / "water_boiling.yaml"
+    path = tmp_path / "kitchen.yaml"
+    path.write_text(f"name: kitchen\nneeds: [pan, egg, onion]\nencoder: openclip:cookbot-sim\n"
+                    f"recognizers: {{water_boiling: {water}}}\nsteps:\n"
+                    "  - wait_until: {recognizer: water_boiling, look_at: stoev}\n"
+                    "  - wait_until: {recognizer: water_boiling}\n"
+                    "  - robot: {do: pick, object: spatula}\n"
+                    "  - wait_until: {recognizer: water_boiling, look_at: stove}\n")
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, VOCABULARY, "sim")
+    assert str(err.value).splitlines() == [
+        f"{path}:6:45: the sim backend has no look_at object 'stoev' (known: broccoli_sieve, spatula, pot, pan, "
+        f"stove, counter, burner_front_left, burner_front_right, burner_back_left, burner_back_right, water, "
+        f"pan_handle, egg_white, egg_yolk)",
+        f"{path}:7:18: 'pot' is not in this recipe's kitchen: add 'pot' to its needs",  # the file's look_at
+        f"{path}:8:23: 'spatula' is not in this recipe's kitchen: add 'spatula' to its needs"]
+    path.write_text("name: egg\nneeds: [egg, onion]\nsteps:\n  - wait: 1s\n")
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, VOCABULARY, "sim")
+    assert str(err.value).splitlines() == [f"{path}:2:9: 'egg' is set out in the pan: add 'pan' to the needs",
+                                           f"{path}:2:14: 'onion' is set out in the pan: add 'pan' to the needs"]
+
+
+def test_the_sim_s_vocabulary_names_what_its_kitchen_sets_out():
+    """What `validate --backend sim` allows is what the kitchen has: every body of a kitchen set out from
+    some items is in the vocabulary, and belongs to one of those items or to every kitchen."""
+    pytest.importorskip("pybullet")
+    from cookbot.hal.sim.backend import ITEMS, VOCABULARY
+    from cookbot.hal.sim.world import Kitchen
+
+    named = (*VOCABULARY.objects, *VOCABULARY.sights)
+    for items in [set(ITEMS), {"pot"}, {"pan"}, {"pan", "egg"}, {"pan", "onion"}, {"broccoli", "spatula"}]:
+        kitchen = Kitchen(items)
+        try:
+            assert set(kitchen.bodies) == {name for name in named if VOCABULARY.set_out_by.get(name, "") in
+                                           {"", *items}}, items
+        finally:
+            kitchen.close()
 
 
 def test_run_on_the_sim_refuses_unknown_names_before_anything_moves(tmp_path):

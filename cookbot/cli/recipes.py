@@ -50,8 +50,8 @@ def _validate(args: argparse.Namespace) -> int:
             print(f"cookbot: error: {err}", file=sys.stderr)
             failed = True
             continue
-        steps = sum(1 for _ in walk_steps(loaded.recipe.steps, ()))
-        print(f"{path}: valid ({steps} steps, {len(loaded.recipe.recognizers)} recognizers)")
+        steps, recognizers = sum(1 for _ in walk_steps(loaded.recipe.steps, ())), len(loaded.recipe.recognizers)
+        print(f"{path}: valid ({steps} step{'s' * (steps != 1)}, {recognizers} recognizer{'s' * (recognizers != 1)})")
     return 2 if failed else 0
 
 

@@ -8,8 +8,8 @@ manager so that leaving it, however the run ends, reaches `Backend.close`.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
-from collections.abc import Callable
+from dataclasses import dataclass, field
+from collections.abc import Callable, Mapping
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -184,13 +184,18 @@ class Backend(Protocol):
 @dataclass(frozen=True)
 class Vocabulary:
     """The names a backend knows, so `cookbot validate --backend NAME` can refuse a recipe that could
-    only fail when the step is reached: burners, objects (to pick, place into, pour into, stir), arm
-    poses, and the items it can set out in the kitchen (a recipe's ``needs:``)."""
+    only fail when the step is reached: burners, objects (to pick, place into, pour into, stir, look
+    at), arm poses, the items it can set out in the kitchen (a recipe's ``needs:``), the item that sets
+    out each object (one not named is always there), the item another is set out in (the egg in the
+    pan), and what else the camera can look at."""
 
     burners: tuple[str, ...]
     objects: tuple[str, ...]
     poses: tuple[str, ...]
     items: tuple[str, ...] = ()
+    set_out_by: Mapping[str, str] = field(default_factory=dict)
+    set_out_in: Mapping[str, str] = field(default_factory=dict)
+    sights: tuple[str, ...] = ()
 
 
 @runtime_checkable

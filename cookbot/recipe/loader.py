@@ -197,8 +197,10 @@ def resources(step: Step) -> set[str]:
 _OBJECT_FIELDS = ("object", "into", "target")
 
 
-def _check_names(document: Document, step: Step, location: Location, vocabulary: Vocabulary, backend: str) -> None:
-    """Refuse a burner, object or pose the backend does not have, at validate time rather than when reached."""
+def _check_names(document: Document, step: Step, location: Location, vocabulary: Vocabulary, backend: str,
+                 needs: list[str], specs: dict[str, RecognizerSpec]) -> None:
+    """Refuse a burner, object or pose the backend does not have, or an object the recipe's ``needs:``
+    leaves out of its kitchen, at validate time rather than when reached."""
     named: list[tuple[Location, str, str, tuple[str, ...]]] = []
     if isinstance(step, StoveStep) and step.stove.burner != "all":
         named.append((("stove", "burner"), "burner", step.stove.burner, vocabulary.burners))
@@ -208,10 +210,22 @@ def _check_names(document: Document, step: Step, location: Location, vocabulary:
                 named.append((("robot", name), "object", getattr(step.robot, name), vocabulary.objects))
         if step.robot.pose is not None:
             named.append((("robot", "pose"), "pose", step.robot.pose, vocabulary.poses))
+    sights = (*vocabulary.objects, *vocabulary.sights)
+    for where, recognizer in _watched(step):
+        watch = step.wait_until if isinstance(step, WaitUntilStep) else step.repeat
+        spec = specs.get(recognizer)
+        if watch.look_at is not None:
+            named.append(((where[0], "look_at"), "look_at object", watch.look_at, sights))
+        elif spec is not None and spec.look_at is not None:  # the recognizer file's own
+            named.append((where, "look_at object", spec.look_at, sights))
     for where, kind, name, known in named:
+        item = vocabulary.set_out_by.get(name)
         if name not in known:
             document.problem(location + where, f"the {backend} backend has no {kind} '{name}' "
                                                f"(known: {', '.join(known)})")
+        elif needs and item is not None and item not in needs:
+            document.problem(location + where, f"'{name}' is not in this recipe's kitchen: add '{item}' to "
+                                               f"its needs")
 
 
 def _conflict(a: str, b: str) -> bool:
@@ -354,12 +368,15 @@ def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend:
         if isinstance(step, RepeatStep):
             _check_repeat(document, step, location)
         if vocabulary is not None:
-            _check_names(document, step, location, vocabulary, backend)
+            _check_names(document, step, location, vocabulary, backend, recipe.needs, specs)
     if vocabulary is not None:
         for index, item in enumerate(recipe.needs):
             if item not in vocabulary.items:
                 document.problem(("needs", index), f"the {backend} kitchen has no '{item}' to set out "
                                                    f"(it has: {', '.join(vocabulary.items)})")
+            elif vocabulary.set_out_in.get(item, item) not in recipe.needs:
+                document.problem(("needs", index), f"'{item}' is set out in the {vocabulary.set_out_in[item]}: "
+                                                   f"add '{vocabulary.set_out_in[item]}' to the needs")
     if document.problems:
         raise SourceErrors(document.problems)
     return LoadedRecipe(path, recipe, specs, document.positions, {name: values[name] for name in recipe.params})

@@ -28,8 +28,15 @@ from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}
 #: What the kitchen can set out (`Kitchen`'s items; a recipe's ``needs:`` picks some).
 ITEMS = ("pot", "pan", "butter", "egg", "onion", "broccoli", "spatula")
-#: What a recipe may name in this kitchen (`cookbot validate --backend sim` checks it).
-VOCABULARY = Vocabulary(burners=tuple(BURNERS), objects=(*GRASPABLE, *VESSELS), poses=tuple(POSES), items=ITEMS)
+#: What a recipe may name in this kitchen (`cookbot validate --backend sim` checks it): what the robot handles,
+#: what else the head can look at, and the item of ``needs:`` that sets out each (the rest is always there).
+VOCABULARY = Vocabulary(
+    burners=tuple(BURNERS), objects=(*GRASPABLE, *VESSELS), poses=tuple(POSES), items=ITEMS,
+    set_out_by={"pot": "pot", "water": "pot", "pan": "pan", "pan_handle": "pan", "egg_white": "egg",
+                "egg_yolk": "egg", "broccoli_sieve": "broccoli", "spatula": "spatula"},
+    set_out_in={"butter": "pan", "egg": "pan", "onion": "pan"},
+    sights=("stove", "counter", *(f"burner_{name}" for name in BURNERS), "water", "pan_handle", "egg_white",
+            "egg_yolk"))
 IK_TOLERANCE = 0.03  # m: a target the arm gets no closer to than this is unreachable
 TRUTH_EVERY = 5.0  # s of simulated time between sim_truth events
 STEP = 0.1  # s: the longest step of simulated time
