@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -40,7 +41,11 @@ def test_synthesize_calibrate_evaluate_round_trip(cookbot, tmp_path):
     assert report["t_diff"] == pytest.approx(abs(report["t_detected"] - report["t_data"]))
     assert (tmp_path / "eval.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     text = cookbot("evaluate", "water.yaml", "--similarities", "eval.npz", "--t-data", "50").stdout
-    assert "t_data = 50.0 s" in text
+    assert "t_data = 50.0 s" in text and re.search(r"t_diff = \d+\.\d s \((early|late)\)", text), text
+    fired = report["t_detected"]
+    for t_data, side in ((fired + 5, "early"), (fired - 5, "late")):
+        said = cookbot("evaluate", "water.yaml", "--similarities", "eval.npz", "--t-data", str(t_data)).stdout
+        assert f"t_diff = 5.0 s ({side})" in said, said
 
 
 def test_calibrate_writes_no_recognizer_whose_fit_describes_no_change(cookbot, tmp_path):

@@ -39,6 +39,21 @@ def test_bad_sidecar_names_file_and_line(tmp_path):
         open_recording(tmp_path / "rec")
 
 
+def test_frames_without_timestamps_are_named_and_a_cut_off_tail_is_said_to_be_one(tmp_path):
+    """A recording killed while it was written has its last frames on disk but not yet in frames.csv: the
+    error says it looks cut off. One frame missing in the middle is named alone."""
+    write_folder(cooking_frames(5), tmp_path / "rec", fps=10.0)
+    sidecar = tmp_path / "rec" / "frames.csv"
+    rows = sidecar.read_text().splitlines()
+    sidecar.write_text("\n".join(rows[:3]) + "\n")  # the header and two of the five frames
+    with pytest.raises(CookbotError, match=r"frames.csv: no timestamp for frame file 'frame_000002.png' nor the 2 "
+                                           r"after it: was the recording cut off while it was written\? Record it again$"):
+        open_recording(tmp_path / "rec")
+    sidecar.write_text("\n".join(rows[:2] + rows[3:]) + "\n")
+    with pytest.raises(CookbotError, match=r"frames.csv: no timestamp for frame file 'frame_000001.png'$"):
+        open_recording(tmp_path / "rec")
+
+
 def test_empty_and_missing_recordings_are_errors(tmp_path):
     (tmp_path / "empty").mkdir()
     with pytest.raises(CookbotError, match="holds no frames"):

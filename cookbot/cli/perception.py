@@ -135,7 +135,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         detected = "never" if judgement.t_detected is None else f"{judgement.t_detected:.1f} s"
         line = f"{spec.name}: t_detected = {detected}"
         if judgement.t_data is not None:
-            diff = "n/a (not detected)" if judgement.t_diff is None else f"{judgement.t_diff:.1f} s"
+            diff = "n/a (not detected)" if judgement.t_diff is None else (
+                f"{judgement.t_diff:.1f} s ({'early' if judgement.t_detected < judgement.t_data else 'late'})")
             line += f", t_data = {judgement.t_data:.1f} s, t_diff = {diff}"
         print(line + f", E = {judgement.score:.2f}"
               + ("" if judgement.inside else " (the fitted change lies outside this recording)"))
