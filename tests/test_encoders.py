@@ -86,6 +86,20 @@ def test_an_encoder_id_is_read_off_its_spec_without_loading_it(spec, expected):
     assert encoder_id(spec) == expected
 
 
+def test_an_encoder_id_gives_back_a_spec_only_where_no_file_of_the_user_s_is_named():
+    """What `evaluate --recording` takes as a recognizer's own encoder: the shipped model by its name, a
+    pretrained tag or ImageBind as they are; a checkpoint (another cookbot-sim's too) or random weights not."""
+    from cookbot.perception.encoders import encoder_id, spec_of
+
+    shipped = encoder_id("openclip:cookbot-sim")
+    assert spec_of(shipped) == "openclip:cookbot-sim" and encoder_id(spec_of(shipped)) == shipped
+    assert spec_of("openclip:ViT-B-32/openai") == "openclip:ViT-B-32/openai"
+    assert spec_of("imagebind:huge") == "imagebind:huge"
+    assert spec_of("openclip:cookbot-sim/sha256-0123456789abcdef") is None
+    assert spec_of("openclip:ViT-B-32/sha256-0123456789abcdef") is None
+    assert spec_of("openclip:ViT-B-32/random") is None
+
+
 @pytest.mark.parametrize("spec", ["openclip:", "openclip", "clip:ViT-B-32/openai", "zzz:ViT-B-32/openai", "huge"])
 def test_an_encoder_id_of_an_unknown_spec_is_refused(spec):
     from cookbot.perception.encoders import encoder_id

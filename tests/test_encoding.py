@@ -1,4 +1,5 @@
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -186,6 +187,14 @@ def test_calibrate_and_evaluate_from_recordings_through_the_cli(cookbot, tmp_pat
     judged = cookbot("evaluate", "r.yaml", "--recording", "eval", "--encoder", tiny_clip, "--json", *cache)
     assert judged.returncode == 0, judged.stderr
     assert json.loads(judged.stdout)["t_data"] == 5.0
+    unnamed = cookbot("evaluate", "r.yaml", "--recording", "eval")  # a checkpoint file only its path names
+    assert unnamed.returncode == 2 and unnamed.stderr == (
+        f"cookbot: error: eval: r.yaml was calibrated with '{spec.encoder}', a checkpoint file: name it with "
+        f"--encoder openclip:ARCH/CHECKPOINT.pt\n")
+    shipped = Path(__file__).parents[1] / "weights" / "water_boiling.yaml"  # the model cookbot ships: its own
+    by_default = cookbot("evaluate", shipped, "--recording", "eval", "--json", *cache)
+    named = cookbot("evaluate", shipped, "--recording", "eval", "--encoder", "openclip:cookbot-sim", "--json", *cache)
+    assert by_default.returncode == 0 and by_default.stdout == named.stdout, by_default.stderr
     # a recognizer refuses similarities from another encoder
     from cookbot.perception.similarity import load_similarities, save_similarities
 

@@ -116,11 +116,17 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 def _evaluate(args: argparse.Namespace) -> int:
     from cookbot.perception.calibration import evaluate
+    from cookbot.perception.encoders import spec_of
     from cookbot.perception.encoding import RegionOfInterest
     from cookbot.perception.prompts import Prompt
     from cookbot.perception.recognizer import load_recognizer
 
     spec = load_recognizer(args.recognizer)
+    if args.recording is not None and args.encoder is None:  # the recognizer's own, where no file names it
+        args.encoder = spec_of(spec.encoder)
+        if args.encoder is None:
+            raise CookbotError(f"{args.recording}: {args.recognizer} was calibrated with '{spec.encoder}', a "
+                               f"checkpoint file: name it with --encoder openclip:ARCH/CHECKPOINT.pt")
     prompts = [Prompt(text=p.text, polarity=p.polarity) for p in spec.prompts]
     data, source = _encoded(args, prompts, RegionOfInterest(*spec.roi) if spec.roi else None)
     judgement = evaluate(spec, data, args.t_data, source=source)
@@ -245,7 +251,9 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     ev = commands.add_parser(
         "evaluate", help="run a recognizer over a recording and report when it fires",
         description="Replay a recognizer on another recording's similarities, as it would run online: "
-                    "print t_detected, t_diff against the annotated t_data, and E (for reference).")
+                    "print t_detected, t_diff against the annotated t_data, and E (for reference). A "
+                    "--recording is encoded with the recognizer's own encoder unless --encoder names "
+                    "another (or the checkpoint file of one of your own).")
     ev.add_argument("recognizer", type=Path, metavar="R.yaml", help="recognizer file from 'cookbot calibrate'")
     add_input_options(ev, with_prompts=False)
     ev.add_argument("--t-data", type=float, metavar="SECONDS",

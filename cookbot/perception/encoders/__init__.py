@@ -73,6 +73,18 @@ WEIGHTS = shipped("weights")
 SHIPPED = {"cookbot-sim": (WEIGHTS / "cookbot-sim.json", WEIGHTS / "cookbot-sim.pt")}
 
 
+def spec_of(encoder: str) -> str | None:
+    """A spec that loads as the encoder id ``encoder`` without naming a file (a model cookbot ships, a
+    pretrained tag, ImageBind), so a recognizer's own encoder can be the default; None for a checkpoint
+    file of the user's, which only its path names."""
+    name = encoder.removeprefix("openclip:").partition("/")[0]
+    if name in SHIPPED and encoder_id(f"openclip:{name}") == encoder:
+        return f"openclip:{name}"
+    if encoder.startswith("openclip:") and ("/sha256-" in encoder or encoder.endswith("/random")):
+        return None
+    return encoder
+
+
 def split_openclip_spec(rest: str, base: Path | None = None) -> tuple[str, str | None]:
     """``ARCH[/WEIGHTS]`` where ARCH is a model name or a ``.json`` config path, or a shipped model's name."""
     if rest in SHIPPED:
