@@ -178,6 +178,26 @@ def test_wait_until_succeeds_when_the_average_is_exactly_the_threshold(tmp_path,
         (4.0, "water_boiling", 0.75, 0.75)]
 
 
+@pytest.mark.parametrize("a_min, a_max, warned", [(0.0, 1.0, []), (0.0, 0.2, [2.5]), (0.9, 1.0, [-4.0]),
+                                                  (0.0, 0.25, [])],
+                         ids=["as calibrated", "far above", "far below", "at the edge"])
+def test_a_wait_whose_first_reading_is_far_outside_its_calibration_says_so_once(tmp_path, a_min, a_max, warned):
+    """A view unlike the calibration's (other objects set out, the camera aimed elsewhere) reads far outside
+    0 to 1 from its first frame, and such a recognizer fires at once or never: journalled, once per wait, as
+    ``unlike_calibration`` (the views show it); 1 beyond either end is still the calibration's range."""
+    spec = exact_spec(0.75).model_copy(update={"a_min": a_min, "a_max": a_max})
+    backend = ReplayBackend({"water_boiling": recording(tmp_path / "boil", [0.5, 0.6, 0.5, 0.7])})
+    ctx = Context(backend, Journal(backend.clock))
+    state = WaitUntil("wait_until water_boiling", "water_boiling", Watcher(spec, Brightness()))
+    try:
+        drive(state, ctx)  # it fires, or the recording ends first: either way, every frame has been read
+    except HardwareFault:
+        pass
+    assert len(events(ctx, "reading")) == 4 or events(ctx, "recognized")
+    assert [(e["recognizer"], e["value"]) for e in events(ctx, "unlike_calibration")] == [
+        ("water_boiling", value) for value in warned]
+
+
 def test_wait_until_a_higher_threshold_waits_longer(tmp_path):
     ctx, watcher = camera_ctx(tmp_path / "boil", AT_THRESHOLD, spec_threshold=0.75)
     outcome, times = drive(WaitUntil("wait_until water_boiling", "water_boiling", watcher.with_threshold(0.9)), ctx)

@@ -29,6 +29,8 @@ EVENTS = [  # (event, the plain view's line or None)
     ({"event": "safe_stop", "device": "stove", "done": True}, "safe_stop  device=stove, done=True"),
     ({"event": "run_finished", "outcome": "failed", "reason": "arm stuck"},
      "run_finished  outcome=failed, reason=arm stuck"),
+    ({"event": "unlike_calibration", "recognizer": "butter_melted", "value": 4.78},
+     "warning   butter_melted starts at 4.78, far outside its 0 to 1"),
 ]
 
 

@@ -142,12 +142,17 @@ class Reading(Protocol):
 #: The most frames one tick feeds a recognizer: a camera that delivers faster than frames are encoded
 #: (a live topic, a busy machine) must not keep the loop from seeing stop signals and time limits.
 FRAMES_PER_TICK = 30
+#: How far outside the 0 to 1 of its calibration a wait's first reading may lie before the view is said to
+#: be unlike the calibration's (other objects set out, the camera aimed elsewhere): such a recognizer fires
+#: at once or never.
+UNLIKE_CALIBRATION = 1.0
 
 
 class Looking:
     """A watcher fed from the camera, for the states that wait on a recognizer (`WaitUntil`, and a
     ``repeat`` until one): aimed once, every frame journalled as a ``reading``, ``recognized`` once it is
-    done, and no frame for ``ctx.camera_timeout`` seconds a camera fault."""
+    done, ``unlike_calibration`` if the first reading lies far outside the calibrated range, and no frame
+    for ``ctx.camera_timeout`` seconds a camera fault."""
 
     def __init__(self, name: str, watcher: Watcher | None, look_at: str | None = None):
         self.name, self.watcher, self.look_at = name, watcher, look_at
@@ -175,7 +180,10 @@ class Looking:
                 break
             fed += 1
             self.last_frame_at = ctx.now()
+            first = self.reading is None
             self.reading = self.watcher.update(frame)
+            if first and not -UNLIKE_CALIBRATION <= self.reading.value <= 1 + UNLIKE_CALIBRATION:
+                ctx.journal.emit("unlike_calibration", recognizer=self.name, value=round(self.reading.value, 6))
             eta = self.watcher.eta(self.reading.average)
             ctx.journal.emit("reading", recognizer=self.name, frame_time=round(frame.timestamp, 6),
                              value=round(self.reading.value, 6), average=round(self.reading.average, 6),

@@ -31,6 +31,8 @@ def _line(event: dict) -> str | None:
         return f"{'fired':<10}{event['recognizer']} (average {event['average']:.2f})"
     if name == "operator_asked":
         return f"{'ask':<10}{event['message']}"
+    if name == "unlike_calibration":
+        return f"{'warning':<10}{event['recognizer']} starts at {event['value']:.2f}, far outside its 0 to 1"
     if name in ("timeout", "step_cancelled", "safe_stop", "run_finished", "run_started", "retry", "on_failure",
                 "operator_answered"):
         details = ", ".join(f"{k}={v}" for k, v in event.items() if k not in ("t", "wall", "run", "event"))
