@@ -144,10 +144,11 @@ def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> li
             raise CookbotError(f"{sidecar}:{line + 1}: not a CSV row ({err})") from None
         missing = [f.name for f in files if f.name not in stamps]
         if missing:
+            after = f" nor the {len(missing) - 1} after it" if len(missing) > 1 else ""
             cut_off = missing == [f.name for f in files[len(files) - len(missing):]]  # the last frames only
             raise CookbotError(f"{sidecar}: no timestamp for frame file '{missing[0]}'" + (
-                f" nor the {len(missing) - 1} after it: was the recording cut off while it was written? "
-                f"Record it again" if cut_off and len(missing) > 1 else ""))
+                f"{after}, the last: was the recording cut off while it was written? Record it again"
+                if cut_off else ""))
         times = [stamps[f.name] for f in files]
         back = next((i for i in range(1, len(times)) if not times[i] > times[i - 1]), None)
         if back is not None:  # known now, so refused before a replay starts rather than when it gets there

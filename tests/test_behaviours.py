@@ -179,8 +179,8 @@ def test_wait_until_succeeds_when_the_average_is_exactly_the_threshold(tmp_path,
 
 
 @pytest.mark.parametrize("a_min, a_max, warned", [(0.0, 1.0, []), (0.0, 0.2, [2.5]), (0.9, 1.0, [-4.0]),
-                                                  (0.0, 0.25, [])],
-                         ids=["as calibrated", "far above", "far below", "at the edge"])
+                                                  (0.0, 0.25, []), (0.75, 1.0, [])],
+                         ids=["as calibrated", "far above", "far below", "at the upper edge", "at the lower edge"])
 def test_a_wait_whose_first_reading_is_far_outside_its_calibration_says_so_once(tmp_path, a_min, a_max, warned):
     """A view unlike the calibration's (other objects set out, the camera aimed elsewhere) reads far outside
     0 to 1 from its first frame, and such a recognizer fires at once or never: journalled, once per wait, as

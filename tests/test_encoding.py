@@ -189,8 +189,12 @@ def test_calibrate_and_evaluate_from_recordings_through_the_cli(cookbot, tmp_pat
     assert json.loads(judged.stdout)["t_data"] == 5.0
     unnamed = cookbot("evaluate", "r.yaml", "--recording", "eval")  # a checkpoint file only its path names
     assert unnamed.returncode == 2 and unnamed.stderr == (
-        f"cookbot: error: eval: r.yaml was calibrated with '{spec.encoder}', a checkpoint file: name it with "
-        f"--encoder openclip:ARCH/CHECKPOINT.pt\n")
+        f"cookbot: error: eval: r.yaml was calibrated with '{spec.encoder}', which names no model to load by "
+        f"itself: give it with --encoder SPEC\n")
+    cookbot("synthesize", "--frames", "600", "--prompts", "4", "--out", "s.npz")
+    cookbot("calibrate", "--similarities", "s.npz", "--method", "one", "--out", "none.yaml")
+    unknown = cookbot("evaluate", "none.yaml", "--recording", "eval")  # calibrated on similarities of no encoder
+    assert unknown.returncode == 2 and "needs --encoder SPEC" in unknown.stderr, unknown.stderr
     shipped = Path(__file__).parents[1] / "weights" / "water_boiling.yaml"  # the model cookbot ships: its own
     by_default = cookbot("evaluate", shipped, "--recording", "eval", "--json", *cache)
     named = cookbot("evaluate", shipped, "--recording", "eval", "--encoder", "openclip:cookbot-sim", "--json", *cache)

@@ -332,6 +332,18 @@ def test_what_a_recipe_s_kitchen_lacks_is_refused_when_validated_for_the_sim(tmp
         load_recipe(path, VOCABULARY, "sim")
     assert str(err.value).splitlines() == [f"{path}:2:9: 'egg' is set out in the pan: add 'pan' to the needs",
                                            f"{path}:2:14: 'onion' is set out in the pan: add 'pan' to the needs"]
+    path.write_text("name: default\nsteps:\n  - robot: {do: pick, object: spatula}\n"
+                    "  - wait_until: {recognizer: water_boiling, look_at: egg_white}\n"
+                    f"encoder: openclip:cookbot-sim\nrecognizers: {{water_boiling: {water}}}\n")
+    with pytest.raises(SourceErrors) as err:  # without needs:, the broccoli kitchen: a spatula, no egg
+        load_recipe(path, VOCABULARY, "sim")
+    assert str(err.value).splitlines() == [
+        f"{path}:4:45: 'egg_white' is not in this recipe's kitchen: add 'egg' to its needs"]
+    aimless = tmp_path / "aimless.yaml"  # a recognizer file that aims at nothing: nothing to check
+    aimless.write_text(water.read_text().replace("look_at: pot", "look_at: null"))
+    path.write_text(f"name: aimless\nneeds: [pan]\nencoder: openclip:cookbot-sim\n"
+                    f"recognizers: {{water_boiling: {aimless}}}\nsteps:\n  - wait_until: {{recognizer: water_boiling}}\n")
+    load_recipe(path, VOCABULARY, "sim")
 
 
 def test_the_sim_s_vocabulary_names_what_its_kitchen_sets_out():

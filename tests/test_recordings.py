@@ -47,7 +47,11 @@ def test_frames_without_timestamps_are_named_and_a_cut_off_tail_is_said_to_be_on
     rows = sidecar.read_text().splitlines()
     sidecar.write_text("\n".join(rows[:3]) + "\n")  # the header and two of the five frames
     with pytest.raises(CookbotError, match=r"frames.csv: no timestamp for frame file 'frame_000002.png' nor the 2 "
-                                           r"after it: was the recording cut off while it was written\? Record it again$"):
+                                           r"after it, the last: was the recording cut off while it was written\? "
+                                           r"Record it again$"):
+        open_recording(tmp_path / "rec")
+    sidecar.write_text("\n".join(rows[:5]) + "\n")
+    with pytest.raises(CookbotError, match=r"'frame_000004.png', the last: was the recording cut off"):
         open_recording(tmp_path / "rec")
     sidecar.write_text("\n".join(rows[:2] + rows[3:]) + "\n")
     with pytest.raises(CookbotError, match=r"frames.csv: no timestamp for frame file 'frame_000001.png'$"):

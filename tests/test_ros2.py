@@ -345,7 +345,7 @@ def ros_stove(burners: dict, server_timeout: float) -> RosStove:
     stove._beat = Publisher()
     stove._topics = {name: end for name, end in burners.items() if isinstance(end, Publisher)}
     stove._services = {name: end for name, end in burners.items() if isinstance(end, Service)}
-    stove._confirmed_on, stove._cut_short, stove._calls = set(), {}, threading.Lock()
+    stove._confirmed_on, stove._cut_short, stove._offs_after, stove._calls = set(), {}, [], threading.Lock()
     stove._logger = SimpleNamespace(warning=print)
     return stove
 
@@ -420,6 +420,32 @@ def test_the_off_due_after_an_on_cut_short_gives_way_to_a_later_on_but_not_to_a_
     assert again.sent == [{"data": True}, {"data": False}]
     again.answers[0].finish()
     assert again.sent == [{"data": True}, {"data": False}, {"data": False}]
+
+
+def test_a_run_that_ends_before_the_driver_answers_an_on_cut_short_still_sends_its_off():
+    """The node goes when the run ends: `close` waits (at most ``server_timeout``) for the answer, after which
+    the off follows, and for the off's answer; an on still unanswered then gets its off all the same."""
+    import time
+
+    slow = Service()
+    stove = ros_stove({"a": slow}, server_timeout=5.0)
+    stove.set_power("a", "high").cancel()
+    threading.Timer(0.2, slow.answers[0].finish).start()  # the driver answers the on
+    threading.Timer(0.4, lambda: slow.answers[1].finish()).start()  # and then the off
+    started = time.monotonic()
+    stove.close()
+    assert 0.4 <= time.monotonic() - started < 2.0 and slow.sent == [{"data": True}, {"data": False}]
+    silent = Service()
+    warned = []
+    dead = ros_stove({"a": silent}, server_timeout=0.1)
+    dead._logger = SimpleNamespace(warning=warned.append)
+    dead.set_power("a", "low").cancel()
+    dead.close()
+    assert silent.sent == [{"data": True}, {"data": False}] and warned == [
+        "stove: no answer to a's on cut short within 0.1 s; sent off"]
+    started = time.monotonic()
+    ros_stove({"a": Service()}, server_timeout=60.0).close()
+    assert time.monotonic() - started < 0.5  # nothing cut short: no wait
 
 
 def test_an_on_cut_short_leaves_a_burner_the_driver_had_confirmed_on_as_it_is():

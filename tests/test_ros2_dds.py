@@ -267,11 +267,11 @@ def test_a_service_stove_that_refuses_fails_the_run_with_its_message_and_is_stil
 def test_a_service_stove_s_on_cut_short_by_a_time_limit_that_continues_is_followed_by_off(tmp_path):
     """The driver takes 3 s over each answer; the step's time limit (1 s) cancels the on while its call is in
     flight (the first step's off has found the service, however slow discovery is). The call cannot be taken
-    back, so off follows it once answered, and the run goes on to its end."""
+    back, so off follows it once answered, though the run has ended by then (the node waits for it)."""
     process, events, asked = run_on_service_stove(
         tmp_path, "stove: {burner: front_left, power: 'off'}",
         "repeat: {steps: [{stove: {burner: front_left, power: high}}], max: 1, timeout: 1s, on_timeout: continue}",
-        "wait: 5s", answer_after=3.0)
+        "wait: 1s", answer_after=3.0)
     assert process.returncode == 0 and events[-1]["outcome"] == "succeeded", process.stderr.read()[-2000:]
     assert any(e["event"] == "timeout" for e in events)
     assert asked == [False, True, False]

@@ -122,11 +122,11 @@ def _evaluate(args: argparse.Namespace) -> int:
     from cookbot.perception.recognizer import load_recognizer
 
     spec = load_recognizer(args.recognizer)
-    if args.recording is not None and args.encoder is None:  # the recognizer's own, where no file names it
-        args.encoder = spec_of(spec.encoder)
+    if args.recording is not None and args.encoder is None and spec.encoder is not None:
+        args.encoder = spec_of(spec.encoder)  # the recognizer's own, where no file of the user's names it
         if args.encoder is None:
-            raise CookbotError(f"{args.recording}: {args.recognizer} was calibrated with '{spec.encoder}', a "
-                               f"checkpoint file: name it with --encoder openclip:ARCH/CHECKPOINT.pt")
+            raise CookbotError(f"{args.recording}: {args.recognizer} was calibrated with '{spec.encoder}', "
+                               f"which names no model to load by itself: give it with --encoder SPEC")
     prompts = [Prompt(text=p.text, polarity=p.polarity) for p in spec.prompts]
     data, source = _encoded(args, prompts, RegionOfInterest(*spec.roi) if spec.roi else None)
     judgement = evaluate(spec, data, args.t_data, source=source)

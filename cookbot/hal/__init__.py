@@ -185,14 +185,15 @@ class Backend(Protocol):
 class Vocabulary:
     """The names a backend knows, so `cookbot validate --backend NAME` can refuse a recipe that could
     only fail when the step is reached: burners, objects (to pick, place into, pour into, stir, look
-    at), arm poses, the items it can set out in the kitchen (a recipe's ``needs:``), the item that sets
-    out each object (one not named is always there), the item another is set out in (the egg in the
-    pan), and what else the camera can look at."""
+    at), arm poses, the items it can set out in the kitchen (a recipe's ``needs:``) and those it sets
+    out without one, the item that sets out each object (one not named is always there), the item
+    another is set out in (the egg in the pan), and what else the camera can look at."""
 
     burners: tuple[str, ...]
     objects: tuple[str, ...]
     poses: tuple[str, ...]
     items: tuple[str, ...] = ()
+    default_items: tuple[str, ...] = ()
     set_out_by: Mapping[str, str] = field(default_factory=dict)
     set_out_in: Mapping[str, str] = field(default_factory=dict)
     sights: tuple[str, ...] = ()

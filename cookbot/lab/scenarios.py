@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cookbot.hal.sim.backend import BROCCOLI_KITCHEN  # its recognizers are calibrated on the scene they watch
 from cookbot.hal.sim.food import ROLLING_BOIL_SECONDS
 from cookbot.hal.sim.world import Kitchen, Variation
 from cookbot.media import FolderWriter
@@ -26,15 +27,13 @@ class Scenario:
     stirred: bool = False
 
 
-#: The broccoli recipe's kitchen: its recognizers are calibrated on the scene they will watch.
-BROCCOLI_KITCHEN = frozenset({"pot", "pan", "butter", "broccoli", "spatula"})
 
 SCENARIOS = {
     "water_boiling": Scenario(
-        BROCCOLI_KITCHEN, "front_left", "high", "pot",
+        frozenset(BROCCOLI_KITCHEN), "front_left", "high", "pot",
         lambda k: None if k.contents.water.boil_started_at is None
         else k.contents.water.boil_started_at + ROLLING_BOIL_SECONDS),
-    "butter_melting": Scenario(BROCCOLI_KITCHEN, "front_right", "medium", "pan",
+    "butter_melting": Scenario(frozenset(BROCCOLI_KITCHEN), "front_right", "medium", "pan",
                                lambda k: k.contents.butter.melted_at),
     "egg_frying": Scenario(frozenset({"pan", "egg"}), "front_right", "medium", "pan",
                            lambda k: k.contents.egg.set_at, pan_preheated=150.0),

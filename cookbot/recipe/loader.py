@@ -12,6 +12,7 @@ operator used by two parallel branches at once.
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -198,9 +199,9 @@ _OBJECT_FIELDS = ("object", "into", "target")
 
 
 def _check_names(document: Document, step: Step, location: Location, vocabulary: Vocabulary, backend: str,
-                 needs: list[str], specs: dict[str, RecognizerSpec]) -> None:
-    """Refuse a burner, object or pose the backend does not have, or an object the recipe's ``needs:``
-    leaves out of its kitchen, at validate time rather than when reached."""
+                 kitchen: Sequence[str], specs: dict[str, RecognizerSpec]) -> None:
+    """Refuse a burner, object or pose the backend does not have, or an object the ``kitchen`` it sets out
+    (the recipe's ``needs:``, or the backend's own) lacks, at validate time rather than when reached."""
     named: list[tuple[Location, str, str, tuple[str, ...]]] = []
     if isinstance(step, StoveStep) and step.stove.burner != "all":
         named.append((("stove", "burner"), "burner", step.stove.burner, vocabulary.burners))
@@ -223,7 +224,7 @@ def _check_names(document: Document, step: Step, location: Location, vocabulary:
         if name not in known:
             document.problem(location + where, f"the {backend} backend has no {kind} '{name}' "
                                                f"(known: {', '.join(known)})")
-        elif needs and item is not None and item not in needs:
+        elif item is not None and item not in kitchen:
             document.problem(location + where, f"'{name}' is not in this recipe's kitchen: add '{item}' to "
                                                f"its needs")
 
@@ -368,7 +369,8 @@ def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend:
         if isinstance(step, RepeatStep):
             _check_repeat(document, step, location)
         if vocabulary is not None:
-            _check_names(document, step, location, vocabulary, backend, recipe.needs, specs)
+            _check_names(document, step, location, vocabulary, backend, recipe.needs or vocabulary.default_items,
+                         specs)
     if vocabulary is not None:
         for index, item in enumerate(recipe.needs):
             if item not in vocabulary.items:

@@ -146,8 +146,9 @@ class RosStove:
         self._logger = node.get_logger()
         #: Service burners whose driver has confirmed them on, and no off sent since.
         self._confirmed_on: set[str] = set()
-        #: Per service burner, the call to switch it on that was cut short, while its off is due.
+        #: Per service burner, the call to switch it on that was cut short, while its off is due; the offs sent.
         self._cut_short: dict[str, object] = {}
+        self._offs_after: list = []
         self._calls = threading.Lock()  # the executor's thread answers calls while the run sends them
 
     def set_power(self, burner: str, power: str) -> RosMotion:
@@ -227,7 +228,9 @@ class RosStove:
         with self._calls:
             if self._cut_short.get(burner) is not cut_short:
                 return
+            del self._cut_short[burner]
             off = self._call(burner, False)
+            self._offs_after.append(off)
 
         def refused(done) -> None:
             reply = done.result()
@@ -235,6 +238,20 @@ class RosStove:
                 self._logger.warning(f"stove refused {burner} off after an on cut short: {reply.message}")
 
         off.add_done_callback(refused)
+
+    def close(self) -> None:
+        """Before the node goes (the run has ended): wait, at most ``server_timeout``, for the driver to
+        answer each on cut short, so that its off is sent, and to answer those offs; an on still unanswered
+        then is followed by its off all the same."""
+        deadline = time.monotonic() + self.config.server_timeout
+        while (self._cut_short or not all(off.done() for off in self._offs_after)) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        with self._calls:
+            for burner in list(self._cut_short):
+                del self._cut_short[burner]
+                self._call(burner, False)
+                self._logger.warning(f"stove: no answer to {burner}'s on cut short within "
+                                     f"{self.config.server_timeout:g} s; sent off")
 
 
 class RosMotion(PlannedMotion):
@@ -487,7 +504,7 @@ class Ros2Backend:
         deadline = time.monotonic() + seconds
         while self.node.get_clock().now().nanoseconds == 0:
             if time.monotonic() > deadline:
-                self.__exit__()
+                self._shut_down()
                 raise CookbotError(f"use_sim_time is set, but no /clock came within {seconds:g} s: is the "
                                    f"simulator running (cookbot sim serve), in this ROS_DOMAIN_ID?")
             time.sleep(0.01)
@@ -519,10 +536,14 @@ class Ros2Backend:
         return self
 
     def __exit__(self, *exc: object) -> None:
+        self._report = None  # the run has ended: what comes now belongs to no run
+        self.stove.close()
+        time.sleep(LINGER)  # the last commands (the safe stop's) leave before the node goes
+        self._shut_down()
+
+    def _shut_down(self) -> None:
         import rclpy
 
-        self._report = None  # the run has ended: what comes now belongs to no run
-        time.sleep(LINGER)  # the last commands (the safe stop's) leave before the node goes
         self._spinner.stop()
         self.node.destroy_node()
         rclpy.shutdown()

@@ -28,10 +28,13 @@ from cookbot.hal.sim.world import BURNERS, TUCKED, Kitchen, Variation, mirrored
 POSES = {"tuck": TUCKED, "safe": TUCKED, "home": TUCKED, "ready": (-0.3, 0.5, 0.0, -1.6, 0.0, -0.6, 0.0)}
 #: What the kitchen can set out (`Kitchen`'s items; a recipe's ``needs:`` picks some).
 ITEMS = ("pot", "pan", "butter", "egg", "onion", "broccoli", "spatula")
+#: What the kitchen sets out for a recipe without ``needs:``: the broccoli recipe's.
+BROCCOLI_KITCHEN = ("pot", "pan", "butter", "broccoli", "spatula")
 #: What a recipe may name in this kitchen (`cookbot validate --backend sim` checks it): what the robot handles,
 #: what else the head can look at, and the item of ``needs:`` that sets out each (the rest is always there).
 VOCABULARY = Vocabulary(
     burners=tuple(BURNERS), objects=(*GRASPABLE, *VESSELS), poses=tuple(POSES), items=ITEMS,
+    default_items=BROCCOLI_KITCHEN,
     set_out_by={"pot": "pot", "water": "pot", "pan": "pan", "pan_handle": "pan", "egg_white": "egg",
                 "egg_yolk": "egg", "broccoli_sieve": "broccoli", "spatula": "spatula"},
     set_out_in={"butter": "pan", "egg": "pan", "onion": "pan"},
@@ -313,7 +316,7 @@ class SimBackend:
     name = "sim"
 
     def __init__(self, seed: int = 0, gui: bool = False,
-                 items: frozenset[str] = frozenset({"pot", "pan", "butter", "broccoli", "spatula"}),
+                 items: frozenset[str] = frozenset(BROCCOLI_KITCHEN),
                  frame_size: int | None = None):
         self.kitchen = Kitchen(set(items), Variation.from_seed(seed), seed, gui)
         self.robot = SimRobot(self.kitchen)
