@@ -95,7 +95,8 @@ def test_an_encoder_id_gives_back_a_spec_only_where_no_file_of_the_user_s_is_nam
     assert spec_of(shipped) == "openclip:cookbot-sim" and encoder_id(spec_of(shipped)) == shipped
     assert spec_of("openclip:ViT-B-32/openai") == "openclip:ViT-B-32/openai"
     assert spec_of("imagebind:huge") == "imagebind:huge"
-    assert spec_of("openclip:cookbot-sim/sha256-0123456789abcdef") is None
+    assert spec_of("openclip:cookbot-sim/sha256-0123456789abcdef") is None  # ids sorting before the shipped one
+    assert spec_of("openclip:cookbot-sim/sha256-fedcba9876543210") is None  # and after it
     assert spec_of("openclip:ViT-B-32/sha256-0123456789abcdef") is None
     assert spec_of("openclip:ViT-B-32/random") is None
 
