@@ -342,7 +342,8 @@ def test_what_a_recipe_s_kitchen_lacks_is_refused_when_validated_for_the_sim(tmp
     aimless = tmp_path / "aimless.yaml"  # a recognizer file that aims at nothing: nothing to check
     aimless.write_text(water.read_text().replace("look_at: pot", "look_at: null"))
     path.write_text(f"name: aimless\nneeds: [pan]\nencoder: openclip:cookbot-sim\n"
-                    f"recognizers: {{water_boiling: {aimless}}}\nsteps:\n  - wait_until: {{recognizer: water_boiling}}\n")
+                    f"recognizers: {{water_boiling: {aimless}}}\n"
+                    "steps:\n  - wait_until: {recognizer: water_boiling}\n")
     load_recipe(path, VOCABULARY, "sim")
 
 

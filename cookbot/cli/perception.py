@@ -84,8 +84,9 @@ def _calibrate(args: argparse.Namespace) -> int:
     # Weights chosen for their E that score 0 follow no change of this recording: they fire at once or never.
     # ALL takes its weights without E, which is often 0 for it (docs/recognition.md): a warning is enough.
     if spec.fit.E == 0 and args.method != "all":
-        raise CookbotError(f"{spec.calibration.source}: {caution or 'E = 0'}; record from well before the change to well "
-                           f"after it, with the changed and unchanged states the right way round; nothing written")
+        raise CookbotError(f"{spec.calibration.source}: {caution or 'E = 0'}; record from well before the change "
+                           f"to well after it, with the changed and unchanged states the right way round; nothing "
+                           f"written")
     spec.save(args.out)
     if caution:
         print(f"warning: {caution}", file=sys.stderr)
