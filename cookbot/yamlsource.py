@@ -158,6 +158,8 @@ class Document:
         self.file = file
         self.positions: dict[Location, tuple[int, int]] = {}
         self.problems: list[Problem] = []
+        #: How messages show a value the file does not write itself: a ``$name`` as the value it stands for.
+        self.shown: dict[Location, str] = {}
         self.data = None
         loader = None
         try:
@@ -267,6 +269,15 @@ def _written(data: object, location: Location) -> object:
     return data
 
 
+def _is_number(text: str) -> bool:
+    """Whether YAML reads ``text``, unquoted, as a number (``+1``, ``-1``, ``0.5``)."""
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return False
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def pydantic_problems(document: Document, location: Location, err: ValidationError) -> None:
     """Add each of pydantic's errors to ``document`` at the line of the field it names.
 
@@ -282,8 +293,12 @@ def pydantic_problems(document: Document, location: Location, err: ValidationErr
         elif field_name:
             got = _written(document.data, where) if where in document.positions else error.get("input")
             shown = repr(got) if len(repr(got)) <= 40 else repr(got)[:37] + "..."
-            if isinstance(got, (str, int, float, bool)) and error["type"] != "missing" and f"'{got}'" not in message:
-                message += f" (got {shown})"
+            if where in document.shown:
+                message += f" (got {document.shown[where]})"
+            elif isinstance(got, (str, int, float, bool)) and error["type"] != "missing" and f"'{got}'" not in message:
+                quoted = error["type"] == "literal_error" and isinstance(got, str) and _is_number(got)
+                message += f" (got {shown}: a number in quotes is text; write it without them)" if quoted \
+                    else f" (got {shown})"
             message = f"{field_name}: {message}"
         document.problem(where, message)
 

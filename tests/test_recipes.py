@@ -498,7 +498,8 @@ def test_a_set_that_names_no_parameter_or_gives_the_wrong_type_is_one_line_at_th
         f"{path}:5:3: --set strokes=2.5: an integer parameter takes a whole number (got '2.5')"]
     with pytest.raises(SourceErrors) as err:
         load_recipe(path, params={"strokes": "0"})  # a value of the right type is still checked where it goes
-    assert str(err.value) == f"{path}:9:36: robot.times: Input should be greater than or equal to 1 (got '$strokes')"
+    assert str(err.value) == (f"{path}:9:36: robot.times: Input should be greater than or equal to 1 "
+                              f"(got $strokes = '0', from --set)")
 
 
 def test_validate_run_and_graph_take_set_from_the_command_line(tmp_path, cookbot):

@@ -295,9 +295,10 @@ def _watched(step: Step) -> list[tuple[Location, str]]:
     return []
 
 
-def _params(document: Document, declared: object, overrides: dict[str, str]) -> tuple[dict[str, Param], dict]:
-    """The parameters declared, and each one's value: its default, or its ``--set`` override read as its
-    type; `_BROKEN` for one whose declaration is wrong."""
+def _params(document: Document, declared: object,
+            overrides: dict[str, str]) -> tuple[dict[str, Param], dict[str, object], dict[str, str]]:
+    """The parameters declared, each one's value and where that value comes from (for messages): its
+    default, or its ``--set`` override read as its type; `_BROKEN` for one whose declaration is wrong."""
     if not isinstance(declared, dict):
         declared = {}
     for name in [name for name in declared if not re.fullmatch(PARAM_NAME, str(name))]:
@@ -311,31 +312,38 @@ def _params(document: Document, declared: object, overrides: dict[str, str]) -> 
         pydantic_problems(document, (), err)
         params = {}
     values.update({name: param.value for name, param in params.items()})
+    origins = {name: f"{param.default!r}, its default" for name, param in params.items()}
     for name, text in overrides.items():
         where = ("params", name) if name in declared else ("params",)
         if name not in declared:
             known = ", ".join(declared) or "it declares none"
             document.problem(where, f"--set {name}={text}: this recipe has no parameter '{name}' ({known})")
         elif name in params:
+            origins[name] = f"{text!r}, from --set"
             try:
                 values[name] = param_value(params[name].type, text)
             except ValueError as err:
                 document.problem(where, f"--set {name}={text}: {err}")
-    return params, values
+    return params, values, origins
 
 
-def _substituted(document: Document, data: object, values: dict[str, object], location: Location) -> object:
-    """``data`` with every ``$name`` value replaced by parameter ``name``'s; an unknown name is a problem."""
+def _substituted(document: Document, data: object, values: dict[str, object], origins: dict[str, str],
+                 location: Location) -> object:
+    """``data`` with every ``$name`` value replaced by parameter ``name``'s; an unknown name is a problem. A
+    message about a replaced value shows the reference, the value and where the value comes from."""
     if isinstance(data, dict):
-        return {key: _substituted(document, value, values, location + (key,)) for key, value in data.items()}
+        return {key: _substituted(document, value, values, origins, location + (key,)) for key, value in data.items()}
     if isinstance(data, list):
-        return [_substituted(document, value, values, location + (index,)) for index, value in enumerate(data)]
+        return [_substituted(document, value, values, origins, location + (index,))
+                for index, value in enumerate(data)]
     if not isinstance(data, str) or not re.fullmatch(PARAM_REFERENCE, data):
         return data
     if data[1:] not in values:
         known = f"declared: {', '.join(values)}" if values else "declare it under 'params'"
         document.problem(location, f"unknown parameter '{data}' ({known})")
         return data
+    if data[1:] in origins:
+        document.shown[location] = f"{data} = {origins[data[1:]]}"
     return values[data[1:]]
 
 
@@ -350,9 +358,9 @@ def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend:
     if not isinstance(data, dict):
         document.problem((), "a recipe is a mapping with 'name', 'recognizers' and 'steps'")
         raise SourceErrors(document.problems)
-    declared, values = _params(document, data.get("params", {}), params or {})
+    declared, values, origins = _params(document, data.get("params", {}), params or {})
     header = {key: value for key, value in data.items() if key not in ("steps", "params")}
-    steps = _steps(document, _substituted(document, data.get("steps"), values, ("steps",)), ("steps",))
+    steps = _steps(document, _substituted(document, data.get("steps"), values, origins, ("steps",)), ("steps",))
     try:
         recipe = Recipe.model_validate({**header, "steps": _PLACEHOLDER})
         recipe = recipe.model_copy(update={"steps": steps, "params": declared})
