@@ -3,7 +3,7 @@ import pytest
 
 from conftest import cooking_frames
 from cookbot.errors import CookbotError
-from cookbot.media import checked_frames, open_recording, report_corrupt, write_folder
+from cookbot.media import FolderWriter, checked_frames, open_recording, report_corrupt, write_folder
 
 
 def test_folder_round_trip_with_timestamps_and_t_data(tmp_path):
@@ -56,6 +56,17 @@ def test_frames_without_timestamps_are_named_and_a_cut_off_tail_is_said_to_be_on
     sidecar.write_text("\n".join(rows[:2] + rows[3:]) + "\n")
     with pytest.raises(CookbotError, match=r"frames.csv: no timestamp for frame file 'frame_000001.png'$"):
         open_recording(tmp_path / "rec")
+
+
+def test_a_recording_being_written_lists_each_frame_saved_so_far(tmp_path):
+    """frames.csv is on disk row by row, not held in a buffer until the recording closes: a recording killed
+    while it is written has a timestamp for every frame it saved."""
+    writer = FolderWriter(tmp_path / "rec")
+    for index, (image, stamp) in enumerate(cooking_frames(3)):
+        writer.add(image, stamp)
+        rows = (tmp_path / "rec" / "frames.csv").read_text().splitlines()
+        assert rows[1:] == [f"frame_{i:06d}.png,{stamp!r}" for i, (_, stamp) in enumerate(cooking_frames(3))][:index + 1]
+    writer.close(fps=10.0)
 
 
 def test_empty_and_missing_recordings_are_errors(tmp_path):
