@@ -219,7 +219,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     cal.add_argument("--method", choices=("ga", "one", "all"), default="ga",
                      help="ga: the paper's genetic algorithm (OPT); one: best single prompt; all: equal weights "
                           "(default: ga)")
-    cal.add_argument("--out", required=True, type=output_file, metavar="R.yaml", help="recognizer file to write")
+    cal.add_argument("--out", required=True, type=output_file, metavar="R.yaml",
+                     help="recognizer file to write (replaced if it exists)")
     cal.add_argument("--name", help="recognizer name (default: the output file's stem)")
     cal.add_argument("--look-at", metavar="OBJECT",
                      help="what the camera watches for this recognizer, e.g. pot; a backend that can aim its "
@@ -272,7 +273,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     enc.add_argument("recording", type=Path, metavar="RECORDING", help=RECORDING_HELP)
     enc.add_argument("--prompts", required=True, type=Path, metavar="P.yaml", help="prompt set ('cookbot prompts generate')")
     enc.add_argument("--encoder", required=True, metavar="SPEC", help=ENCODER_HELP)
-    enc.add_argument("--out", required=True, type=output_file, metavar="S.npz", help="similarity file to write")
+    enc.add_argument("--out", required=True, type=output_file, metavar="S.npz",
+                     help="similarity file to write (replaced if it exists)")
     enc.add_argument("--roi", metavar="L,T,R,B", help="crop box in normalised coordinates, applied before encoding")
     add_encoding_options(enc)
     enc.set_defaults(run=_encode, similarities=None)
@@ -294,7 +296,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                      help="a form with {article} {state} {object} {container}; repeat for several "
                           "(default: the paper's three)")
     gen.add_argument("--max", type=positive_int, default=50, help="at most this many prompts (default: 50)")
-    gen.add_argument("--out", required=True, type=output_file, metavar="P.yaml", help="prompt-set file to write")
+    gen.add_argument("--out", required=True, type=output_file, metavar="P.yaml",
+                     help="prompt-set file to write (replaced if it exists)")
     gen.set_defaults(run=_prompts_generate)
     show = prompt_commands.add_parser("show", help="list a prompt set with polarities")
     show.add_argument("prompt_set", type=Path, metavar="P.yaml")
@@ -311,5 +314,6 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     syn.add_argument("--prompts", type=positive_int, default=50, help="N (default: 50)")
     syn.add_argument("--fps", type=positive, default=10.0, help="frame rate (default: 10)")
     syn.add_argument("--seed", type=non_negative_int, default=0, help="random seed (default: 0)")
-    syn.add_argument("--out", required=True, type=output_file, metavar="S.npz", help="file to write")
+    syn.add_argument("--out", required=True, type=output_file, metavar="S.npz",
+                     help="file to write (replaced if it exists)")
     syn.set_defaults(run=_synthesize)

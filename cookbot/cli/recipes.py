@@ -252,7 +252,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                     "and the operator.")
     rep.add_argument("journal", type=Path, metavar="RUN.jsonl")
     rep.add_argument("--out", required=True, type=figure_file, metavar="REPORT.png",
-                     help="the picture to write: .png, .svg or .pdf")
+                     help="the picture to write: .png, .svg or .pdf (replaced if it exists)")
     rep.set_defaults(run=_report)
 
 
