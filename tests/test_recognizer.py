@@ -54,8 +54,8 @@ def test_online_equals_offline_at_a_fixed_rate(spec):
     values, averages, done = Recognizer(spec).replay(data)
     online = Recognizer(spec)
     readings = [online.update_similarities(row, t) for row, t in zip(data.similarities, data.timestamps)]
-    assert [r.value for r in readings] == pytest.approx(values, rel=1e-12, abs=1e-12)
-    assert [r.average for r in readings] == pytest.approx(averages, rel=1e-12, abs=1e-12)
+    assert [r.value for r in readings] == values.tolist()  # the same floats, not merely close ones
+    assert [r.average for r in readings] == averages.tolist()
     assert [r.done for r in readings] == done.tolist()
     first = next(i for i, r in enumerate(readings) if r.done)
     assert averages[first] >= spec.threshold > averages[first - 1]
@@ -70,7 +70,7 @@ def test_online_equals_offline_on_irregular_frames(boiling):
     values, averages, _ = Recognizer(spec).replay(data)
     online = Recognizer(spec)
     got = [online.update_similarities(row, t).average for row, t in zip(data.similarities, stamps)]
-    assert got == pytest.approx(averages, rel=1e-12, abs=1e-12)
+    assert got == averages.tolist()
     assert averages[10] == pytest.approx(values[np.flatnonzero(stamps > stamps[10] - 6.0)[0]:11].mean())
 
 
@@ -225,6 +225,38 @@ def test_frames_dropped_online_do_not_stretch_the_window_past_its_seconds():
     recognizer = Recognizer(exact_spec(fps=1.0))
     readings = [recognizer.update_similarities(np.array([v]), t) for t, v in ((0.0, 0.0), (2.0, 0.0), (4.0, 1.0))]
     assert readings[-1].average == 0.5  # frames at 2 s and 4 s; the one at 0 s is out of (1, 4]
+
+
+@pytest.mark.parametrize("timing", ["5 fps", "frames dropped"])
+def test_a_recording_timed_unlike_the_calibration_is_replayed_as_the_robot_would_see_it(timing):
+    """Calibrated at 10 fps (a 30-frame window): a recording at 5 fps, or one that keeps every 5th
+    frame after a step at 40 s, averages the last 3 s offline as online, so `evaluate` says when a run
+    fires. Counting the calibration's 30 frames instead fired 2.4 s and 8.5 s late."""
+    spec = exact_spec(0.8, fps=10.0)
+    if timing == "5 fps":
+        stamps = np.arange(300) / 5.0
+    else:
+        stamps = np.r_[np.arange(400), np.arange(400, 600, 5)] / 10.0
+    step = {"5 fps": 30.0, "frames dropped": 40.0}[timing]
+    data = SimilarityData((stamps >= step).astype(float)[:, None], np.array([1.0]), stamps)
+    values, averages, done = Recognizer(spec).replay(data)
+    online = Recognizer(spec)
+    readings = [online.update_similarities(row, t) for row, t in zip(data.similarities, stamps)]
+    assert [r.average for r in readings] == averages.tolist() and [r.done for r in readings] == done.tolist()
+    expected = {"5 fps": 32.2, "frames dropped": 43.0}[timing]  # 80 % of the frames of (t - 3 s, t] are 1
+    assert evaluate(spec, data).t_detected == pytest.approx(expected)
+
+
+def test_an_average_exactly_at_the_threshold_after_an_hour_of_frames_fires_offline_as_online():
+    """A level of exactly 0.8 from 59 min 50 s on, after an hour of 0.3: every average of a window
+    wholly on that level is 0.8 exactly, offline as online. Running totals of the hour made it
+    0.79999999999927 and `evaluate` found nothing."""
+    stamps = np.arange(36_100) / 10.0
+    data = SimilarityData(np.where(stamps >= 3590.0, 0.8, 0.3)[:, None], np.array([1.0]), stamps)
+    spec = exact_spec(0.8, fps=10.0)
+    judgement = evaluate(spec, data)
+    assert set(judgement.averages[35_929:].tolist()) == {0.8}
+    assert judgement.t_detected == pytest.approx(3592.9)  # the first window of 30 frames all at 0.8
 
 
 def test_a_camera_faster_than_the_calibration_averages_as_many_frames_as_it_did():

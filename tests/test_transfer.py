@@ -144,7 +144,7 @@ def test_a_baseline_shorter_than_a_frame_holds_the_first_frame_online_as_offline
     online = Recognizer(spec)
     readings = [online.update_similarities(row, t) for row, t in zip(data.similarities, data.timestamps)]
     assert [r.done for r in readings] == done.tolist() == [False, True, True, True]
-    assert [r.average for r in readings] == pytest.approx(averages) and averages == pytest.approx(0.9)
+    assert [r.average for r in readings] == averages.tolist() and averages == pytest.approx(0.9)
 
 
 def test_a_frame_at_the_baseline_s_end_is_after_it_online_as_offline():
@@ -171,8 +171,8 @@ def test_online_equals_offline_with_a_baseline(fps):
     values, averages, done = Recognizer(spec).replay(shifted)
     online = Recognizer(spec)
     readings = [online.update_similarities(row, t) for row, t in zip(shifted.similarities, shifted.timestamps)]
-    assert [r.value for r in readings] == pytest.approx(values, rel=1e-12, abs=1e-12)
-    assert [r.average for r in readings] == pytest.approx(averages, rel=1e-12, abs=1e-12)
+    assert [r.value for r in readings] == values.tolist()  # the same floats, not merely close ones
+    assert [r.average for r in readings] == averages.tolist()
     assert [r.done for r in readings] == done.tolist() and done.any()
     weighted = Recognizer(spec).weighted(shifted.similarities)
     expected = moving_average(weighted, window_starts(shifted.timestamps, 3.0, shifted.fps))

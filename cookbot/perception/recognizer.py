@@ -16,6 +16,7 @@ assumed unchanged during them).
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,12 +30,22 @@ from cookbot.errors import CookbotError
 from cookbot.files import read_versioned_yaml, write_atomically
 from cookbot.limits import MAX_SECONDS, Box, Fraction, FrameRate, Probability, Seconds, Similarity, Strict
 from cookbot.perception.curves import (
-    EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, moving_average, window_starts,
+    EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, window_starts,
 )
 from cookbot.perception.similarity import SimilarityData
 from cookbot.yamlsource import validated
 
 FORMAT_VERSION = 1
+
+
+def window_means(values: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """The mean of ``values`` over each frame's window, from ``starts`` to that frame, each window
+    summed exactly (`math.fsum`), as `Recognizer.update` sums its own: running totals drift by
+    about 1e-12 over an hour of frames, enough to put an average that is exactly at the threshold
+    just under it."""
+    ends = np.arange(1, len(values) + 1)
+    values = values.tolist()
+    return np.array([math.fsum(values[start:end]) for start, end in zip(starts.tolist(), ends)]) / (ends - starts)
 
 
 class WeightedPrompt(Strict):
@@ -181,8 +192,11 @@ class Recognizer:
         self._shift = 0.0
 
     def weighted(self, similarities: np.ndarray) -> np.ndarray:
-        """``a_t(w)`` for similarity rows (..., N)."""
-        return np.asarray(similarities, dtype=np.float64) @ self._signed_weights
+        """``a_t(w)`` for similarity rows (..., N), each summed exactly (`math.fsum`): the same float for
+        a frame online and offline, whatever BLAS a machine has."""
+        products = np.asarray(similarities, dtype=np.float64) * self._signed_weights
+        sums = [math.fsum(row) for row in products.reshape(-1, products.shape[-1]).tolist()]
+        return np.array(sums).reshape(products.shape[:-1])
 
     def _scaled(self, weighted: np.ndarray | float, shift: np.ndarray | float) -> np.ndarray:
         """``a_hat``: weighted similarity under the calibration's scaling, anchored on a baseline
@@ -206,7 +220,8 @@ class Recognizer:
         while self._window and self._window[0][0] <= timestamp - self.spec.window_seconds + EDGE_TOLERANCE:
             self._window.popleft()
         self._window.append((timestamp, weighted))
-        average = float(self._scaled(np.mean([v for _, v in self._window]), self._shift))
+        mean = math.fsum(value for _, value in self._window) / len(self._window)
+        average = float(self._scaled(mean, self._shift))
         self._done = self._done or (armed and average >= self.threshold)
         return Reading(timestamp, float(self._scaled(weighted, self._shift)), average, self._done)
 
@@ -237,7 +252,10 @@ class Recognizer:
             shift[first:] = shift[first - 1]
             shift -= self.spec.baseline.level
             armed[:first] = False
-        starts = window_starts(data.timestamps, self.spec.window_seconds, self.spec.fps)
-        averages = self._scaled(moving_average(weighted, starts), shift)
+        # The frames `update` keeps: those of the last window_seconds, and at most the calibration's.
+        starts = window_starts(data.timestamps, self.spec.window_seconds)
+        if self._window_frames is not None:
+            starts = np.maximum(starts, np.arange(len(starts)) - self._window_frames + 1)
+        averages = self._scaled(window_means(weighted, starts), shift)
         done = np.logical_or.accumulate(armed & (averages >= self.threshold))
         return self._scaled(weighted, shift), averages, done
