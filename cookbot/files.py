@@ -16,6 +16,9 @@ def read_versioned_yaml(path: str | Path, what: str, version_field: str, version
     raw = document.data
     if not isinstance(raw, dict) or version_field not in raw:
         document.problem((), f"not a cookbot {what} file (no '{version_field}' version field)")
+    elif raw[version_field] == str(version):
+        document.problem((version_field,), f"field '{version_field}': the format version is the number {version}, "
+                                           f"not the text '{version}'; write it without quotes")
     elif raw[version_field] != version:
         document.problem((version_field,), f"field '{version_field}': format version {raw[version_field]!r} is "
                                            f"not supported (this cookbot reads version {version})")

@@ -10,9 +10,9 @@ value that would hang, overflow or misfire at run time.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Annotated
+from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field
 
 #: The longest wait, timeout or averaging window, in seconds (24 h): longer is a typo, not a recipe.
 MAX_SECONDS = 24 * 3600.0
@@ -51,6 +51,16 @@ Strokes = Annotated[int, Field(ge=1, le=MAX_STROKES)]
 Passes = Annotated[int, Field(ge=1, le=MAX_PASSES)]
 #: Attempts of a retry, the first included: 1 to MAX_ATTEMPTS.
 Attempts = Annotated[int, Field(ge=1, le=MAX_ATTEMPTS)]
+
+
+def _signed_one(value: object) -> object:
+    """A polarity written in quotes ('+1', "-1") as its number, as pydantic reads a quoted whole number
+    wherever one goes (a stir's ``times: "3"``)."""
+    return int(value) if isinstance(value, str) and value.strip() in ("1", "+1", "-1") else value
+
+
+#: A prompt's polarity: +1 says the change has happened, -1 that it has not.
+Polarity = Annotated[Literal[1, -1], BeforeValidator(_signed_one)]
 
 
 def check_box(box: Sequence[float]) -> tuple[float, float, float, float]:

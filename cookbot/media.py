@@ -382,7 +382,7 @@ class FolderWriter:
         name = f"frame_{self.count:06d}.png"
         Image.fromarray(np.asarray(image, np.uint8)).save(self.folder / name, compress_level=1)
         self._csv.writerow([name, repr(float(timestamp))])
-        self._sidecar.flush()  # a recording killed while it is written keeps every frame it saved but the last
+        self._sidecar.flush()  # a recording killed while it is written keeps each saved frame's timestamp
         self.count += 1
 
     def close(self, fps: float | None = None, t_data: float | None = None, **meta: object) -> Path:

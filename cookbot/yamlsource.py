@@ -269,15 +269,6 @@ def _written(data: object, location: Location) -> object:
     return data
 
 
-def _is_number(text: str) -> bool:
-    """Whether YAML reads ``text``, unquoted, as a number (``+1``, ``-1``, ``0.5``)."""
-    try:
-        value = yaml.safe_load(text)
-    except yaml.YAMLError:
-        return False
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
 def pydantic_problems(document: Document, location: Location, err: ValidationError) -> None:
     """Add each of pydantic's errors to ``document`` at the line of the field it names.
 
@@ -296,9 +287,7 @@ def pydantic_problems(document: Document, location: Location, err: ValidationErr
             if where in document.shown:
                 message += f" (got {document.shown[where]})"
             elif isinstance(got, (str, int, float, bool)) and error["type"] != "missing" and f"'{got}'" not in message:
-                quoted = error["type"] == "literal_error" and isinstance(got, str) and _is_number(got)
-                message += f" (got {shown}: a number in quotes is text; write it without them)" if quoted \
-                    else f" (got {shown})"
+                message += f" (got {shown})"
             message = f"{field_name}: {message}"
         document.problem(where, message)
 

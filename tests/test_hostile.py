@@ -223,16 +223,19 @@ def test_prompt_set_fields_and_bytes(tmp_path):
     path.write_text("cookbot_prompts: 1\nprompts:\n- {text: boiling water, polarity: 0}\n")
     with pytest.raises(SourceErrors, match=r"p.yaml:3:25: prompts.0.polarity: Input should be 1 or -1 \(got 0\)"):
         load_prompt_set(path)
-    for quoted in ("'+1'", '"-1"', "'1.0'"):  # text that would be a number unquoted says so; other text does not
-        path.write_text(f"cookbot_prompts: 1\nprompts:\n- {{text: boiling water, polarity: {quoted}}}\n")
+    path.write_text("cookbot_prompts: 1\nprompts:\n- {text: boiling water, polarity: '+1'}\n- {text: still water, "
+                    "polarity: \"-1\"}\n")  # a polarity in quotes, as a quoted whole number goes anywhere an int does
+    assert [prompt.polarity for prompt in load_prompt_set(path)] == [1, -1]
+    for written, shown in (("'2'", "'2'"), ("plus", "'plus'"), ("'1.0'", "'1.0'")):
+        path.write_text(f"cookbot_prompts: 1\nprompts:\n- {{text: boiling water, polarity: {written}}}\n")
         with pytest.raises(SourceErrors) as raised:
             load_prompt_set(path)
-        assert str(raised.value) == (f"{path}:3:25: prompts.0.polarity: Input should be 1 or -1 (got {quoted[1:-1]!r}: "
-                                     f"a number in quotes is text; write it without them)")
-    path.write_text("cookbot_prompts: 1\nprompts:\n- {text: boiling water, polarity: plus}\n")
+        assert str(raised.value) == f"{path}:3:25: prompts.0.polarity: Input should be 1 or -1 (got {shown})"
+    path.write_text("cookbot_prompts: '1'\nprompts:\n- {text: boiling water, polarity: 1}\n")
     with pytest.raises(SourceErrors) as raised:
         load_prompt_set(path)
-    assert str(raised.value).endswith("polarity: Input should be 1 or -1 (got 'plus')")
+    assert str(raised.value) == (f"{path}:1:1: field 'cookbot_prompts': the format version is the number 1, not the "
+                                 f"text '1'; write it without quotes")
     path.write_bytes(b"cookbot_prompts: 1\nprompts:\n- {text: caf\xe9, polarity: 1}\n")
     result = subprocess.run([str(COOKBOT), "prompts", "show", str(path)], capture_output=True, text=True, timeout=60)
     assert (result.returncode, result.stderr) == (2, f"{path}:3:13: byte 0xe9 is not UTF-8; save the file as UTF-8\n")

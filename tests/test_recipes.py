@@ -499,7 +499,12 @@ def test_a_set_that_names_no_parameter_or_gives_the_wrong_type_is_one_line_at_th
     with pytest.raises(SourceErrors) as err:
         load_recipe(path, params={"strokes": "0"})  # a value of the right type is still checked where it goes
     assert str(err.value) == (f"{path}:9:36: robot.times: Input should be greater than or equal to 1 "
-                              f"(got $strokes = '0', from --set)")
+                              f"(got $strokes from --set strokes=0)")
+    path.write_text(PARAMS_RECIPE.replace("default: 8", "default: 0"))  # a --set refused leaves the default
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, params={"strokes": "2.5"})
+    assert str(err.value).splitlines()[1] == (f"{path}:9:36: robot.times: Input should be greater than or equal to 1 "
+                                              f"(got $strokes, whose default is 0)")
 
 
 def test_validate_run_and_graph_take_set_from_the_command_line(tmp_path, cookbot):

@@ -1,15 +1,19 @@
+import math
 import time
+from collections import deque
 
 import numpy as np
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from conftest import AT_THRESHOLD, exact_spec
 from cookbot.errors import CookbotError
 from cookbot.perception.calibration import calibrate, evaluate
 from cookbot.perception.curves import EDGE_TOLERANCE
 from cookbot.perception.optimize import GASettings
-from cookbot.perception.recognizer import Recognizer, WeightedPrompt, load_recognizer
+from cookbot.perception.recognizer import Recognizer, WeightedPrompt, WindowSum, load_recognizer
 from cookbot.perception.similarity import SimilarityData
 from cookbot.perception.synthetic import synthetic_similarities
 
@@ -257,6 +261,22 @@ def test_an_average_exactly_at_the_threshold_after_an_hour_of_frames_fires_offli
     judgement = evaluate(spec, data)
     assert set(judgement.averages[35_929:].tolist()) == {0.8}
     assert judgement.t_detected == pytest.approx(3592.9)  # the first window of 30 frames all at 0.8
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.booleans(), st.floats(-1e6, 1e6) | st.sampled_from([0.1, 0.8, 1e-17, -0.3])),
+                max_size=120))
+def test_a_window_sum_is_the_exact_sum_of_the_values_in_it(steps):
+    """Values enter a window and the oldest leave, in any order and of any sizes: its total is always
+    `math.fsum` of those still in it, the correctly rounded sum, however many have passed through."""
+    window, inside = WindowSum(), deque()
+    for enters, value in steps:
+        if enters or not inside:
+            window.add(value)
+            inside.append(value)
+        else:
+            window.remove(inside.popleft())
+        assert window.total == math.fsum(inside)
 
 
 def test_a_camera_faster_than_the_calibration_averages_as_many_frames_as_it_did():

@@ -65,7 +65,8 @@ def test_a_recording_being_written_lists_each_frame_saved_so_far(tmp_path):
     for index, (image, stamp) in enumerate(cooking_frames(3)):
         writer.add(image, stamp)
         rows = (tmp_path / "rec" / "frames.csv").read_text().splitlines()
-        assert rows[1:] == [f"frame_{i:06d}.png,{stamp!r}" for i, (_, stamp) in enumerate(cooking_frames(3))][:index + 1]
+        written = [f"frame_{i:06d}.png,{stamp!r}" for i, (_, stamp) in enumerate(cooking_frames(3))]
+        assert rows[1:] == written[:index + 1]
     writer.close(fps=10.0)
 
 

@@ -28,7 +28,9 @@ from pydantic import Field, ValidationInfo, field_validator
 
 from cookbot.errors import CookbotError
 from cookbot.files import read_versioned_yaml, write_atomically
-from cookbot.limits import MAX_SECONDS, Box, Fraction, FrameRate, Probability, Seconds, Similarity, Strict
+from cookbot.limits import (
+    MAX_SECONDS, Box, Fraction, FrameRate, Polarity, Probability, Seconds, Similarity, Strict,
+)
 from cookbot.perception.curves import (
     EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, window_starts,
 )
@@ -38,19 +40,53 @@ from cookbot.yamlsource import validated
 FORMAT_VERSION = 1
 
 
+class WindowSum:
+    """The exact sum of a window of floats that values enter and leave, kept as non-overlapping
+    partials (Shewchuk's algorithm, which `math.fsum` uses): `total` is the correctly rounded sum
+    of the values in it however many have passed through. A running total drifts (by 1e-12 over an
+    hour of frames), enough to put an average that is exactly the threshold just under it."""
+
+    def __init__(self) -> None:
+        self._partials: list[float] = []
+
+    def add(self, value: float) -> None:
+        partials = []
+        for partial in self._partials:
+            if abs(value) < abs(partial):
+                value, partial = partial, value
+            high = value + partial
+            low = partial - (high - value)  # exactly what the rounding of high lost
+            if low:
+                partials.append(low)
+            value = high
+        partials.append(value)
+        self._partials = partials
+
+    def remove(self, value: float) -> None:
+        self.add(-value)
+
+    @property
+    def total(self) -> float:
+        return math.fsum(self._partials)
+
+
 def window_means(values: np.ndarray, starts: np.ndarray) -> np.ndarray:
-    """The mean of ``values`` over each frame's window, from ``starts`` to that frame, each window
-    summed exactly (`math.fsum`), as `Recognizer.update` sums its own: running totals drift by
-    about 1e-12 over an hour of frames, enough to put an average that is exactly at the threshold
-    just under it."""
-    ends = np.arange(1, len(values) + 1)
+    """The mean of ``values`` over each frame's window, from ``starts`` to that frame, summed as
+    `Recognizer.update` sums its own (`WindowSum`), so offline and online give the same floats."""
+    window, first, sums = WindowSum(), 0, []
     values = values.tolist()
-    return np.array([math.fsum(values[start:end]) for start, end in zip(starts.tolist(), ends)]) / (ends - starts)
+    for value, start in zip(values, starts.tolist()):
+        window.add(value)
+        for leaving in values[first:start]:
+            window.remove(leaving)
+        first = start
+        sums.append(window.total)
+    return np.array(sums) / (np.arange(1, len(values) + 1) - starts)
 
 
 class WeightedPrompt(Strict):
     text: str = Field(min_length=1)
-    polarity: Literal[1, -1]
+    polarity: Polarity
     weight: Fraction
 
 
@@ -185,18 +221,17 @@ class Recognizer:
 
     def reset(self) -> None:
         """Forget every frame seen, as before the first `update` (a new run's baseline begins)."""
-        self._window: deque[tuple[float, float]] = deque(maxlen=self._window_frames)
+        self._window: deque[tuple[float, float]] = deque()
+        self._sum = WindowSum()
         self._done = False
         self._baseline_until: float | None = None
         self._baseline_total, self._baseline_count = 0.0, 0
         self._shift = 0.0
 
     def weighted(self, similarities: np.ndarray) -> np.ndarray:
-        """``a_t(w)`` for similarity rows (..., N), each summed exactly (`math.fsum`): the same float for
-        a frame online and offline, whatever BLAS a machine has."""
-        products = np.asarray(similarities, dtype=np.float64) * self._signed_weights
-        sums = [math.fsum(row) for row in products.reshape(-1, products.shape[-1]).tolist()]
-        return np.array(sums).reshape(products.shape[:-1])
+        """``a_t(w)`` for similarity rows (..., N), each row summed on its own: the same float for a
+        frame online and offline (a matrix product's sums depend on how many rows it is given)."""
+        return (np.asarray(similarities, dtype=np.float64) * self._signed_weights).sum(axis=-1)
 
     def _scaled(self, weighted: np.ndarray | float, shift: np.ndarray | float) -> np.ndarray:
         """``a_hat``: weighted similarity under the calibration's scaling, anchored on a baseline
@@ -217,10 +252,12 @@ class Recognizer:
         armed = self._take_baseline(weighted, timestamp)
         # The calibration's frames (at most its fps x window) and, where frames were dropped (a camera
         # slower than the recording, a busy machine), only those of the last window_seconds.
-        while self._window and self._window[0][0] <= timestamp - self.spec.window_seconds + EDGE_TOLERANCE:
-            self._window.popleft()
+        while self._window and (len(self._window) == self._window_frames
+                                or self._window[0][0] <= timestamp - self.spec.window_seconds + EDGE_TOLERANCE):
+            self._sum.remove(self._window.popleft()[1])
         self._window.append((timestamp, weighted))
-        mean = math.fsum(value for _, value in self._window) / len(self._window)
+        self._sum.add(weighted)
+        mean = self._sum.total / len(self._window)
         average = float(self._scaled(mean, self._shift))
         self._done = self._done or (armed and average >= self.threshold)
         return Reading(timestamp, float(self._scaled(weighted, self._shift)), average, self._done)

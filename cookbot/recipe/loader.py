@@ -312,16 +312,16 @@ def _params(document: Document, declared: object,
         pydantic_problems(document, (), err)
         params = {}
     values.update({name: param.value for name, param in params.items()})
-    origins = {name: f"{param.default!r}, its default" for name, param in params.items()}
+    origins = {name: f", whose default is {param.default!r}" for name, param in params.items()}
     for name, text in overrides.items():
         where = ("params", name) if name in declared else ("params",)
         if name not in declared:
             known = ", ".join(declared) or "it declares none"
             document.problem(where, f"--set {name}={text}: this recipe has no parameter '{name}' ({known})")
         elif name in params:
-            origins[name] = f"{text!r}, from --set"
             try:
                 values[name] = param_value(params[name].type, text)
+                origins[name] = f" from --set {name}={text}"
             except ValueError as err:
                 document.problem(where, f"--set {name}={text}: {err}")
     return params, values, origins
@@ -343,7 +343,7 @@ def _substituted(document: Document, data: object, values: dict[str, object], or
         document.problem(location, f"unknown parameter '{data}' ({known})")
         return data
     if data[1:] in origins:
-        document.shown[location] = f"{data} = {origins[data[1:]]}"
+        document.shown[location] = data + origins[data[1:]]
     return values[data[1:]]
 
 
