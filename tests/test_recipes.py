@@ -507,6 +507,16 @@ def test_a_set_that_names_no_parameter_or_gives_the_wrong_type_is_one_line_at_th
                                               f"(got $strokes, whose default is 0)")
 
 
+def test_one_wrong_parameter_declaration_leaves_the_others_and_their_steps_checked(tmp_path):
+    path = tmp_path / "params.yaml"
+    path.write_text(PARAMS_RECIPE.replace("default: 3min", "default: 25h").replace("default: 8", "default: 0"))
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, params={"burner": "back_left"})
+    assert str(err.value).splitlines() == [
+        f"{path}:4:3: params.blanch: a duration is 0 to 24 h (got '25h')",
+        f"{path}:9:36: robot.times: Input should be greater than or equal to 1 (got $strokes, whose default is 0)"]
+
+
 def test_validate_run_and_graph_take_set_from_the_command_line(tmp_path, cookbot):
     (tmp_path / "params.yaml").write_text(PARAMS_RECIPE)
     checked = cookbot("validate", "params.yaml", "--set", "blanch=forever")

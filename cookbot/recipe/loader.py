@@ -306,11 +306,12 @@ def _params(document: Document, declared: object,
                                            f"letters, digits or _)")
         declared = {key: value for key, value in declared.items() if key != name}
     values: dict[str, object] = dict.fromkeys(declared, _BROKEN)
-    try:  # the params field alone, checked by the model that declares it
-        params = Recipe.model_validate({"name": "-", "steps": _PLACEHOLDER, "params": declared}).params
-    except ValidationError as err:
-        pydantic_problems(document, (), err)
-        params = {}
+    params: dict[str, Param] = {}
+    for name, declaration in declared.items():  # each alone, by the model that declares it: one wrong
+        try:  # declaration leaves the others, and the steps that use them, checked
+            params |= Recipe.model_validate({"name": "-", "steps": _PLACEHOLDER, "params": {name: declaration}}).params
+        except ValidationError as err:
+            pydantic_problems(document, (), err)
     values.update({name: param.value for name, param in params.items()})
     origins = {name: f", whose default is {param.default!r}" for name, param in params.items()}
     for name, text in overrides.items():
