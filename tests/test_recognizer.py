@@ -288,6 +288,13 @@ def test_a_camera_faster_than_the_calibration_averages_as_many_frames_as_it_did(
     online = [recognizer.update_similarities(np.array([v]), t).average for t, v in zip(stamps, values)]
     data = SimilarityData(np.array(values)[:, None], np.array([1.0]), np.array(stamps))
     assert online == Recognizer(spec).replay(data)[1].tolist() == values
+    # So too for a window of more frames than Python keeps one object of each count for (257 and up):
+    # calibrated at 100 fps over 3 s (300 frames), frames at 200 fps average their last 300.
+    spec = exact_spec(fps=100.0)
+    stamps = np.arange(1000) / 200.0
+    recognizer = Recognizer(spec)
+    online = [recognizer.update_similarities(np.array([t]), t).average for t in stamps]
+    assert online[-1] == pytest.approx(stamps[-300:].mean())
 
 
 def test_a_reading_is_frozen():
