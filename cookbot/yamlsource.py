@@ -158,7 +158,7 @@ class Document:
         self.file = file
         self.positions: dict[Location, tuple[int, int]] = {}
         self.problems: list[Problem] = []
-        #: How messages show a value the file does not write itself: a ``$name`` as the value it stands for.
+        #: How messages show a value the file does not write itself: a ``$name`` and where its value comes from.
         self.shown: dict[Location, str] = {}
         self.data = None
         loader = None
