@@ -296,6 +296,48 @@ def test_a_killed_executive_leaves_the_burner_on_for_at_most_dead_man_seconds(tm
     assert 1.4 <= switched_off - killed <= 2.3  # the last beat came up to one period (0.5 s) before the kill
 
 
+def test_the_kitchen_s_driver_grants_a_first_on_after_a_silence_dead_man_seconds_once():
+    """A run's first beat travels on another topic and may come after its first on, also when a run
+    before it beat last (a second run on one kitchen lost its heat in 15 of 31 tries): the driver waits
+    dead_man seconds for it, once per silence, so a sender that never beats gets no more."""
+    import threading
+
+    import rclpy
+
+    from cookbot.hal.sim.backend import SimBackend
+    from cookbot.lab.kitchen_server import StoveDriver
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = rclpy.create_node("stove_driver_test", context=context)
+        with SimBackend() as sim:
+            check_grace(StoveDriver(node, sim, threading.Lock(), "/stove_driver_test/heartbeat", dead_man=0.3),
+                        sim.kitchen.power)
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
+
+
+def check_grace(driver, power: dict) -> None:
+    """The steps of the test above, on a `StoveDriver` of 0.3 s whose kitchen has burners ``power``."""
+    driver._beat()  # the last beat of a run before
+    time.sleep(0.4)
+    driver._command("front_left", "high")  # the next run's first on, its first beat still on the way
+    driver._watch()
+    assert power["front_left"] == "high"
+    time.sleep(0.4)  # no beat came
+    driver._watch()
+    assert power["front_left"] == "off"
+    driver._command("front_left", "high")  # the same silence: no second grace
+    driver._watch()
+    assert power["front_left"] == "off"
+    driver._beat()
+    driver._command("front_left", "high")
+    driver._watch()
+    assert power["front_left"] == "high"
+
+
 def test_a_killed_kitchen_fails_the_run_within_the_server_timeout(tmp_path):
     recipe = recipe_file(tmp_path, "stove: {burner: front_left, power: high}", "wait: 10min")
     with kitchen(tmp_path) as (server, log):

@@ -283,7 +283,8 @@ class StoveDriver:
         from std_msgs.msg import Empty, String
 
         self.node, self.sim, self.lock, self.dead_man = node, sim, lock, dead_man
-        self._alive_at: float | None = None  # the last heartbeat (or, before any, the first command)
+        self._alive_at: float | None = None  # the last heartbeat, or a command granted grace since
+        self._graced = False  # whether the heartbeat's present silence has had its grace
         self.all_off("the driver started")
         for burner in BURNERS:
             node.create_subscription(String, f"/stove/{burner}/power",
@@ -292,21 +293,25 @@ class StoveDriver:
         node.create_timer(0.05, self._watch, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def _beat(self) -> None:
-        self._alive_at = time.monotonic()
+        self._alive_at, self._graced = time.monotonic(), False
+
+    def _silent(self) -> bool:
+        return self._alive_at is None or time.monotonic() - self._alive_at > self.dead_man
 
     def _command(self, burner: str, power: str) -> None:
         if power not in POWERS:
             self.node.get_logger().warning(f"stove: '{power}' for {burner} is not one of {', '.join(POWERS)}")
             return
+        if power != "off" and self._silent() and not self._graced:
+            # A run's first beat travels on another topic and may come after its first on, even when the last
+            # beat heard was a run before: dead_man s of grace, once per silence (a silent sender gets no more).
+            self._alive_at, self._graced = time.monotonic(), True
         with self.lock:
             self.sim.stove.set_power(burner, power)
-        if self._alive_at is None:  # the executive's first heartbeat may still be on its way: dead_man s of grace
-            self._alive_at = time.monotonic()
         self.node.get_logger().info(f"stove: {burner} {power}")
 
     def _watch(self) -> None:
-        silent = self._alive_at is None or time.monotonic() - self._alive_at > self.dead_man
-        if silent and any(p != "off" for p in self.sim.kitchen.power.values()):
+        if self._silent() and any(p != "off" for p in self.sim.kitchen.power.values()):
             self.all_off(f"no heartbeat for {self.dead_man:g} s")
 
     def all_off(self, why: str) -> None:
