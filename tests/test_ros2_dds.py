@@ -426,3 +426,5 @@ def test_a_confirm_step_is_answered_through_the_operator_service(tmp_path):
     events = journal(journal_path)
     assert process.returncode == 0 and events[-1]["outcome"] == "succeeded"
     assert any(e["event"] == "operator_answered" and e.get("by") == "ros2" for e in events)
+    assert ("cookbot: Put the egg in the pan\ncookbot: answer through the /cookbot/operator/answer service "
+            "(std_srvs/SetBool: true when it is done, false to decline)\n") in process.stderr.read()

@@ -220,7 +220,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     run_.add_argument("--plain", action="store_true", help="one line per event even on a terminal")
     run_.add_argument("--yes", action="store_true",
                       help="answer yes to every confirm step at once (for the sim and CI); otherwise the "
-                           "operator confirms each with Enter on this terminal")
+                           "operator confirms each with Enter on this terminal or, with --backend ros2, through "
+                           "the /cookbot/operator/answer service")
     _add_set(run_)
     run_.set_defaults(run=_run)
 

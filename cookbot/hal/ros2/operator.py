@@ -8,6 +8,7 @@ is answered or withdrawn); the operator answers through the ``/cookbot/operator/
 
 from __future__ import annotations
 
+import sys
 import threading
 
 
@@ -46,6 +47,11 @@ class RosOperator:
         with self._lock:
             self._pending = request
         self._question.publish(self._String(data=message))
+        try:  # whoever watches the run's terminal learns where the answer goes (Enter does nothing here)
+            print(f"cookbot: {message}\ncookbot: answer through the /cookbot/operator/answer service (std_srvs/SetBool: "
+                  f"true when it is done, false to decline)", file=sys.stderr, flush=True)
+        except OSError:  # a closed stderr: the question can still be answered
+            pass
         return request
 
     def _answered(self, call, response):
