@@ -339,6 +339,20 @@ def test_an_unexpected_error_still_ends_in_a_safe_stop(ctx):
     assert ctx.backend.stove.power["front_left"] == "off"
 
 
+def test_a_device_that_fails_between_the_ticks_ends_the_run_with_its_own_words_and_a_safe_stop(ctx, monkeypatch):
+    """A clock that stands still (the ROS 2 kitchen killed) raises between the steps' ticks: the reason is the
+    fault's message, as a step's would be, not the name of an exception class."""
+    def stalled(t):
+        raise HardwareFault("simulated time (/clock) has not moved for 5 s: the simulator is not running")
+
+    ctx.backend.stove.set_power("front_left", "high")
+    monkeypatch.setattr(ctx.backend.clock, "sleep_until", stalled)
+    outcome, reason, _ = run(Sequence("root", [Wait("wait", 60.0)]), ctx, "r.yaml")
+    assert outcome is Outcome.FAILED
+    assert reason == "simulated time (/clock) has not moved for 5 s: the simulator is not running"
+    assert ctx.backend.stove.power["front_left"] == "off"
+
+
 def test_journal_lines_are_on_disk_as_soon_as_they_are_emitted(ctx):
     ctx.journal.emit("action", device="stove", burner="front_left", power="high")
     with open(ctx.journal.path) as handle:

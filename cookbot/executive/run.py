@@ -160,6 +160,8 @@ def run(root: State, ctx: Context, recipe: str, record_state: Callable[[], None]
                 outcome, reason = Outcome.FAILED, f"cannot write the journal ({journal.failure})"
             elif outcome is Outcome.PREEMPTED:
                 reason = "cancelled"
+        except HardwareFault as err:  # a device that failed between the steps' ticks (a clock that stands still)
+            outcome, reason = Outcome.FAILED, str(err)
         except Exception as err:  # a bug or an unexpected backend error still ends in a safe stop
             outcome, reason = Outcome.FAILED, f"{type(err).__name__}: {err}"
         finally:
