@@ -48,8 +48,8 @@ class RosOperator:
             self._pending = request
         self._question.publish(self._String(data=message))
         try:  # whoever watches the run's terminal learns where the answer goes (Enter does nothing here)
-            print(f"cookbot: {message}\ncookbot: answer through the /cookbot/operator/answer service (std_srvs/SetBool: "
-                  f"true when it is done, false to decline)", file=sys.stderr, flush=True)
+            print(f"cookbot: {message}\ncookbot: answer through the /cookbot/operator/answer service "
+                  f"(std_srvs/SetBool: true when it is done, false to decline)", file=sys.stderr, flush=True)
         except OSError:  # a closed stderr: the question can still be answered
             pass
         return request
