@@ -215,7 +215,9 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                       help="append the run journal (JSON lines) here; checked, and locked against a second run, "
                            "before anything loads")
     run_.add_argument("--camera-timeout", type=positive, default=5.0, metavar="SECONDS",
-                      help="a camera with no frame for this long is a fault (default: 5)")
+                      help="a camera with no frame for this long is a fault, in seconds of the run's clock "
+                           "(the sim's time, the recording's in a replay, /clock over ROS 2 with use_sim_time; "
+                           "default: 5)")
     run_.add_argument("--cache", type=Path, metavar="FILE", help="embedding cache for prompt texts")
     run_.add_argument("--plain", action="store_true", help="one line per event even on a terminal")
     run_.add_argument("--yes", action="store_true",
