@@ -1,6 +1,7 @@
 """The ROS 2 backend's parts that run without ROS: config checking, message conversions, the missing-rclpy path,
 the goal and stove plans on stand-in futures, publishers and service clients."""
 
+import importlib.util
 import subprocess
 import sys
 import threading
@@ -21,6 +22,7 @@ from cookbot.hal.ros2.messages import (
 from cookbot.yamlsource import SourceErrors
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "examples" / "pr2_robot.yaml"
+WATER = Path(__file__).resolve().parents[1] / "weights" / "water_boiling.yaml"
 
 
 def test_the_documented_pr2_config_is_valid():
@@ -77,6 +79,35 @@ def typestore():
     from rosbags.typesys import Stores, get_typestore
 
     return get_typestore(Stores.ROS2_HUMBLE)
+
+
+def test_a_recipe_is_checked_against_the_robot_config_s_names_before_a_ros2_run(tmp_path):
+    """Burners, poses and objects the config lacks are refused at their lines by `validate --backend ros2`
+    and by `run` before anything moves (which needs no ROS 2 to say so), not when the step is reached after
+    the wait; `needs:` is the sim's and is not checked against a robot."""
+    recipe = tmp_path / "typo.yaml"
+    recipe.write_text("name: t\nneeds: [pot]\nsteps:\n  - stove: {burner: back_left, power: high}\n  - wait: 60s\n"
+                      "  - robot: {do: move, pose: redy}\n  - robot: {do: pick, object: spoon}\n"
+                      "  - wait_until: {recognizer: w, look_at: stove}\n")
+    recipe.write_text(recipe.read_text().replace("name: t\n", f"name: t\nrecognizers: {{w: {WATER}}}\n"
+                                                 f"encoder: openclip:cookbot-sim\n"))
+    known = "(known: broccoli_sieve, spatula, pot, pan)"
+    expected = [f"{recipe}:6:13: the ros2 backend has no burner 'back_left' (known: front_left, front_right)",
+                f"{recipe}:8:23: the ros2 backend has no pose 'redy' (known: tuck, safe)",
+                f"{recipe}:9:23: the ros2 backend has no object 'spoon' {known}",
+                f"{recipe}:10:33: the ros2 backend has no look_at object 'stove' {known}"]
+    cookbot = [sys.executable, "-m", "cookbot.cli"]
+    commands = [["validate", str(recipe), "--backend", "ros2"]]
+    if all(importlib.util.find_spec(module) for module in ("rclpy", "control_msgs")):  # run looks for ROS 2 first
+        commands.append(["run", str(recipe), "--backend", "ros2"])
+    for command in commands:
+        result = subprocess.run([*cookbot, *command, "--config", str(EXAMPLE)], capture_output=True, text=True,
+                                timeout=120)
+        assert (result.returncode, result.stderr.splitlines()) == (2, expected), result.stderr
+    missing = subprocess.run([*cookbot, "validate", str(recipe), "--backend", "ros2"], capture_output=True, text=True,
+                             timeout=120)
+    assert (missing.returncode, missing.stderr) == (2, "cookbot: error: --backend ros2 needs --config ROBOT.yaml "
+                                                       "(see docs/ros2.md)\n")
 
 
 def test_trajectory_is_smooth_within_velocity_and_survives_cdr(typestore):

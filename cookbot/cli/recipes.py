@@ -25,23 +25,33 @@ def _params(args: argparse.Namespace) -> dict[str, str]:
     return dict(args.set or [])
 
 
-def _vocabulary(backend: str | None):
-    """The names the backend knows, for the backends that declare them (the sim's kitchen)."""
-    if backend == "sim":
+def _vocabulary(args: argparse.Namespace):
+    """The names the backend knows: the sim's kitchen, or the ros2 robot config's (None for a replay)."""
+    if args.backend == "sim":
         from cookbot.hal.sim.backend import VOCABULARY
 
         return VOCABULARY
+    if args.backend == "ros2":
+        from cookbot.hal.ros2.config import load_robot_config
+
+        return load_robot_config(_config_path(args)).vocabulary()
     return None
+
+
+def _config_path(args: argparse.Namespace) -> Path:
+    if args.config is None:
+        raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
+    return args.config
 
 
 def _validate(args: argparse.Namespace) -> int:
     from cookbot.recipe.loader import load_recipe, walk_steps
     from cookbot.yamlsource import SourceErrors
 
-    failed = False
+    failed, vocabulary = False, _vocabulary(args)
     for path in args.recipes:
         try:
-            loaded = load_recipe(path, _vocabulary(args.backend), args.backend or "", _params(args))
+            loaded = load_recipe(path, vocabulary, args.backend or "", _params(args))
         except SourceErrors as err:
             print(err, file=sys.stderr)
             failed = True
@@ -112,9 +122,7 @@ def _robot_config(args: argparse.Namespace):
 
     from cookbot.hal.ros2.config import load_robot_config
 
-    if args.config is None:
-        raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
-    config = load_robot_config(args.config)
+    config = load_robot_config(_config_path(args))
     if importlib.util.find_spec("rclpy") is None:
         raise CookbotError("--backend ros2 needs rclpy from ROS 2 Jazzy: pip install -e '.[ros2]' and run "
                            "'cookbot ros2 setup', or 'source /opt/ros/jazzy/setup.bash' (docs/ros2.md)")
@@ -157,8 +165,9 @@ def _run(args: argparse.Namespace) -> int:
     from cookbot.recipe.loader import load_recipe
     from cookbot.runner import RecipeRun, load_watchers
 
-    loaded = load_recipe(args.recipe, _vocabulary(args.backend), args.backend, _params(args))
     config = _robot_config(args) if args.backend == "ros2" else None
+    loaded = load_recipe(args.recipe, config.vocabulary() if config else _vocabulary(args), args.backend,
+                         _params(args))
     log = JournalFile(args.log) if args.log else None  # a bad or busy --log fails before anything loads
     try:
         # Before the backend: the sim renders at their encoder's size. A run encodes one frame at a time, for
@@ -231,9 +240,10 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                               description="Check recipes without running them: every error is reported, "
                                           "each as file:line:column: message; exit 2 if any.")
     val.add_argument("recipes", nargs="+", type=Path, metavar="RECIPE.yaml")
-    val.add_argument("--backend", choices=("sim",),
-                     help="also check burner, object and pose names against this backend's (sim: its kitchen); "
-                          "'cookbot run --backend sim' checks them too, before anything moves")
+    val.add_argument("--backend", choices=("sim", "ros2"),
+                     help="also check burner, object and pose names against this backend's (sim: its kitchen; "
+                          "ros2: the robot config's); 'cookbot run' checks them too, before anything moves")
+    val.add_argument("--config", type=Path, metavar="ROBOT.yaml", help="ros2: the robot config (docs/ros2.md)")
     _add_set(val)
     val.set_defaults(run=_validate)
 

@@ -380,7 +380,7 @@ def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend:
         if vocabulary is not None:
             _check_names(document, step, location, vocabulary, backend, recipe.needs or vocabulary.default_items,
                          specs)
-    if vocabulary is not None:
+    if vocabulary is not None and vocabulary.items:  # a backend that sets out its kitchen (the sim)
         for index, item in enumerate(recipe.needs):
             if item not in vocabulary.items:
                 document.problem(("needs", index), f"the {backend} kitchen has no '{item}' to set out "

@@ -14,7 +14,7 @@ from typing import Annotated, Literal
 from pydantic import AfterValidator, Field, ValidationError, ValidationInfo, field_validator, model_validator
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from cookbot.hal import ARM_JOINTS
+from cookbot.hal import ARM_JOINTS, Vocabulary
 from cookbot.limits import Strict
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
@@ -149,6 +149,11 @@ class RobotConfig(Strict):
         if mismatches:
             raise ValidationError.from_exception_data(cls.__name__, mismatches)
         return poses
+
+    def vocabulary(self) -> Vocabulary:
+        """The names a recipe may use on this robot, checked before a run moves anything: its burners, the
+        objects it knows positions of (to handle and to look at) and its poses."""
+        return Vocabulary(burners=tuple(self.stove), objects=tuple(self.objects), poses=tuple(self.poses))
 
 
 def load_robot_config(path: str | Path) -> RobotConfig:
