@@ -173,6 +173,26 @@ def test_run_reads_its_recordings_with_the_same_options_as_encode():
         build_parser().parse_args(["run", "r.yaml", "--fps", "-5"])
 
 
+@pytest.mark.parametrize("args, option, backend", [
+    (("run", "--seed", "3"), "--seed", "sim"),  # the default backend is replay: a forgotten --backend sim
+    (("run", "--backend", "replay", "--gui"), "--gui", "sim"),
+    (("run", "--backend", "sim", "--config", "robot.yaml"), "--config", "ros2"),
+    (("run", "--backend", "sim", "--speed", "2"), "--speed", "replay"),
+    (("run", "--backend", "ros2", "--frames", "rec"), "--frames", "replay"),
+    (("run", "--backend", "sim", "--ros-distro", "jazzy"), "--ros-distro", "replay"),
+    (("validate", "--config", "robot.yaml"), "--config", "ros2"),
+    (("validate", "--backend", "sim", "--config", "robot.yaml"), "--config", "ros2"),
+])
+def test_an_option_of_another_backend_is_refused_not_ignored(cookbot, args, option, backend):
+    """A --seed with the default replay backend, or a --config without --backend ros2, would be ignored
+    without a word, and the user would think it applied."""
+    command, *options = args
+    result = cookbot(command, ROOT / "recipes" / "broccoli.yaml", *options)
+    line = _one_clean_error_line(result)
+    assert line.startswith(f"cookbot {command}: error: {option} is read with --backend {backend} only"), line
+    assert result.stdout == ""
+
+
 def test_a_model_that_fails_to_load_leaves_no_journal_behind(cookbot, tmp_path):
     """--log is opened and locked before the model loads (F-13), so a model that then failed to load left an
     empty journal; a file that was there before is kept as it was, even an empty one."""

@@ -38,6 +38,24 @@ def _vocabulary(args: argparse.Namespace):
     return None
 
 
+#: The options that one backend alone reads, by their dest: given with another they would be ignored unsaid.
+_BACKEND_OF_OPTION = {"frames": "replay", "fps": "replay", "topic": "replay", "ros_distro": "replay",
+                      "speed": "replay", "seed": "sim", "gui": "sim", "config": "ros2"}
+
+
+def _refusing_other_backends_options(parser: argparse.ArgumentParser, command):
+    """``command``, run only once no option of a backend other than the chosen one is given (a ``--seed`` or
+    ``--config`` that a replay would ignore is a user's mistake, e.g. a forgotten ``--backend``)."""
+    def checked(args: argparse.Namespace) -> int:
+        for dest, backend in _BACKEND_OF_OPTION.items():
+            if dest in args and getattr(args, dest) != parser.get_default(dest) and args.backend != backend:
+                chosen = f"this one is {args.backend}" if args.backend else "none is given"
+                parser.error(f"--{dest.replace('_', '-')} is read with --backend {backend} only, and {chosen}")
+        return command(args)
+
+    return checked
+
+
 def _config_path(args: argparse.Namespace) -> Path:
     if args.config is None:
         raise CookbotError("--backend ros2 needs --config ROBOT.yaml (see docs/ros2.md)")
@@ -234,7 +252,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                            "operator confirms each with Enter on this terminal or, with --backend ros2, through "
                            "the /cookbot/operator/answer service")
     _add_set(run_)
-    run_.set_defaults(run=_run)
+    run_.set_defaults(run=_refusing_other_backends_options(run_, _run))
 
     val = commands.add_parser("validate", help="check recipes and report every error as file:line:column",
                               description="Check recipes without running them: every error is reported, "
@@ -245,7 +263,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                           "ros2: the robot config's); 'cookbot run' checks them too, before anything moves")
     val.add_argument("--config", type=Path, metavar="ROBOT.yaml", help="ros2: the robot config (docs/ros2.md)")
     _add_set(val)
-    val.set_defaults(run=_validate)
+    val.set_defaults(run=_refusing_other_backends_options(val, _validate))
 
     gr = commands.add_parser("graph", help="draw a recipe's compiled state machine",
                              description="Print the compiled state machine as Mermaid or Graphviz dot.")
