@@ -93,7 +93,10 @@ def test_time_limit_cancels_its_child_and_applies_the_policy(ctx, policy, expect
     limited = TimeLimit("limited", Probe("slow", 100, calls=calls), 5.0, policy)
     assert execute(Sequence("root", [limited]), ctx, lambda: False) is expected
     assert ctx.now() == 5.0 and ("cancel", "slow") in calls
-    assert any(e["event"] == "timeout" and e["policy"] == policy for e in ctx.journal.events)
+    [timeout] = [e for e in ctx.journal.events if e["event"] == "timeout"]
+    assert timeout["policy"] == policy and timeout["after"] == 5.0
+    # An abort says why, and that is the run's reason; a timeout the recipe carries on from is none.
+    assert timeout.get("reason") == ("slow timed out after 5 s" if policy == "abort" else None)
 
 
 def test_wait_takes_clock_time_and_jumps_on_a_virtual_clock(ctx):
@@ -395,6 +398,8 @@ def test_repeat_at_its_most_passes_without_firing_applies_the_policy(tmp_path, p
                     on_timeout=policy)
     assert drive(repeat, ctx)[0] is expected
     assert [(e["passes"], e["policy"]) for e in events(ctx, "timeout")] == [(3, policy)]
+    assert events(ctx, "timeout")[0].get("reason") == (
+        "r ran 3 passes without water_boiling firing" if policy == "abort" else None)
 
 
 def test_repeat_without_a_recognizer_makes_exactly_its_passes(ctx):

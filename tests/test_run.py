@@ -204,6 +204,8 @@ def test_a_repeat_that_never_fires_aborts_at_its_max_and_the_safe_stop_runs(kitc
     assert [(e["passes"], e["policy"]) for e in events if e["event"] == "timeout"] == [(3, "abort")]
     assert events[-1]["outcome"] == "aborted" and any(e["event"] == "safe_stop" and e["device"] == "stove"
                                                       for e in events)
+    reason = "2. repeat until water_boiling (max 3) ran 3 passes without water_boiling firing"
+    assert events[-1]["reason"] == reason and result.stdout.rstrip().endswith(f"({reason})"), result.stdout
 
 
 @pytest.mark.parametrize("then, status, outcome", [("continue", 0, "succeeded"), ("fail", 1, "failed")])

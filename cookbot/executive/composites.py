@@ -7,9 +7,13 @@ from cookbot.executive.behaviours import MOTION_POLL, Looking, Watcher
 from cookbot.executive.state import Context, Outcome, State
 
 
-def _policy(on_timeout: str) -> Outcome:
-    """What a time limit or a repeat's last pass ends as: ``continue`` carries on, ``abort`` aborts."""
-    return Outcome.SUCCEEDED if on_timeout == "continue" else Outcome.ABORTED
+def _time_out(ctx: Context, step: str, on_timeout: str, what: str, **limit: float) -> Outcome:
+    """Journal a time limit's or a repeat's ``timeout`` of ``step`` and end as ``on_timeout`` says: ``continue``
+    carries on; ``abort`` aborts, and the journal's ``reason`` (``step`` and ``what``) is then the run's."""
+    aborting = on_timeout != "continue"
+    ctx.journal.emit("timeout", step=step, **limit, policy=on_timeout,
+                     **({"reason": f"{step} {what}"} if aborting else {}))
+    return Outcome.ABORTED if aborting else Outcome.SUCCEEDED
 
 
 class Sequence(State):
@@ -106,8 +110,8 @@ class TimeLimit(State):
             return outcome
         if ctx.now() >= self.deadline:
             self.child.run_cancel(ctx)
-            ctx.journal.emit("timeout", step=self.child.label, after=self.seconds, policy=self.on_timeout)
-            return _policy(self.on_timeout)
+            return _time_out(ctx, self.child.label, self.on_timeout, f"timed out after {self.seconds:g} s",
+                             after=self.seconds)
         ctx.wake_at(self.deadline)
         return None
 
@@ -177,8 +181,8 @@ class Repeat(State):
         if self.most is not None and self.passes >= self.most:
             if looking is None:
                 return Outcome.SUCCEEDED
-            ctx.journal.emit("timeout", step=self.label, passes=self.passes, policy=self.on_timeout)
-            return _policy(self.on_timeout)
+            return _time_out(ctx, self.label, self.on_timeout,
+                             f"ran {self.passes} passes without {looking.name} firing", passes=self.passes)
         self.resume_at = ctx.now() + (MOTION_POLL if ctx.now() == self.pass_started else 0.0)
         ctx.wake_at(self.resume_at)
         return None
