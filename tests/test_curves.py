@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cookbot.errors import CookbotError
-from cookbot.perception.curves import EDGE_TOLERANCE, SimilarityCurves, check_window, moving_average, window_starts
+from cookbot.perception.curves import EDGE_TOLERANCE, SimilarityCurves, check_window, moving_average, spans, window_starts
 from cookbot.perception.similarity import SimilarityData
 
 
@@ -144,6 +144,15 @@ def test_a_flat_curve_is_scaled_to_zeros_and_scores_zero():
     assert (result.high == result.low).all()
     assert result.scaled.tolist() == [[0.0] * 50] * 2  # not 0/0
     assert result.score.tolist() == [0.0, 0.0]
+
+
+def test_the_least_range_that_scales_is_the_smallest_normal_float():
+    """A range of exactly 2.2e-308 scales (its inverse, 4.5e307, is finite); one below it is flat (subnormal:
+    the inverse overflows), as is none."""
+    tiny = np.finfo(np.float64).tiny
+    low = np.array([0.0, 0.0, 0.0, 5.0])
+    assert spans(low, np.array([tiny, np.nextafter(tiny, 0), 0.0, 5.0])).tolist() == [True, False, False, False]
+    assert np.isfinite(1.0 / tiny)
 
 
 @pytest.mark.parametrize("window", [-1e-9, -0.5, -3.0])

@@ -56,6 +56,8 @@ GOOD = dict(similarities=np.ones((5, 2)), polarity=[1, -1], fps=10.0)
     ("similarities", np.array([[0.1, 0.2]] * 3 + [[0.3, -1e300]] * 2), "field 'similarities' holds numbers past "
                                                                         "1e+06 either side of 0 (first at frame 3), "
                                                                         "which no similarity reaches"),
+    ("similarities", np.array([[1e6, -1e6]] * 2 + [[0.0, np.nextafter(-1e6, -np.inf)]] * 3),
+     "field 'similarities' holds numbers past 1e+06 either side of 0 (first at frame 2)"),  # 1e6 itself is kept
 ])
 def test_malformed_fields_are_named(tmp_path, field, value, message):
     """F-19: each of these crashed (TypeError, a pydantic traceback after the GA) or was silently kept."""
@@ -203,6 +205,8 @@ def test_the_smallest_matrices_and_the_fps_bounds_are_accepted():
         assert data(fps=fps).validate().fps == fps
     with pytest.raises(CookbotError, match="field 'fps' must be a positive number"):
         data(fps=0.0).validate()
+    extremes = np.array([[1e6, -1e6], [0.0, 0.0]])  # the similarity bound itself is kept, as the fps's is
+    assert data(2, 2, similarities=extremes).validate().similarities.tolist() == extremes.tolist()
 
 
 def test_validate_names_the_first_frame_that_is_not_finite():
