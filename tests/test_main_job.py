@@ -24,6 +24,7 @@ def test_broccoli_recipe_runs_in_the_sim_and_fires_when_the_sim_says_so(tmp_path
     truth = [e for e in events if e["event"] == "sim_truth"][-1]
     boiling, melted = truth["boiling_since"], truth["butter_melted_at"]
     assert boiling is not None and melted is not None
+    assert (boiling, melted) == (round(boiling, 6), round(melted, 6))  # to the microsecond, as clock times are
     assert 0 <= fired["water_boiling"] - boiling <= 5.0
     assert abs(fired["butter_melted"] - melted) <= 5.0
     burners = [e for e in events if e["event"] == "action" and e["device"] == "stove"]

@@ -306,6 +306,12 @@ class SimRobot:
         return self._start(together(self._pose("safe", "right"), self._pose("safe", "left")))
 
 
+def _moment(t: float | None) -> float | None:
+    """A ground truth's moment to the microsecond, as the journal's clock times (the simulated time is a sum of
+    steps, 457.4000000000355 s unrounded); None before it happens."""
+    return None if t is None else round(t, 6)
+
+
 class SimBackend:
     """The kitchen for a recipe: pot of water, pan with butter, a sieve of broccoli and a spatula.
 
@@ -333,15 +339,15 @@ class SimBackend:
         truth: dict = {"burners": dict(self.kitchen.power)}
         if c.water is not None:
             truth.update(water_temperature=round(c.water.temperature, 2), water_mass=round(c.water.mass, 4),
-                         boiling_since=c.water.boil_started_at, bubbles=round(c.water.bubbles, 3))
+                         boiling_since=_moment(c.water.boil_started_at), bubbles=round(c.water.bubbles, 3))
         if c.pan is not None:
             truth["pan_temperature"] = round(c.pan.temperature, 2)
         if c.butter is not None:
-            truth.update(butter_melted=round(c.butter.melted, 4), butter_melted_at=c.butter.melted_at)
+            truth.update(butter_melted=round(c.butter.melted, 4), butter_melted_at=_moment(c.butter.melted_at))
         if c.egg is not None:
-            truth.update(egg_white_opacity=round(c.egg.opacity, 4), egg_set_at=c.egg.set_at)
+            truth.update(egg_white_opacity=round(c.egg.opacity, 4), egg_set_at=_moment(c.egg.set_at))
         if c.onion is not None:
-            truth.update(onion_browning=round(c.onion.browning, 4), onion_cooked_at=c.onion.cooked_at)
+            truth.update(onion_browning=round(c.onion.browning, 4), onion_cooked_at=_moment(c.onion.cooked_at))
         if c.broccoli is not None:
             truth["broccoli_brightness"] = round(c.broccoli.brightness, 3)
         return truth
