@@ -498,6 +498,29 @@ def test_a_bad_log_is_one_line_before_the_model_loads(kitchen, tmp_path, read_on
         assert result.stderr.splitlines() == [f"cookbot: error: journal {log}: {message}"]
 
 
+def test_a_log_that_names_a_file_holding_something_else_is_refused_and_the_file_kept(kitchen, tmp_path):
+    """--log naming the recipe itself, its frames' index, a recognizer or any other file by mistake appended JSON
+    to it (the recipe then no longer read); a file that holds a journal, an empty one or /dev/null take the run."""
+    root, _, _ = kitchen
+    recipe = tmp_path / "the recipe.yaml"
+    recipe.write_text((root / "hour.yaml").read_text().replace("1h", "1s"))
+    for log in (recipe, root / "frames" / "frames.csv", ROOT / "weights" / "water_boiling.yaml",
+                ROOT / "weights" / "cookbot-sim.pt"):
+        before = log.read_bytes()
+        result = cli(*replay(kitchen, recipe, "--log", log))
+        assert result.returncode == 2 and result.stdout == "", result.stdout
+        assert result.stderr.splitlines() == [f"cookbot: error: journal {log}: this file holds something else (its "
+                                              f"first line is no journal event), which the run would append to; name a "
+                                              f"new file or an earlier journal"]
+        assert log.read_bytes() == before
+    empty = tmp_path / "empty.jsonl"
+    empty.touch()
+    for log in (tmp_path / "new.jsonl", tmp_path / "new.jsonl", empty, Path(os.devnull)):
+        assert cli(*replay(kitchen, recipe, "--log", log)).returncode == 0
+    assert [e["event"] for e in journal(tmp_path / "new.jsonl")].count("run_started") == 2
+    assert journal(empty)[0]["event"] == "run_started"
+
+
 @pytest.mark.parametrize("args", [
     ("--speed", "0"), ("--speed", "-1"), ("--speed", "nan"), ("--speed", "inf"),
     ("--camera-timeout", "0"), ("--camera-timeout", "-5"), ("--camera-timeout", "nan"), ("--seed", "-1")])

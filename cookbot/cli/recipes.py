@@ -239,8 +239,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                       help="replay: virtual seconds per real second, 1 for real time (default: as fast as possible)")
     run_.add_argument("--encoder", metavar="SPEC", help="override the recipe's encoder (" + ENCODER_HELP + ")")
     run_.add_argument("--log", type=Path, metavar="FILE.jsonl",
-                      help="append the run journal (JSON lines) here; checked, and locked against a second run, "
-                           "before anything loads")
+                      help="append the run journal (JSON lines) here: a new file, or one that holds journals; "
+                           "checked, and locked against a second run, before anything loads")
     run_.add_argument("--camera-timeout", type=positive, default=5.0, metavar="SECONDS",
                       help="a camera with no frame for this long is a fault, in seconds of the run's clock "
                            "(the sim's time, the recording's in a replay, /clock over ROS 2 with use_sim_time; "

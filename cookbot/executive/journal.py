@@ -20,6 +20,7 @@ import fcntl
 import json
 import math
 import os
+import stat
 import sys
 import threading
 import uuid
@@ -31,6 +32,25 @@ from cookbot.errors import CookbotError
 from cookbot.hal import Clock
 
 Listener = Callable[[dict], None]
+
+
+#: How much of an existing file's first line `_holds_a_journal` reads (a journal's first line is short).
+_FIRST_LINE_BYTES = 1 << 16
+
+
+def _holds_a_journal(path: Path, fd: int) -> bool:
+    """Whether the file open on ``fd`` may take a journal's lines: empty, not a regular file (``/dev/null``), or a
+    journal already, whose first line is a JSON event of a run. A recipe or a recognizer file named as the
+    ``--log`` by mistake is not, and appending would spoil it."""
+    status = os.fstat(fd)
+    if not stat.S_ISREG(status.st_mode) or status.st_size == 0:
+        return True
+    try:
+        with open(path, "rb") as file:
+            first = json.loads(file.readline(_FIRST_LINE_BYTES))
+    except (OSError, ValueError):
+        return False
+    return isinstance(first, dict) and {"event", "run", "t"} <= first.keys()
 
 
 class JournalFile:
@@ -63,6 +83,10 @@ class JournalFile:
             self.close()
             raise CookbotError(f"journal {self.path}: another cookbot run is writing it; "
                                f"wait for that run to end or choose another file") from None
+        if not self.created and not _holds_a_journal(self.path, self._fd):
+            self.close()
+            raise CookbotError(f"journal {self.path}: this file holds something else (its first line is no journal "
+                               f"event), which the run would append to; name a new file or an earlier journal")
 
     def write(self, line: str) -> None:
         """Append one whole line, or raise `OSError` leaving the file as it was (no half line at its end)."""
