@@ -193,6 +193,26 @@ def test_an_option_of_another_backend_is_refused_not_ignored(cookbot, args, opti
     assert result.stdout == ""
 
 
+@pytest.mark.parametrize("option, value", [("--name", ""), ("--name", "\x1b[2J"), ("--look-at", ""),
+                                           ("--look-at", "a\nb"), ("--look-at", "pot\u202e")])
+def test_a_recognizer_name_or_look_at_that_cannot_be_read_back_is_refused_before_the_fit(cookbot, tmp_path,
+                                                                                           option, value):
+    """An empty --look-at was a pydantic traceback after the GA; an escape sequence in --name was written into a
+    file that evaluate then refused (and repainted the terminal that showed it)."""
+    assert cookbot("synthesize", "--frames", "200", "--prompts", "6", "--out", "x.npz").returncode == 0
+    result = cookbot("calibrate", "--similarities", "x.npz", "--out", "r.yaml", f"{option}={value}")
+    assert _one_clean_error_line(result) == (f"cookbot calibrate: error: argument {option}: must be a name of "
+                                             f"printable characters, got {value!r} (see 'cookbot calibrate --help')")
+    assert not (tmp_path / "r.yaml").exists()
+
+
+def test_a_set_value_with_a_control_character_is_refused(cookbot):
+    """Files refuse control characters; a --set value went to the terminal raw (an escape cleared it)."""
+    result = cookbot("validate", ROOT / "recipes" / "broccoli.yaml", "--set", "burner=\x1b[2Jfront_left")
+    assert _one_clean_error_line(result) == ("cookbot validate: error: argument --set: 'burner=\\x1b[2Jfront_left' "
+                                             "holds a control or invisible character (see 'cookbot validate --help')")
+
+
 def test_a_model_that_fails_to_load_leaves_no_journal_behind(cookbot, tmp_path):
     """--log is opened and locked before the model loads (F-13), so a model that then failed to load left an
     empty journal; a file that was there before is kept as it was, even an empty one."""

@@ -23,6 +23,14 @@ def threshold(text: str) -> float:
     return value
 
 
+def printable_name(text: str) -> str:
+    """A name that goes into a file and onto terminals: not empty, and no control or invisible character (an escape
+    sequence would repaint the terminal, and YAML refuses most of them when the file is read back)."""
+    if not text or not text.isprintable():
+        raise argparse.ArgumentTypeError(f"must be a name of printable characters, got {text!r}")
+    return text
+
+
 def output_file(text: str) -> Path:
     """A file a command will write: checked before any work starts, so a typo or a read-only disk
     does not throw away a model load, a recording or a GA run."""

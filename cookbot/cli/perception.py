@@ -9,8 +9,8 @@ from pathlib import Path
 
 from cookbot.cli.options import (
     ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, add_encoding_options, add_input_options, figure_file,
-    frame_count, non_negative, non_negative_int, output_file, positive, positive_int, probability, stderr_console,
-    threshold,
+    frame_count, non_negative, non_negative_int, output_file, positive, positive_int, printable_name, probability,
+    stderr_console, threshold,
 )
 from cookbot.errors import CookbotError
 
@@ -221,8 +221,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                           "(default: ga)")
     cal.add_argument("--out", required=True, type=output_file, metavar="R.yaml",
                      help="recognizer file to write (replaced if it exists)")
-    cal.add_argument("--name", help="recognizer name (default: the output file's stem)")
-    cal.add_argument("--look-at", metavar="OBJECT",
+    cal.add_argument("--name", type=printable_name, help="recognizer name (default: the output file's stem)")
+    cal.add_argument("--look-at", type=printable_name, metavar="OBJECT",
                      help="what the camera watches for this recognizer, e.g. pot; a backend that can aim its "
                           "camera aims it there (default: none, the camera stays as it is)")
     cal.add_argument("--window", type=non_negative, default=3.0, metavar="SECONDS",

@@ -17,7 +17,9 @@ def _assignment(text: str) -> tuple[str, str]:
     """``NAME=VALUE`` for ``--set``; the value is read as the parameter's type when the recipe is loaded."""
     name, sep, value = text.partition("=")
     if not sep or not name:
-        raise argparse.ArgumentTypeError(f"'{text}' is not NAME=VALUE (e.g. --set burner=back_left)")
+        raise argparse.ArgumentTypeError(f"{text!r} is not NAME=VALUE (e.g. --set burner=back_left)")
+    if not text.isprintable():  # an escape sequence in a value would repaint the terminal that shows the steps
+        raise argparse.ArgumentTypeError(f"{text!r} holds a control or invisible character")
     return name, value
 
 
