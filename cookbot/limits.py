@@ -10,9 +10,9 @@ value that would hang, overflow or misfire at run time.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Annotated, Literal
+from typing import Annotated, Literal, get_args
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator
 
 #: The longest wait, timeout or averaging window, in seconds (24 h): longer is a typo, not a recipe.
 MAX_SECONDS = 24 * 3600.0
@@ -30,9 +30,36 @@ MAX_SIMILARITY = 1e6
 
 
 class Strict(BaseModel):
-    """Unknown fields are errors, values are frozen, and no float may be NaN or infinite."""
+    """Unknown fields are errors, values are frozen, no float may be NaN or infinite, and true or false is no
+    number (pydantic would read ``times: true`` as one stroke)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_truth_value_for_a_number(cls, value: object, info: ValidationInfo) -> object:
+        if _holds_a_truth_value(value):
+            kinds = _kinds(cls.model_fields[info.field_name].annotation)
+            if kinds & {int, float} and bool not in kinds:
+                raise ValueError("true and false are neither text nor numbers (quote them for text)" if str in kinds
+                                 else "true and false are not numbers")
+        return value
+
+
+def _holds_a_truth_value(value: object) -> bool:
+    """Whether ``value`` is true or false, or holds one in its lists and mappings (a model's own fields are
+    checked by that model)."""
+    if isinstance(value, bool):
+        return True
+    items = value.values() if isinstance(value, dict) else value if isinstance(value, (list, tuple)) else ()
+    return any(_holds_a_truth_value(item) for item in items)
+
+
+def _kinds(annotation: object) -> set:
+    """Every type a field's annotation names, however nested (``Strokes | None``, ``dict[str, list[float]]``),
+    and the types of a ``Literal``'s values (``Literal[1, -1]`` takes ints)."""
+    kinds = {annotation if isinstance(annotation, type) or get_args(annotation) else type(annotation)}
+    return kinds | {kind for part in get_args(annotation) for kind in _kinds(part)}
 
 
 #: A detection threshold on a scaled similarity: 0 < t <= 1.

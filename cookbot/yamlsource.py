@@ -283,7 +283,8 @@ def pydantic_problems(document: Document, location: Location, err: ValidationErr
             message = f"unknown field '{error['loc'][-1]}'"
         elif field_name:
             got = _written(document.data, where) if where in document.positions else error.get("input")
-            shown = repr(got) if len(repr(got)) <= 40 else repr(got)[:37] + "..."
+            shown = str(got).lower() if isinstance(got, bool) else repr(got)  # as YAML writes true and false
+            shown = shown if len(shown) <= 40 else shown[:37] + "..."
             if where in document.shown:
                 message += f" (got {document.shown[where]})"
             elif isinstance(got, (str, int, float, bool)) and error["type"] != "missing" and f"'{got}'" not in message:

@@ -80,6 +80,9 @@ def test_the_smallest_spec_and_prompt_are_accepted():
     assert Prompt(text="x", polarity=-1).text == "x"
     with pytest.raises(ValidationError):
         Prompt(text="", polarity=1)
+    for truth in (True, False):  # pydantic took true as +1 and false as 0, a polarity that is neither
+        with pytest.raises(ValidationError, match="true and false are not numbers"):
+            Prompt(text="x", polarity=truth)
 
 
 CREME = [Prompt(text="a crème brûlée", polarity=1), Prompt(text="a raw crème", polarity=-1)]

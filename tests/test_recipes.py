@@ -416,6 +416,12 @@ def test_a_parameter_is_read_as_its_type_at_the_edges_of_its_range():
         param_value("integer", "many")
     with pytest.raises(ValueError, match=r"^a number parameter takes a number \(got 'many'\)$"):
         param_value("number", "many")
+    # The text of a --set is read as YAML reads a number: no underscores, no digits beyond ASCII's.
+    for kind, text in (("integer", "1_000"), ("integer", "\u0663"), ("number", "\u0663.\u0665"), ("number", "1_0.5")):
+        with pytest.raises(ValueError, match=f"takes a (whole )?number \\(got '{text}'\\)$"):
+            param_value(kind, text)
+    with pytest.raises(ValueError, match="bad duration"):
+        param_value("duration", "\u0661\u0660s")
 
 
 def test_a_long_duration_is_read_to_its_end():

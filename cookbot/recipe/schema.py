@@ -30,7 +30,7 @@ from cookbot.hal.verbs import VERB_FIELDS, VERBS
 from cookbot.limits import MAX_SECONDS, Attempts, Passes, Probability, Seconds, Strict, Strokes
 
 _UNITS = {"ms": 0.001, "s": 1.0, "sec": 1.0, "min": 60.0, "h": 3600.0}
-_DURATION_PART = re.compile(r"\s*(\d+(?:\.\d+)?)\s*(ms|sec|s|min|h)\s*")
+_DURATION_PART = re.compile(r"\s*(\d+(?:\.\d+)?)\s*(ms|sec|s|min|h)\s*", re.ASCII)  # digits 0-9, as the schema's
 _DURATION_HINT = "a duration is a number with a unit, e.g. 90s, 3min, 1h 5min"
 
 
@@ -250,6 +250,8 @@ def param_value(kind: str, value: object) -> str | int | float:
             raise ValueError(f"a duration is 0 to 24 h (got {value!r})")
         return seconds
     try:
+        if isinstance(value, str) and not (value.isascii() and "_" not in value):
+            raise ValueError  # int() and float() read '1_000' and Arabic-Indic digits; a number in YAML is neither
         number = int(value) if kind == "integer" and isinstance(value, (int, str)) else float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{'an' if kind == 'integer' else 'a'} {kind} parameter takes "
