@@ -10,6 +10,17 @@ from cookbot.errors import CookbotError
 from cookbot.yamlsource import Document, SourceErrors, read_document
 
 
+def check_reachable(path: Path, what: str) -> None:
+    """Raise a one-line `CookbotError` unless ``path`` is there: ``no such {what}``, or why it cannot be reached
+    (a symlink loop, a folder without permission), which ``Path.exists`` would call missing."""
+    try:
+        path.stat()
+    except FileNotFoundError:
+        raise CookbotError(f"{path}: no such {what}") from None
+    except OSError as err:
+        raise CookbotError(f"{path}: cannot read the {what} ({err.strerror})") from None
+
+
 def read_versioned_yaml(path: str | Path, what: str, version_field: str, version: int) -> Document:
     """A YAML mapping (read by `read_document`) whose ``version_field`` is ``version``."""
     document = read_document(path, what)

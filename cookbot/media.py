@@ -25,6 +25,7 @@ import yaml
 from pydantic import ConfigDict
 
 from cookbot.errors import CookbotError
+from cookbot.files import check_reachable
 from cookbot.limits import FrameRate, Strict
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
@@ -326,8 +327,7 @@ def open_recording(path: str | Path, fps: float | None = None, topic: str | None
     """Open an image folder, a video file or a rosbag2 (folder, ``.mcap`` or ``.db3``; ``ros_distro``
     names the message definitions for a bag that stores none)."""
     path = Path(path)
-    if not path.exists():
-        raise CookbotError(f"{path}: no such recording")
+    check_reachable(path, "recording")
     if fps is not None and not fps > 0:
         raise CookbotError(f"{path}: the frame rate must be positive, got {fps}")
     if path.is_dir() and (path / "metadata.yaml").is_file():

@@ -153,6 +153,34 @@ def test_every_reader_refuses_a_pipe_at_once(tmp_path, reader):
         read(path)
 
 
+@pytest.mark.parametrize("reader", [*(set(READERS) - {"meta.yaml"}), "similarity file", "recording",
+                                    "a recipe's recognizer"])
+def test_every_reader_names_a_symlink_loop_in_one_line(tmp_path, reader):
+    """A recipe naming a recognizer behind a loop was a RuntimeError traceback; a similarity file or a recording
+    behind one was said not to exist."""
+    from cookbot.perception.similarity import load_similarities
+
+    others = {"similarity file": ("s.npz", load_similarities), "recording": ("recording", open_recording),
+              "a recipe's recognizer": ("w.yaml", None)}
+    name, read = {**READERS, **others}[reader]
+    path = tmp_path / name
+    path.parent.mkdir(exist_ok=True)
+    path.symlink_to(path.with_name("other"))
+    path.with_name("other").symlink_to(path)
+    if read is None:
+        recipe = tmp_path / "r.yaml"
+        recipe.write_text(f"name: r\nencoder: openclip:cookbot-sim\nrecognizers: {{w: {name}}}\n"
+                          f"steps: [{{wait_until: {{recognizer: w}}}}]\n")
+        with pytest.raises(SourceErrors, match=re.escape(f"{recipe}:3:15: recognizer 'w': {path}: cannot read the "
+                                                         f"recognizer file (Too many levels of symbolic links)")):
+            load_recipe(recipe)
+        return
+    with pytest.raises(CookbotError) as raised:
+        read(path)
+    assert re.fullmatch(f"{re.escape(str(path))}: cannot read the [a-z -]+ \\(Too many levels of symbolic links\\)",
+                        str(raised.value)), str(raised.value)
+
+
 def _refusal(tmp_path, reader: str, content: bytes):
     """Where ``reader`` of `READERS` read ``content`` from, and the `SourceErrors` it refused it with."""
     name, read = READERS[reader]

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from cookbot.errors import CookbotError
-from cookbot.files import atomic_output
+from cookbot.files import atomic_output, check_reachable
 from cookbot.limits import MAX_FPS, MAX_SIMILARITY, check_box
 
 
@@ -127,8 +127,7 @@ def _texts(fields: dict[str, np.ndarray], name: str, path: Path, ndim: int) -> n
 def load_similarities(path: str | Path) -> SimilarityData:
     """Read and validate a similarity file; every problem is one `CookbotError` line naming the field."""
     path = Path(path)
-    if not path.exists():
-        raise CookbotError(f"{path}: no such similarity file")
+    check_reachable(path, "similarity file")
     if not path.is_file():  # a folder, or a pipe whose read would wait for a writer
         raise CookbotError(f"{path}: not a file (a folder, pipe, socket or device); a similarity file is a .npz")
     try:
