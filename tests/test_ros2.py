@@ -73,6 +73,89 @@ def test_bad_configs_name_the_line_and_field(tmp_path, body, where, message):
         str(raised.value)
 
 
+#: A config with one burner, which each case below adds to.
+BURNER = "cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\n"
+#: A robot with a right arm of one joint only.
+RIGHT_ARM = "arms:\n  right: {joints: [j], trajectory_action: /t, gripper_action: /g"
+NOT_A_ROS_NAME = ("not a ROS 2 name: words of letters, digits and _ (not starting with a digit) between single "
+                  "slashes, e.g. /stove/front_left")
+NO_SAFE_POSE = ("has no 'safe' pose, where the safe stop moves it (every arm with a pose needs one, and every arm "
+                "with an ik_service)")
+ZEROS = "[0, 0, 0, 0, 0, 0, 0]"
+
+
+@pytest.mark.parametrize("body, line", [
+    # An object's topic under objects_topics (rclpy refused it only as the run started, with a traceback).
+    (BURNER + "objects_topics: /kitchen/objects\nobjects: {1x: [0, 0, 0]}\n",
+     f"4:11: objects.1x: '/kitchen/objects/1x', its topic under objects_topics, is {NOT_A_ROS_NAME}"),
+    (BURNER + "objects_topics: /kitchen/objects\nobjects: {pan two: [0, 0, 0]}\n",
+     f"4:11: objects.pan two: '/kitchen/objects/pan two', its topic under objects_topics, is {NOT_A_ROS_NAME}"),
+    (BURNER + "objects_topics: /kitchen/objects\nobjects: {'': [0, 0, 0]}\n",
+     f"4:11: objects.: '/kitchen/objects/', its topic under objects_topics, is {NOT_A_ROS_NAME}"),
+    # The heartbeat's timer (an OverflowError in create_timer, or a core kept busy beating).
+    (BURNER + "heartbeat: {period: 1.0e10}\n", "3:13: heartbeat.period: Input should be less than 30 (got '1.0e10')"),
+    (BURNER + "heartbeat: {period: 1e300, dead_man: 60}\n",
+     "3:13: heartbeat.period: Input should be less than 30 (got '1e300')"),
+    (BURNER + "heartbeat: {period: 1e-9, dead_man: 1e-8}\n",
+     "3:13: heartbeat.period: Input should be greater than or equal to 0.01 (got '1e-9')"),
+    (BURNER + "heartbeat: {dead_man: 61}\n", "3:13: heartbeat.dead_man: Input should be less than or equal to 60 "
+                                             "(got 61)"),
+    # Burners: a name copied from another (topic or service), and 'all', which recipes take for every burner.
+    ("cookbot_robot: 1\nstove:\n  front_left: {interface: topic, name: /stove/front_left/power}\n"
+     "  front_right: {interface: topic, name: /stove/front_left/power}\n",
+     "4:35: stove.front_right.name: '/stove/front_left/power' is burner front_left's already: each burner needs a "
+     "topic or service of its own"),
+    ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: /stove/a}\n  b: {interface: service, name: /stove/a}\n",
+     "4:27: stove.b.name: '/stove/a' is burner a's already: each burner needs a topic or service of its own"),
+    ("cookbot_robot: 1\nstove: {all: {interface: topic, name: /x}}\n",
+     "2:9: stove.all: 'all' stands for every burner in a recipe's stove step: name this burner otherwise"),
+    # An arm a recipe can move and the safe stop could not.
+    (BURNER + f"poses:\n  tuck: {{right: {ZEROS}}}\n", f"3:1: poses: the right arm {NO_SAFE_POSE}"),
+    (BURNER + f"poses:\n  tuck: {{right: {ZEROS}, left: {ZEROS}}}\n  safe: {{right: {ZEROS}}}\n",
+     f"5:3: poses.safe: the left arm {NO_SAFE_POSE}"),
+    (BURNER + RIGHT_ARM + "}\nik_service: /compute_ik\n", f"1:1: poses: the right arm {NO_SAFE_POSE}"),
+    # True and false are no numbers; and numbers a controller would take, clearly wrong.
+    (BURNER + "heartbeat: {period: true}\n", "3:13: heartbeat.period: true and false are not numbers (got true)"),
+    (BURNER + "server_timeout: true\n", "3:1: server_timeout: true and false are not numbers (got true)"),
+    (BURNER + "goal_timeout: true\n", "3:1: goal_timeout: true and false are not numbers (got true)"),
+    (BURNER + "goal_timeout: 1e300\n", "3:1: goal_timeout: Input should be less than or equal to 86400 (got '1e300')"),
+    (BURNER + RIGHT_ARM + ", gripper_effort: -50}\n",
+     "4:67: arms.right.gripper_effort: Input should be greater than 0 (got -50)"),
+    (BURNER + RIGHT_ARM + ", gripper_open: 1e300}\n",
+     "4:67: arms.right.gripper_open: Input should be less than or equal to 1 (got '1e300')"),
+    (BURNER + RIGHT_ARM + ", gripper_closed: 0.1}\n",
+     "4:67: arms.right.gripper_closed: must be less than gripper_open, 0.08 m (got 0.1)"),
+    (BURNER + RIGHT_ARM.replace("[j]", "[j, k, j]") + "}\n", "4:26: arms.right.joints.2: 'j' is named twice"),
+    (BURNER + RIGHT_ARM.replace("[j]", "[j, '']") + "}\n",
+     "4:23: arms.right.joints.1: String should have at least 1 character (got '')"),
+    (BURNER + "head: {pivot: [0, 0, 1], joints: [pan, pan]}\n", "3:40: head.joints.1: 'pan' is named twice"),
+])
+def test_a_config_that_would_fail_only_once_running_is_one_line_naming_its_field(tmp_path, body, line):
+    """Each of these passed the check and failed, or misbehaved, only as the backend started or the step came."""
+    path = tmp_path / "robot.yaml"
+    path.write_text(body)
+    with pytest.raises(SourceErrors) as raised:
+        load_robot_config(path)
+    assert str(raised.value) == f"{path}:{line}"
+
+
+def test_a_config_at_every_limit_loads(tmp_path):
+    """The bounds are inclusive where documented: a period of 0.01 s beside a dead man of 60 s, a gripper that
+    opens 1 m from 0 with 1000 N, a goal of 24 h; object names that make topics; a stove-only robot needs no
+    'safe' pose, since no recipe can move its arms."""
+    path = tmp_path / "robot.yaml"
+    path.write_text(BURNER + "heartbeat: {period: 0.01, dead_man: 60}\ngoal_timeout: 86400\nserver_timeout: 60\n"
+                    + RIGHT_ARM + ", gripper_open: 1, gripper_closed: 0, gripper_effort: 1000}\n"
+                    "ik_service: /compute_ik\nposes: {safe: {right: [0]}}\n"
+                    "objects_topics: /kitchen/objects\nobjects: {pan_2: [0, 0, 0]}\n")
+    config = load_robot_config(path)
+    assert (config.heartbeat.period, config.arms["right"].gripper_open, config.goal_timeout) == (0.01, 1, 86400)
+    path.write_text(BURNER + "objects: {1x: [0, 0, 0]}\n")  # no topic is made of it
+    assert load_robot_config(path).vocabulary().objects == ("1x",)
+    for shipped in (EXAMPLE, Path(__file__).resolve().parents[1] / "sim" / "ros2_robot.yaml"):
+        assert set(load_robot_config(shipped).poses["safe"]) == {"left", "right"}
+
+
 @pytest.fixture(scope="module")
 def typestore():
     pytest.importorskip("rosbags")
@@ -108,6 +191,33 @@ def test_a_recipe_is_checked_against_the_robot_config_s_names_before_a_ros2_run(
                              timeout=120)
     assert (missing.returncode, missing.stderr) == (2, "cookbot: error: --backend ros2 needs --config ROBOT.yaml "
                                                        "(see docs/ros2.md)\n")
+
+
+def test_a_robot_step_the_config_s_arms_cannot_do_is_refused_at_its_line_before_a_ros2_run(tmp_path):
+    """A pose the config gives for the other arm only, a pick without an ik_service and an arm the robot lacks
+    failed only when the step was reached, after the wait before it; `validate --backend ros2` and `run` refuse
+    them at their lines, and a pose the config gives for the step's arm passes."""
+    recipe = tmp_path / "arms.yaml"
+    recipe.write_text("name: t\nsteps:\n  - stove: {burner: a, power: high}\n  - wait: 10min\n"
+                      "  - robot: {do: move, pose: tuck, arm: left}\n  - robot: {do: pick, object: pot}\n"
+                      "  - robot: {do: move, pose: safe, arm: left}\n")
+    both, right = tmp_path / "both.yaml", tmp_path / "right.yaml"
+    both.write_text(BURNER + f"poses:\n  tuck: {{right: {ZEROS}}}\n  safe: {{right: {ZEROS}, left: {ZEROS}}}\n"
+                             "objects: {pot: [0.6, 0.2, 0.9]}\n")
+    right.write_text(BURNER + RIGHT_ARM + "}\nposes: {safe: {right: [0]}, tuck: {right: [0]}}\n"
+                                          "ik_service: /compute_ik\nobjects: {pot: [0.6, 0.2, 0.9]}\n")
+    on_both = [f"{recipe}:5:23: the ros2 backend has no pose 'tuck' for the left arm (known for it: safe)",
+               f"{recipe}:6:13: the ros2 backend cannot pick without inverse kinematics: its robot config names no "
+               f"ik_service"]
+    on_right = [f"{recipe}:5:35: the ros2 backend has no left arm (known: right)",
+                f"{recipe}:7:35: the ros2 backend has no left arm (known: right)"]
+    cases = [("validate", both, on_both), ("validate", right, on_right)]
+    if all(importlib.util.find_spec(module) for module in ("rclpy", "control_msgs")):  # run looks for ROS 2 first
+        cases.append(("run", both, on_both))
+    for command, config, expected in cases:
+        result = subprocess.run([sys.executable, "-m", "cookbot.cli", command, str(recipe), "--backend", "ros2",
+                                 "--config", str(config)], capture_output=True, text=True, timeout=120)
+        assert (result.returncode, result.stderr.splitlines()) == (2, expected), result.stderr
 
 
 def test_trajectory_is_smooth_within_velocity_and_survives_cdr(typestore):

@@ -187,7 +187,7 @@ class Vocabulary:
     only fail when the step is reached: burners, objects (to pick, place into, pour into, stir, look
     at), arm poses, the items it can set out in the kitchen (a recipe's ``needs:``) and those it sets
     out without one, the item that sets out each object (one not named is always there), the item
-    another is set out in (the egg in the pan), and what else the camera can look at."""
+    another is set out in (the egg in the pan), what else the camera can look at, and what the arms can do."""
 
     burners: tuple[str, ...]
     objects: tuple[str, ...]
@@ -197,6 +197,10 @@ class Vocabulary:
     set_out_by: Mapping[str, str] = field(default_factory=dict)
     set_out_in: Mapping[str, str] = field(default_factory=dict)
     sights: tuple[str, ...] = ()
+    #: Each arm the robot has and the poses it has for that arm; None: both arms, every pose for each.
+    arm_poses: Mapping[str, tuple[str, ...]] | None = None
+    #: Whether it reaches objects (to pick, place into, pour into, stir), which needs inverse kinematics.
+    cartesian: bool = True
 
 
 @runtime_checkable

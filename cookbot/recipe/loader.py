@@ -198,10 +198,28 @@ def resources(step: Step) -> set[str]:
 _OBJECT_FIELDS = ("object", "into", "target")
 
 
+def _check_arm(document: Document, step: RobotStep, location: Location, vocabulary: Vocabulary,
+               backend: str) -> None:
+    """Refuse a step on an arm the robot lacks, in a pose it has for the other arm only, or at an object it
+    cannot reach without inverse kinematics: each would fail only when the step is reached."""
+    command, arms = step.robot, vocabulary.arm_poses
+    if arms is not None and command.arm not in arms:
+        document.problem(location + ("robot", "arm"), f"the {backend} backend has no {command.arm} arm "
+                                                      f"(known: {', '.join(arms)})")
+    elif any(getattr(command, name) is not None for name in _OBJECT_FIELDS) and not vocabulary.cartesian:
+        document.problem(location + ("robot", "do"), f"the {backend} backend cannot {command.do} without inverse "
+                                                     f"kinematics: its robot config names no ik_service")
+    elif arms is not None and command.pose in vocabulary.poses and command.pose not in arms[command.arm]:
+        document.problem(location + ("robot", "pose"), f"the {backend} backend has no pose '{command.pose}' for "
+                                                       f"the {command.arm} arm (known for it: "
+                                                       f"{', '.join(arms[command.arm])})")
+
+
 def _check_names(document: Document, step: Step, location: Location, vocabulary: Vocabulary, backend: str,
                  kitchen: Sequence[str], specs: dict[str, RecognizerSpec]) -> None:
-    """Refuse a burner, object or pose the backend does not have, or an object the ``kitchen`` it sets out
-    (the recipe's ``needs:``, or the backend's own) lacks, at validate time rather than when reached."""
+    """Refuse a burner, object or pose the backend does not have, a step its arms cannot do (`_check_arm`), or
+    an object the ``kitchen`` it sets out (the recipe's ``needs:``, or the backend's own) lacks, at validate
+    time rather than when reached."""
     named: list[tuple[Location, str, str, tuple[str, ...]]] = []
     if isinstance(step, StoveStep) and step.stove.burner != "all":
         named.append((("stove", "burner"), "burner", step.stove.burner, vocabulary.burners))
@@ -211,6 +229,7 @@ def _check_names(document: Document, step: Step, location: Location, vocabulary:
                 named.append((("robot", name), "object", getattr(step.robot, name), vocabulary.objects))
         if step.robot.pose is not None:
             named.append((("robot", "pose"), "pose", step.robot.pose, vocabulary.poses))
+        _check_arm(document, step, location, vocabulary, backend)
     sights = (*vocabulary.objects, *vocabulary.sights)
     for where, recognizer in _watched(step):
         watch = step.wait_until if isinstance(step, WaitUntilStep) else step.repeat
@@ -272,7 +291,7 @@ def _check_recognizers(document: Document, recipe: Recipe, base: Path) -> dict[s
             document.problem(("encoder",), str(err))
     specs: dict[str, RecognizerSpec] = {}
     for name, relative in recipe.recognizers.items():
-        file = (base / relative).resolve()
+        file = base / relative
         try:
             spec = load_recognizer(file)
         except CookbotError as err:  # one line, or a `SourceErrors` line per problem in the recognizer file

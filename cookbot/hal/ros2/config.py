@@ -15,7 +15,7 @@ from pydantic import AfterValidator, Field, ValidationError, ValidationInfo, fie
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from cookbot.hal import ARM_JOINTS, Vocabulary
-from cookbot.limits import Strict
+from cookbot.limits import MAX_SECONDS, Strict
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
 #: A ROS 2 name: absolute, private (``~/``) or relative, of tokens that do not start with a digit.
@@ -35,6 +35,35 @@ RosName = Annotated[str, AfterValidator(_ros_name)]
 #: The longest wait for a ROS 2 server or driver, in s: no longer than the safe stop waits for the
 #: burners' off (`cookbot.executive.run.SAFE_STOVE_SECONDS`), so the stove's own timeout ends it first.
 MAX_SERVER_TIMEOUT = 60.0
+#: The shortest heartbeat period, in s: a hundred beats a second is more than any dead man's switch needs, and
+#: shorter keeps a core busy beating.
+MIN_HEARTBEAT_PERIOD = 0.01
+#: The longest a stove driver may leave the heat on after the last heartbeat, in s: as long as the safe stop
+#: waits for the burners' off (`cookbot.executive.run.SAFE_STOVE_SECONDS`); longer is heat nobody controls.
+MAX_DEAD_MAN = 60.0
+#: The widest a gripper may open, in m: no kitchen gripper opens a metre; more is millimetres written as metres.
+MAX_GRIPPER_OPENING = 1.0
+#: The most force a gripper may close with, in N (the PR2's squeezes with 50): more would crush what it holds.
+MAX_GRIPPER_EFFORT = 1000.0
+
+
+def _refuse(title: str, problems: list[tuple[tuple, str, object]]) -> None:
+    """Raise each ``(loc, message, value)`` at its own place under the field being checked, all at once."""
+    if problems:
+        raise ValidationError.from_exception_data(title, [
+            InitErrorDetails(type=PydanticCustomError("robot_config", message), loc=loc, input=value)
+            for loc, message, value in problems])
+
+
+def _each_once(joints: list[str]) -> list[str]:
+    """A joint named twice would be refused by its controller only when the arm first moves."""
+    _refuse("joints", [((index,), f"'{name}' is named twice", name) for index, name in enumerate(joints)
+                       if name in joints[:index]])
+    return joints
+
+
+#: Joint names in controller order: none empty, each once.
+Joints = Annotated[list[Annotated[str, Field(min_length=1)]], AfterValidator(_each_once)]
 
 
 class Camera(Strict):
@@ -48,8 +77,8 @@ class Head(Strict):
     """The head's FollowJointTrajectory controller (pan, tilt), to aim the camera at what a step looks at."""
 
     trajectory_action: RosName = "/head_traj_controller/follow_joint_trajectory"
-    joints: list[str] = Field(default_factory=lambda: ["head_pan_joint", "head_tilt_joint"], min_length=2,
-                              max_length=2)
+    joints: Joints = Field(default_factory=lambda: ["head_pan_joint", "head_tilt_joint"], min_length=2,
+                           max_length=2)
     pivot: list[float] = Field(min_length=3, max_length=3,
                                description="[x, y, z] the head pans and tilts about, in the base frame")
 
@@ -58,11 +87,19 @@ class Arm(Strict):
     """One arm's controllers: control_msgs FollowJointTrajectory and GripperCommand actions."""
 
     trajectory_action: RosName
-    joints: list[str] = Field(min_length=1)
+    joints: Joints = Field(min_length=1)
     gripper_action: RosName
-    gripper_open: float = 0.08  # m
-    gripper_closed: float = 0.0
-    gripper_effort: float = 50.0  # N
+    gripper_open: float = Field(default=0.08, gt=0, le=MAX_GRIPPER_OPENING)  # m
+    gripper_closed: float = Field(default=0.0, ge=0, lt=MAX_GRIPPER_OPENING)
+    gripper_effort: float = Field(default=50.0, gt=0, le=MAX_GRIPPER_EFFORT)  # N
+
+    @model_validator(mode="after")
+    def _closes_narrower_than_it_opens(self) -> Arm:
+        """A pick closes to gripper_closed and takes a gripper that got there for one that grasped nothing."""
+        if self.gripper_closed >= self.gripper_open:
+            _refuse(type(self).__name__, [(("gripper_closed",), f"must be less than gripper_open, "
+                                                                f"{self.gripper_open:g} m", self.gripper_closed)])
+        return self
 
 
 def _pr2_arm(side: str) -> Arm:
@@ -86,8 +123,9 @@ class Heartbeat(Strict):
     """Published while a run is alive; a stove driver switches off when it stops (the dead-man contract)."""
 
     topic: RosName = "/cookbot/heartbeat"
-    period: float = Field(default=0.5, gt=0)
-    dead_man: float = Field(default=2.0, gt=0, description="s of silence after which the driver must cut the heat")
+    period: float = Field(default=0.5, ge=MIN_HEARTBEAT_PERIOD, lt=MAX_DEAD_MAN / 2)
+    dead_man: float = Field(default=2.0, gt=0, le=MAX_DEAD_MAN,
+                            description="s of silence after which the driver must cut the heat")
 
     @model_validator(mode="after")
     def _dead_man_outlasts_beats(self) -> Heartbeat:
@@ -117,14 +155,15 @@ class RobotConfig(Strict):
     head: Head | None = Field(default=None, description="aims the camera at a recognizer's look_at object")
     arms: dict[Literal["left", "right"], Arm] = Field(default_factory=lambda: {"left": _pr2_arm("l"),
                                                                                 "right": _pr2_arm("r")})
-    poses: dict[str, dict[Literal["left", "right"], list[float]]] = Field(default_factory=dict)
+    # ik_service before poses, objects_topics before objects: their checks read them.
     ik_service: RosName | None = Field(default=None,
                                        description="moveit_msgs GetPositionIK service for Cartesian targets")
-    objects: dict[str, Annotated[list[float], AfterValidator(_position)]] = Field(
-        default_factory=dict, description="name -> [x, y, z] in the base frame, for pick and place")
+    poses: dict[str, dict[Literal["left", "right"], list[float]]] = Field(default_factory=dict, validate_default=True)
     objects_topics: RosName | None = Field(
         default=None, description="prefix of geometry_msgs/PointStamped topics (PREFIX/NAME) where perception "
                                   "says where each object is now; 'objects' holds until one arrives")
+    objects: dict[str, Annotated[list[float], AfterValidator(_position)]] = Field(
+        default_factory=dict, description="name -> [x, y, z] in the base frame, for pick and place")
     stove: dict[str, Burner] = Field(min_length=1)
     heartbeat: Heartbeat = Heartbeat()
     use_sim_time: bool = False
@@ -132,7 +171,7 @@ class RobotConfig(Strict):
         default=None, description="std_msgs/String JSON of a simulator's truth, journalled as sim_truth")
     server_timeout: float = Field(default=5.0, gt=0, le=MAX_SERVER_TIMEOUT,
                                   description="s to wait for each action server, service or stove driver")
-    goal_timeout: float = Field(default=60.0, gt=0, description="s for a goal to finish")
+    goal_timeout: float = Field(default=60.0, gt=0, le=MAX_SECONDS, description="s for a goal to finish")
 
     @field_validator("poses")
     @classmethod
@@ -141,19 +180,67 @@ class RobotConfig(Strict):
         if "arms" not in info.data:  # their problems are reported
             return poses
         arms = info.data["arms"]
-        mismatches = [
-            InitErrorDetails(type=PydanticCustomError("pose", _mismatch(arm, arms, len(angles))), loc=(name, arm),
-                             input=angles)
-            for name, pose in poses.items() for arm, angles in pose.items()
-            if arm not in arms or len(angles) != len(arms[arm].joints)]
-        if mismatches:
-            raise ValidationError.from_exception_data(cls.__name__, mismatches)
+        _refuse(cls.__name__, [((name, arm), _mismatch(arm, arms, len(angles)), angles)
+                               for name, pose in poses.items() for arm, angles in pose.items()
+                               if arm not in arms or len(angles) != len(arms[arm].joints)])
         return poses
+
+    @field_validator("poses")
+    @classmethod
+    def _safe_for_every_arm_that_moves(cls, poses: dict[str, dict[str, list[float]]],
+                                       info: ValidationInfo) -> dict[str, dict[str, list[float]]]:
+        """The safe stop moves every arm to 'safe': one a recipe can move (an arm with a pose, or any arm where
+        an ik_service reaches Cartesian targets) and that has none would stay where the fault left it."""
+        if "arms" not in info.data or "ik_service" not in info.data:  # their problems are reported
+            return poses
+        cartesian, safe = info.data["ik_service"] is not None, poses.get("safe", {})
+        moving = [arm for arm in info.data["arms"] if cartesian or any(arm in pose for pose in poses.values())]
+        _refuse(cls.__name__, [(("safe",) if "safe" in poses else (), f"the {arm} arm has no 'safe' pose, where the "
+                                f"safe stop moves it (every arm with a pose needs one, and every arm with an "
+                                f"ik_service)", safe) for arm in moving if arm not in safe])
+        return poses
+
+    @field_validator("objects")
+    @classmethod
+    def _objects_name_their_topics(cls, objects: dict[str, list[float]],
+                                   info: ValidationInfo) -> dict[str, list[float]]:
+        """Under objects_topics each object's position comes on PREFIX/NAME: rclpy would refuse a topic that
+        is no ROS 2 name only as the backend starts, with a traceback."""
+        prefix = info.data.get("objects_topics")
+        problems = []
+        for name in objects if prefix is not None else ():
+            try:
+                _ros_name(f"{prefix}/{name}")
+            except ValueError as err:
+                problems.append(((name,), f"'{prefix}/{name}', its topic under objects_topics, is {err}", name))
+        _refuse(cls.__name__, problems)
+        return objects
+
+    @field_validator("stove")
+    @classmethod
+    def _burners_apart(cls, stove: dict[str, Burner]) -> dict[str, Burner]:
+        """Each burner on a name of its own (one copied from the burner above would switch that one), and none
+        called 'all', which a recipe's stove step takes for every burner."""
+        problems, owners = [], {}
+        for burner, drive in stove.items():
+            if burner == "all":
+                problems.append(((burner,), "'all' stands for every burner in a recipe's stove step: name this "
+                                            "burner otherwise", burner))
+            if drive.name in owners:
+                problems.append(((burner, "name"), f"'{drive.name}' is burner {owners[drive.name]}'s already: each "
+                                                   f"burner needs a topic or service of its own", drive.name))
+            owners.setdefault(drive.name, burner)
+        _refuse(cls.__name__, problems)
+        return stove
 
     def vocabulary(self) -> Vocabulary:
         """The names a recipe may use on this robot, checked before a run moves anything: its burners, the
-        objects it knows positions of (to handle and to look at) and its poses."""
-        return Vocabulary(burners=tuple(self.stove), objects=tuple(self.objects), poses=tuple(self.poses))
+        objects it knows positions of (to handle and to look at), its poses, each arm's, and whether it
+        reaches Cartesian targets."""
+        return Vocabulary(burners=tuple(self.stove), objects=tuple(self.objects), poses=tuple(self.poses),
+                          arm_poses={arm: tuple(name for name, pose in self.poses.items() if arm in pose)
+                                     for arm in self.arms},
+                          cartesian=self.ik_service is not None)
 
 
 def load_robot_config(path: str | Path) -> RobotConfig:
