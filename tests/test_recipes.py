@@ -533,6 +533,9 @@ def test_validate_run_and_graph_take_set_from_the_command_line(tmp_path, cookbot
     assert malformed.returncode == 2 and "'blanch' is not NAME=VALUE" in malformed.stderr
     drawn = cookbot("graph", "params.yaml", "--set", "burner=back_right", "--set", "blanch=90s")
     assert drawn.returncode == 0 and '"1. stove back_right high"' in drawn.stdout and '"2. wait 90s"' in drawn.stdout
+    twice = cookbot("validate", "params.yaml", "--set", "blanch=2min", "--set", "blanch=5min")  # the last won
+    assert (twice.returncode, twice.stderr) == (2, "cookbot: error: --set blanch is given twice ('2min', then "
+                                                   "'5min'): give it once\n")
 
 
 LOOPS_RECIPE = """name: loops

@@ -24,7 +24,13 @@ def _assignment(text: str) -> tuple[str, str]:
 
 
 def _params(args: argparse.Namespace) -> dict[str, str]:
-    return dict(args.set or [])
+    """Each ``--set`` as name -> text; a name set twice is refused, not decided by its last value."""
+    params: dict[str, str] = {}
+    for name, value in args.set or []:
+        if name in params:
+            raise CookbotError(f"--set {name} is given twice ({params[name]!r}, then {value!r}): give it once")
+        params[name] = value
+    return params
 
 
 def _vocabulary(args: argparse.Namespace):

@@ -318,7 +318,11 @@ def _params(document: Document, declared: object,
             overrides: dict[str, str]) -> tuple[dict[str, Param], dict[str, object], dict[str, str]]:
     """The parameters declared, each one's value and where that value comes from (for messages): its
     default, or its ``--set`` override read as its type; `_BROKEN` for one whose declaration is wrong."""
+    if declared is None:  # 'params:' with nothing under it
+        declared = {}
     if not isinstance(declared, dict):
+        document.problem(("params",), "params: a mapping of each parameter's name to its type and default (e.g. "
+                                      "blanch: {type: duration, default: 3min})")
         declared = {}
     for name in [name for name in declared if not re.fullmatch(PARAM_NAME, str(name))]:
         document.problem(("params", name), f"params: '{name}' cannot be a parameter's name (a letter or _, then "
@@ -347,6 +351,27 @@ def _params(document: Document, declared: object,
     return params, values, origins
 
 
+def _looks_like_a_reference(value: object) -> bool:
+    """Whether ``value`` is meant as a ``$name``: one word starting with ``$`` (``${burner}`` and ``$pose `` too,
+    which would otherwise be taken as written; a confirm's ``$5 tip?`` is text)."""
+    return isinstance(value, str) and value.startswith("$") and len(value.split()) == 1
+
+
+def _only_in_steps(document: Document, data: object, location: Location) -> None:
+    """Refuse a ``$name`` outside the steps (a recipe's name, needs, recognizers): only steps are substituted,
+    so it would be taken as written and ``--set`` would change nothing."""
+    if isinstance(data, dict):
+        for key, value in data.items():
+            if _looks_like_a_reference(key):
+                document.problem(location + (key,), f"'{key}': parameters are used in steps only")
+            _only_in_steps(document, value, location + (key,))
+    elif isinstance(data, list):
+        for index, value in enumerate(data):
+            _only_in_steps(document, value, location + (index,))
+    elif _looks_like_a_reference(data):
+        document.problem(location, f"'{data}': parameters are used in steps only")
+
+
 def _substituted(document: Document, data: object, values: dict[str, object], origins: dict[str, str],
                  location: Location) -> object:
     """``data`` with every ``$name`` value replaced by parameter ``name``'s; an unknown name is a problem. A
@@ -356,12 +381,16 @@ def _substituted(document: Document, data: object, values: dict[str, object], or
     if isinstance(data, list):
         return [_substituted(document, value, values, origins, location + (index,))
                 for index, value in enumerate(data)]
-    if not isinstance(data, str) or not re.fullmatch(PARAM_REFERENCE, data):
+    if not _looks_like_a_reference(data):
         return data
+    if not re.fullmatch(PARAM_REFERENCE, data):
+        document.problem(location, f"'{data}' is no parameter reference: write $name, its name a letter or _, then "
+                                   f"letters, digits or _")
+        return _BROKEN
     if data[1:] not in values:
         known = f"declared: {', '.join(values)}" if values else "declare it under 'params'"
         document.problem(location, f"unknown parameter '{data}' ({known})")
-        return data
+        return _BROKEN  # its step is not checked further: 'bad duration $blanch' would say the same again
     if data[1:] in origins:
         document.shown[location] = data + origins[data[1:]]
     return values[data[1:]]
@@ -380,6 +409,7 @@ def load_recipe(path: str | Path, vocabulary: Vocabulary | None = None, backend:
         raise SourceErrors(document.problems)
     declared, values, origins = _params(document, data.get("params", {}), params or {})
     header = {key: value for key, value in data.items() if key not in ("steps", "params")}
+    _only_in_steps(document, header, ())
     steps = _steps(document, _substituted(document, data.get("steps"), values, origins, ("steps",)), ("steps",))
     try:
         recipe = Recipe.model_validate({**header, "steps": _PLACEHOLDER})
