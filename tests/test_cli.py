@@ -206,6 +206,15 @@ def test_a_recognizer_name_or_look_at_that_cannot_be_read_back_is_refused_before
     assert not (tmp_path / "r.yaml").exists()
 
 
+@pytest.mark.parametrize("value", ["nan", "inf", "-5"])
+def test_evaluate_refuses_a_t_data_that_is_no_moment(cookbot, value):
+    """--t-data nan was judged 't_diff = nan s (late)', and --json then printed NaN, which is not JSON."""
+    result = cookbot("evaluate", ROOT / "weights" / "butter_melted.yaml", "--similarities",
+                     ROOT / "tests" / "data" / "butter_melting_0.npz", "--t-data", value, "--json")
+    assert _one_clean_error_line(result) == (f"cookbot evaluate: error: argument --t-data: must be a finite number "
+                                             f">= 0, got {value} (see 'cookbot evaluate --help')")
+
+
 def test_a_set_value_with_a_control_character_is_refused(cookbot):
     """Files refuse control characters; a --set value went to the terminal raw (an escape cleared it)."""
     result = cookbot("validate", ROOT / "recipes" / "broccoli.yaml", "--set", "burner=\x1b[2Jfront_left")

@@ -94,9 +94,10 @@ def positive(text: str) -> float:
 
 
 def non_negative(text: str) -> float:
+    """A finite number of 0 or more (a window, a moment in a recording): NaN compares as nothing, inf as no limit."""
     value = float(text)
-    if not value >= 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
     return value
 
 

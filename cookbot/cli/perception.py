@@ -258,7 +258,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                     "another (or the checkpoint file of one of your own).")
     ev.add_argument("recognizer", type=Path, metavar="R.yaml", help="recognizer file from 'cookbot calibrate'")
     add_input_options(ev, with_prompts=False)
-    ev.add_argument("--t-data", type=float, metavar="SECONDS",
+    ev.add_argument("--t-data", type=non_negative, metavar="SECONDS",
                     help="annotated end of the state change (default: the file's t_data, if any)")
     ev.add_argument("--plot", type=figure_file, metavar="OUT.png",
                     help="draw raw value, average, sigmoid, detection and t_data, as the paper's figures "
