@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -44,13 +45,15 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
 
     A failure (a full disk, Ctrl-C) leaves the old file, or none, never a
     half-written one, and removes the temporary file; one that the system
-    reports (no space, no permission) is a one-line `CookbotError`.
+    reports (no space, no permission) is a one-line `CookbotError`. A symbolic link is followed: the file it
+    points at is replaced, as a plain write would, not the link (which a recipe may point through).
     """
     path = Path(path)
-    partial = path.with_name(path.name + ".partial")
+    target = Path(os.path.realpath(path))
+    partial = target.with_name(target.name + ".partial")
     try:
         yield partial
-        partial.replace(path)
+        partial.replace(target)
     except BaseException as err:
         partial.unlink(missing_ok=True)
         if isinstance(err, OSError):

@@ -143,6 +143,20 @@ def test_a_file_that_cannot_be_written_whole_is_one_line_and_leaves_nothing(cook
     assert set(tmp_path.iterdir()) == before
 
 
+def test_an_output_through_a_symbolic_link_replaces_the_file_it_points_at(cookbot, tmp_path):
+    """calibrate --out LINK replaced the link with a file, and the recognizer the link pointed at, which a recipe
+    may name, kept its old weights."""
+    (tmp_path / "recognizers").mkdir()
+    cookbot("synthesize", "--frames", "200", "--prompts", "6", "--out", "s.npz")
+    assert cookbot("calibrate", "--similarities", "s.npz", "--method", "all", "--out", "recognizers/w.yaml",
+                   "--name", "old").returncode == 0
+    (tmp_path / "link.yaml").symlink_to("recognizers/w.yaml")
+    assert cookbot("calibrate", "--similarities", "s.npz", "--method", "one", "--out", "link.yaml",
+                   "--name", "new").returncode == 0
+    assert (tmp_path / "link.yaml").is_symlink() and "name: new" in (tmp_path / "recognizers" / "w.yaml").read_text()
+    assert sorted(p.name for p in (tmp_path / "recognizers").iterdir()) == ["w.yaml"]  # no .partial left
+
+
 def test_an_output_that_is_a_pipe_or_names_no_picture_format_is_refused_before_any_work(cookbot, tmp_path):
     import os
 
