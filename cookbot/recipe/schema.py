@@ -105,6 +105,12 @@ class RobotCommand(Strict):
         return {name: getattr(self, name) for name in VERBS[self.do].fields if getattr(self, name) is not None}
 
 
+def _policy_has_a_limit(command: Strict, limited: bool, limits: str = "'timeout'") -> None:
+    """Refuse an ``on_timeout`` written where nothing can time out: the policy it names would never apply."""
+    if "on_timeout" in command.model_fields_set and not limited:
+        raise ValueError(f"'on_timeout' goes with {limits}")
+
+
 class WaitUntilCommand(Strict):
     """Wait until a recognizer says the state has been reached."""
 
@@ -114,6 +120,11 @@ class WaitUntilCommand(Strict):
                                                                         "default: the recognizer's look_at")
     timeout: Timeout | None = None
     on_timeout: Literal["abort", "continue"] = "abort"
+
+    @model_validator(mode="after")
+    def _limited(self) -> WaitUntilCommand:
+        _policy_has_a_limit(self, self.timeout is not None)
+        return self
 
 
 class RepeatCommand(Strict):
@@ -141,6 +152,8 @@ class RepeatCommand(Strict):
             extra += ["read"] if "read" in self.model_fields_set else []
             if extra:
                 raise ValueError(f"'{extra[0]}' goes with 'until'")
+        _policy_has_a_limit(self, self.timeout is not None or self.until is not None and self.max is not None,
+                            "'timeout', or with 'max' and 'until'")
         return self
 
 
@@ -157,6 +170,11 @@ class ConfirmCommand(Strict):
     message: str = Field(min_length=1, description="what the operator is asked to do")
     timeout: Timeout | None = None
     on_timeout: Literal["abort", "continue"] = "abort"
+
+    @model_validator(mode="after")
+    def _limited(self) -> ConfirmCommand:
+        _policy_has_a_limit(self, self.timeout is not None)
+        return self
 
 
 class OnFailure(Strict):
