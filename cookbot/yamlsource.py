@@ -216,7 +216,11 @@ class Document:
         return value
 
     def problem(self, location: Location, message: str) -> None:
+        """Note a problem at the line of ``location``; one about a value the file does not write itself (a
+        ``$name``) says where that value comes from, unless the message shows it already."""
         line, column = nearest(self.positions, location)
+        if location in self.shown and "(got " not in message:
+            message += f" (got {self.shown[location]})"
         self.problems.append(Problem(self.file, line, column, message))
 
 

@@ -523,6 +523,23 @@ def test_one_wrong_parameter_declaration_leaves_the_others_and_their_steps_check
         f"{path}:9:36: robot.times: Input should be greater than or equal to 1 (got $strokes, whose default is 0)"]
 
 
+def test_a_name_the_backend_lacks_says_where_its_value_came_from(tmp_path):
+    """A burner that --set or a default misspelt was reported at the step with no word of either."""
+    from cookbot.hal.sim.backend import VOCABULARY
+
+    path = tmp_path / "params.yaml"
+    path.write_text(PARAMS_RECIPE)
+    known = "(known: front_left, front_right, back_left, back_right)"
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, VOCABULARY, "sim", {"burner": "front_leftt"})
+    assert str(err.value) == (f"{path}:7:13: the sim backend has no burner 'front_leftt' {known} "
+                              f"(got $burner from --set burner=front_leftt)")
+    path.write_text(PARAMS_RECIPE.replace("default: front_left", "default: back_leftt"))
+    with pytest.raises(SourceErrors) as err:
+        load_recipe(path, VOCABULARY, "sim")
+    assert str(err.value).endswith(f"no burner 'back_leftt' {known} (got $burner, whose default is 'back_leftt')")
+
+
 def test_validate_run_and_graph_take_set_from_the_command_line(tmp_path, cookbot):
     (tmp_path / "params.yaml").write_text(PARAMS_RECIPE)
     checked = cookbot("validate", "params.yaml", "--set", "blanch=forever")
