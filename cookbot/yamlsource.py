@@ -151,6 +151,13 @@ def _line_column(text: str, index: int) -> tuple[int, int]:
     return text.count("\n", 0, index) + 1, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
+def _yaml_word(value: object) -> str:
+    """What YAML read a plain value as, in its own words (``null``, ``true``, ``a number``)."""
+    if value is None or isinstance(value, bool):
+        return "null" if value is None else str(value).lower()
+    return "a number" if isinstance(value, (int, float)) else f"a {type(value).__name__}"
+
+
 class Document:
     """Plain data from YAML nodes, with the 1-based line and column of every key and item."""
 
@@ -189,6 +196,9 @@ class Document:
                 if not isinstance(key_node, yaml.ScalarNode):
                     raise _Refused("a key must be a plain value", key_node.start_mark)
                 key = self._scalar(loader, key_node)
+                if not isinstance(key, str):  # every key cookbot reads is a name: null, true or 1 is a slip
+                    raise _Refused(f"a key must be text, not {_yaml_word(key)}; write it in quotes if it is a "
+                                   f"name ('{key_node.value}')", key_node.start_mark)
                 if key in result:
                     first_line = self.positions[location + (key,)][0]
                     raise _Refused(f"duplicate key '{key}' (first at line {first_line})", key_node.start_mark)
@@ -281,6 +291,8 @@ def pydantic_problems(document: Document, location: Location, err: ValidationErr
     """
     for error in err.errors():
         message = error["msg"].removeprefix("Value error, ")
+        if error["type"] == "model_type":  # pydantic's names the class ("or instance of StoveCommand")
+            message = "Input should be a mapping of its fields"
         where = location + tuple(error["loc"])
         field_name = ".".join(str(part) for part in error["loc"])
         if error["type"] == "extra_forbidden":

@@ -76,7 +76,7 @@ def test_every_key_and_item_has_its_line_and_column(tmp_path):
 characters = st.characters(blacklist_characters="\x85\u2028\u2029")
 scalars = st.one_of(st.none(), st.booleans(), st.integers(-10 ** 30, 10 ** 30),
                     st.floats(allow_nan=True, allow_infinity=True), st.text(characters, max_size=20))
-keys = st.one_of(st.text(characters, max_size=10), st.integers(-1000, 1000))
+keys = st.text(characters, max_size=10)  # a key that is no text is refused (test_hostile.py: UNREADABLE)
 documents = st.recursive(scalars, lambda inner: st.one_of(st.lists(inner, max_size=4),
                                                           st.dictionaries(keys, inner, max_size=4)), max_leaves=20)
 
