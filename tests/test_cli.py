@@ -207,6 +207,14 @@ def test_an_option_of_another_backend_is_refused_not_ignored(cookbot, args, opti
     assert result.stdout == ""
 
 
+@pytest.mark.parametrize("method, option", [("one", "--generations"), ("all", "--seed"), ("one", "--population"),
+                                            ("all", "--tournament-size")])
+def test_a_genetic_algorithm_setting_for_another_method_is_refused_not_ignored(cookbot, method, option):
+    result = cookbot("calibrate", "--similarities", "x.npz", "--out", "r.yaml", "--method", method, option, "7")
+    assert _one_clean_error_line(result) == (f"cookbot calibrate: error: {option} is read with --method ga only, "
+                                             f"and this one is {method} (see 'cookbot calibrate --help')")
+
+
 @pytest.mark.parametrize("option, value", [("--name", ""), ("--name", "\x1b[2J"), ("--look-at", ""),
                                            ("--look-at", "a\nb"), ("--look-at", "pot\u202e")])
 def test_a_recognizer_name_or_look_at_that_cannot_be_read_back_is_refused_before_the_fit(cookbot, tmp_path,

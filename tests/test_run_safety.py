@@ -498,6 +498,15 @@ def test_a_bad_log_is_one_line_before_the_model_loads(kitchen, tmp_path, read_on
         assert result.stderr.splitlines() == [f"cookbot: error: journal {log}: {message}"]
 
 
+def test_two_recordings_for_the_same_waits_are_refused_not_decided_by_the_last(kitchen):
+    root, hour, _ = kitchen
+    frames = root / "frames"
+    result = cli("run", hour, "--frames", frames, "--frames", frames)
+    assert (result.returncode, result.stdout) == (2, "")
+    assert result.stderr.splitlines() == [f"cookbot: error: --frames {frames} and --frames {frames} are both for "
+                                          f"every wait_until: give one"]
+
+
 def test_a_log_that_names_a_file_holding_something_else_is_refused_and_the_file_kept(kitchen, tmp_path):
     """--log naming the recipe itself, its frames' index, a recognizer or any other file by mistake appended JSON
     to it (the recipe then no longer read); a file that holds a journal, an empty one or /dev/null take the run."""

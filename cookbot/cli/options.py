@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 
@@ -21,6 +22,22 @@ def threshold(text: str) -> float:
     if not 0.0 < value <= 1.0:
         raise argparse.ArgumentTypeError(f"must be above 0 and at most 1, got {text}")
     return value
+
+
+def refusing_options_of_another(parser: argparse.ArgumentParser, command: Callable[[argparse.Namespace], int],
+                                choice: str, readers: Mapping[str, str]) -> Callable[[argparse.Namespace], int]:
+    """``command``, run only once no option is given that only another value of ``--{choice}`` reads (``readers``:
+    each such option's dest -> that value): a ``--seed`` a replay ignores, or GA settings for ``--method one``,
+    is a user's mistake (a forgotten ``--backend sim``), not something to ignore without a word."""
+    def checked(args: argparse.Namespace) -> int:
+        chosen = getattr(args, choice)
+        for dest, reader in readers.items():
+            if getattr(args, dest) != parser.get_default(dest) and chosen != reader:
+                given = f"this one is {chosen}" if chosen else "none is given"
+                parser.error(f"--{dest.replace('_', '-')} is read with --{choice} {reader} only, and {given}")
+        return command(args)
+
+    return checked
 
 
 def printable_name(text: str) -> str:

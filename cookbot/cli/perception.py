@@ -10,7 +10,7 @@ from pathlib import Path
 from cookbot.cli.options import (
     ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, add_encoding_options, add_input_options, figure_file,
     frame_count, non_negative, non_negative_int, output_file, positive, positive_int, printable_name, probability,
-    stderr_console, threshold,
+    refusing_options_of_another, stderr_console, threshold,
 )
 from cookbot.errors import CookbotError
 
@@ -236,19 +236,23 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     cal.add_argument("--threshold", type=threshold, default=0.8,
                      help="averaged scaled similarity at which the state counts as reached (default: 0.8)")
     cal.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
-    ga = cal.add_argument_group("genetic algorithm (defaults: the paper's)")
-    ga.add_argument("--seed", type=non_negative_int, default=0, help="random seed; same seed, same weights (default: 0)")
-    ga.add_argument("--population", type=positive_int, default=300, help="individuals (default: 300)")
-    ga.add_argument("--generations", type=non_negative_int, default=300, help="generations (default: 300)")
-    ga.add_argument("--crossover-probability", type=probability, default=0.5, help="cxBlend rate (default: 0.5)")
-    ga.add_argument("--blend-alpha", type=non_negative, default=0.5, help="cxBlend alpha (default: 0.5)")
-    ga.add_argument("--mutation-probability", type=probability, default=0.2,
-                    help="mutGaussian rate per individual (default: 0.2)")
-    ga.add_argument("--mutation-sigma", type=non_negative, default=0.1, help="mutGaussian sigma (default: 0.1)")
-    ga.add_argument("--gene-mutation-probability", type=probability, default=0.2,
-                    help="mutGaussian indpb, per gene (default: 0.2)")
-    ga.add_argument("--tournament-size", type=positive_int, default=5, help="selTournament size (default: 5)")
-    cal.set_defaults(run=_calibrate)
+    ga = cal.add_argument_group("genetic algorithm, --method ga only (defaults: the paper's)")
+    ga_options = [
+        ga.add_argument("--seed", type=non_negative_int, default=0,
+                        help="random seed; same seed, same weights (default: 0)"),
+        ga.add_argument("--population", type=positive_int, default=300, help="individuals (default: 300)"),
+        ga.add_argument("--generations", type=non_negative_int, default=300, help="generations (default: 300)"),
+        ga.add_argument("--crossover-probability", type=probability, default=0.5, help="cxBlend rate (default: 0.5)"),
+        ga.add_argument("--blend-alpha", type=non_negative, default=0.5, help="cxBlend alpha (default: 0.5)"),
+        ga.add_argument("--mutation-probability", type=probability, default=0.2,
+                        help="mutGaussian rate per individual (default: 0.2)"),
+        ga.add_argument("--mutation-sigma", type=non_negative, default=0.1, help="mutGaussian sigma (default: 0.1)"),
+        ga.add_argument("--gene-mutation-probability", type=probability, default=0.2,
+                        help="mutGaussian indpb, per gene (default: 0.2)"),
+        ga.add_argument("--tournament-size", type=positive_int, default=5, help="selTournament size (default: 5)"),
+    ]
+    cal.set_defaults(run=refusing_options_of_another(cal, _calibrate, "method",
+                                                     {option.dest: "ga" for option in ga_options}))
 
     ev = commands.add_parser(
         "evaluate", help="run a recognizer over a recording and report when it fires",

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
-    ENCODER_HELP, add_recording_options, figure_file, non_negative_int, positive,
+    ENCODER_HELP, add_recording_options, figure_file, non_negative_int, positive, refusing_options_of_another,
 )
 from cookbot.errors import CookbotError
 
@@ -46,22 +46,9 @@ def _vocabulary(args: argparse.Namespace):
     return None
 
 
-#: The options that one backend alone reads, by their dest: given with another they would be ignored unsaid.
+#: The run options that one backend alone reads, by their dest: given with another they would be ignored.
 _BACKEND_OF_OPTION = {"frames": "replay", "fps": "replay", "topic": "replay", "ros_distro": "replay",
                       "speed": "replay", "seed": "sim", "gui": "sim", "config": "ros2"}
-
-
-def _refusing_other_backends_options(parser: argparse.ArgumentParser, command):
-    """``command``, run only once no option of a backend other than the chosen one is given (a ``--seed`` or
-    ``--config`` that a replay would ignore is a user's mistake, e.g. a forgotten ``--backend``)."""
-    def checked(args: argparse.Namespace) -> int:
-        for dest, backend in _BACKEND_OF_OPTION.items():
-            if dest in args and getattr(args, dest) != parser.get_default(dest) and args.backend != backend:
-                chosen = f"this one is {args.backend}" if args.backend else "none is given"
-                parser.error(f"--{dest.replace('_', '-')} is read with --backend {backend} only, and {chosen}")
-        return command(args)
-
-    return checked
 
 
 def _config_path(args: argparse.Namespace) -> Path:
@@ -128,7 +115,7 @@ def _replay_backend(args: argparse.Namespace, loaded):
             raise CookbotError(f"{path}: the recording holds no frames")
         return recording
 
-    default, recordings = None, {}
+    default, recordings, given = None, {}, {}
     for entry in args.frames or []:
         name, sep, path = entry.partition("=")
         if sep and name in loaded.recipe.recognizers:
@@ -137,7 +124,11 @@ def _replay_backend(args: argparse.Namespace, loaded):
             raise CookbotError(f"--frames {entry}: '{name}' is not a recognizer of this recipe "
                                f"({', '.join(loaded.recipe.recognizers) or 'it has none'})")
         else:
-            default = opened(entry)
+            name, default = None, opened(entry)
+        if name in given:  # the last would win unsaid
+            which = f"recognizer '{name}'" if name else "every wait_until"
+            raise CookbotError(f"--frames {given[name]} and --frames {entry} are both for {which}: give one")
+        given[name] = entry
     return ReplayBackend(recordings, default, speed=args.speed)
 
 
@@ -260,7 +251,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                            "operator confirms each with Enter on this terminal or, with --backend ros2, through "
                            "the /cookbot/operator/answer service")
     _add_set(run_)
-    run_.set_defaults(run=_refusing_other_backends_options(run_, _run))
+    run_.set_defaults(run=refusing_options_of_another(run_, _run, "backend", _BACKEND_OF_OPTION))
 
     val = commands.add_parser("validate", help="check recipes and report every error as file:line:column",
                               description="Check recipes without running them: every error is reported, "
@@ -271,7 +262,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                           "ros2: the robot config's); 'cookbot run' checks them too, before anything moves")
     val.add_argument("--config", type=Path, metavar="ROBOT.yaml", help="ros2: the robot config (docs/ros2.md)")
     _add_set(val)
-    val.set_defaults(run=_refusing_other_backends_options(val, _validate))
+    val.set_defaults(run=refusing_options_of_another(val, _validate, "backend", {"config": "ros2"}))
 
     gr = commands.add_parser("graph", help="draw a recipe's compiled state machine",
                              description="Print the compiled state machine as Mermaid or Graphviz dot.")
