@@ -39,6 +39,17 @@ def read_versioned_yaml(path: str | Path, what: str, version_field: str, version
     return document
 
 
+def output_target(path: str | Path) -> Path:
+    """The file a write to ``path`` replaces: the one a symbolic link points at (a recipe may name it through the
+    link), else ``path`` itself; a link that loops is a one-line `CookbotError`."""
+    try:
+        return Path(os.path.realpath(path, strict=True))
+    except FileNotFoundError:  # a new file, or a link to one not made yet
+        return Path(os.path.realpath(path))
+    except OSError as err:
+        raise CookbotError(f"{path}: cannot write it ({err.strerror})") from None
+
+
 @contextmanager
 def atomic_output(path: str | Path) -> Iterator[Path]:
     """A temporary path beside ``path`` to write to; it replaces ``path`` only if the block succeeds.
@@ -48,8 +59,7 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
     reports (no space, no permission) is a one-line `CookbotError`. A symbolic link is followed: the file it
     points at is replaced, as a plain write would, not the link (which a recipe may point through).
     """
-    path = Path(path)
-    target = Path(os.path.realpath(path))
+    path, target = Path(path), output_target(path)
     partial = target.with_name(target.name + ".partial")
     try:
         yield partial

@@ -9,7 +9,8 @@ value that would hang, overflow or misfire at run time.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import functools
+from collections.abc import Callable, Sequence
 from typing import Annotated, Literal, get_args
 
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator
@@ -30,36 +31,54 @@ MAX_SIMILARITY = 1e6
 
 
 class Strict(BaseModel):
-    """Unknown fields are errors, values are frozen, no float may be NaN or infinite, and true or false is no
-    number (pydantic would read ``times: true`` as one stroke)."""
+    """Unknown fields are errors, values are frozen, no float may be NaN or infinite, and a number is written as
+    YAML writes one (`_as_yaml_writes_numbers`)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     @field_validator("*", mode="before")
     @classmethod
-    def _no_truth_value_for_a_number(cls, value: object, info: ValidationInfo) -> object:
-        if _holds_a_truth_value(value):
-            kinds = _kinds(cls.model_fields[info.field_name].annotation)
-            if kinds & {int, float} and bool not in kinds:
-                raise ValueError("true and false are neither text nor numbers (quote them for text)" if str in kinds
-                                 else "true and false are not numbers")
+    def _as_yaml_writes_numbers(cls, value: object, info: ValidationInfo) -> object:
+        """Where a number goes, true and false are none, and a quoted one is ASCII digits without ``_``: pydantic
+        would read ``times: true`` as one stroke and ``times: "1_0"`` as ten, which YAML does not."""
+        kinds = _kinds(cls.model_fields[info.field_name].annotation)
+        if not kinds & {int, float} or bool in kinds:
+            return value
+        if _holds(value, lambda item: isinstance(item, bool)):
+            raise ValueError("true and false are neither text nor numbers (quote them for text)" if str in kinds
+                             else "true and false are not numbers")
+        if str not in kinds and _holds(value, _a_number_to_python_only):
+            raise ValueError("a number is written in the digits 0 to 9, without '_'")
         return value
 
 
-def _holds_a_truth_value(value: object) -> bool:
-    """Whether ``value`` is true or false, or holds one in its lists and mappings (a model's own fields are
-    checked by that model)."""
-    if isinstance(value, bool):
+def _a_number_to_python_only(item: object) -> bool:
+    """Whether ``item`` is text that Python reads as a number and YAML does not: ``'1_000'``, Arabic-Indic or
+    full-width digits."""
+    if not isinstance(item, str) or item.isascii() and "_" not in item:
+        return False
+    try:
+        float(item)
+    except ValueError:
+        return False
+    return True
+
+
+def _holds(value: object, test: Callable[[object], bool]) -> bool:
+    """Whether ``value`` passes ``test``, or holds an item that does in its lists and mappings (a model's own
+    fields are checked by that model)."""
+    if test(value):
         return True
     items = value.values() if isinstance(value, dict) else value if isinstance(value, (list, tuple)) else ()
-    return any(_holds_a_truth_value(item) for item in items)
+    return any(_holds(item, test) for item in items)
 
 
-def _kinds(annotation: object) -> set:
+@functools.cache
+def _kinds(annotation: object) -> frozenset:
     """Every type a field's annotation names, however nested (``Strokes | None``, ``dict[str, list[float]]``),
     and the types of a ``Literal``'s values (``Literal[1, -1]`` takes ints)."""
     kinds = {annotation if isinstance(annotation, type) or get_args(annotation) else type(annotation)}
-    return kinds | {kind for part in get_args(annotation) for kind in _kinds(part)}
+    return frozenset(kinds.union(*(_kinds(part) for part in get_args(annotation))))
 
 
 #: A detection threshold on a scaled similarity: 0 < t <= 1.

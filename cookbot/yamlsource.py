@@ -151,13 +151,6 @@ def _line_column(text: str, index: int) -> tuple[int, int]:
     return text.count("\n", 0, index) + 1, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
-def _yaml_word(value: object) -> str:
-    """What YAML read a plain value as, in its own words (``null``, ``true``, ``a number``)."""
-    if value is None or isinstance(value, bool):
-        return "null" if value is None else str(value).lower()
-    return "a number" if isinstance(value, (int, float)) else f"a {type(value).__name__}"
-
-
 class Document:
     """Plain data from YAML nodes, with the 1-based line and column of every key and item."""
 
@@ -196,9 +189,9 @@ class Document:
                 if not isinstance(key_node, yaml.ScalarNode):
                     raise _Refused("a key must be a plain value", key_node.start_mark)
                 key = self._scalar(loader, key_node)
-                if not isinstance(key, str):  # every key cookbot reads is a name: null, true or 1 is a slip
-                    raise _Refused(f"a key must be text, not {_yaml_word(key)}; write it in quotes if it is a "
-                                   f"name ('{key_node.value}')", key_node.start_mark)
+                if key is None or isinstance(key, bool):  # '~:' or 'yes:' for a name; a number may label something
+                    raise _Refused(f"a key must be text, not {str(key).lower() if key is not None else 'null'}; write "
+                                   f"it in quotes if it is a name ('{key_node.value}')", key_node.start_mark)
                 if key in result:
                     first_line = self.positions[location + (key,)][0]
                     raise _Refused(f"duplicate key '{key}' (first at line {first_line})", key_node.start_mark)
@@ -301,9 +294,9 @@ def pydantic_problems(document: Document, location: Location, err: ValidationErr
             got = _written(document.data, where) if where in document.positions else error.get("input")
             shown = str(got).lower() if isinstance(got, bool) else repr(got)  # as YAML writes true and false
             shown = shown if len(shown) <= 40 else shown[:37] + "..."
-            if where in document.shown:
-                message += f" (got {document.shown[where]})"
-            elif isinstance(got, (str, int, float, bool)) and error["type"] != "missing" and f"'{got}'" not in message:
+            if (where not in document.shown  # `Document.problem` says where a $name's value came from
+                    and isinstance(got, (str, int, float, bool)) and error["type"] != "missing"
+                    and f"'{got}'" not in message):
                 message += f" (got {shown})"
             message = f"{field_name}: {message}"
         document.problem(where, message)

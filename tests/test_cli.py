@@ -155,6 +155,16 @@ def test_an_output_through_a_symbolic_link_replaces_the_file_it_points_at(cookbo
                    "--name", "new").returncode == 0
     assert (tmp_path / "link.yaml").is_symlink() and "name: new" in (tmp_path / "recognizers" / "w.yaml").read_text()
     assert sorted(p.name for p in (tmp_path / "recognizers").iterdir()) == ["w.yaml"]  # no .partial left
+    # A link into a folder that does not exist, or one that loops, is refused before the fit, as a path is.
+    (tmp_path / "dangling.yaml").symlink_to("nowhere/w.yaml")
+    (tmp_path / "loop.yaml").symlink_to("again.yaml")
+    (tmp_path / "again.yaml").symlink_to("loop.yaml")
+    for link, why in (("dangling.yaml", f"folder {tmp_path / 'nowhere'} does not exist"),
+                      ("loop.yaml", "cannot write it (Too many levels of symbolic links)")):
+        result = cookbot("calibrate", "--similarities", "s.npz", "--out", link)
+        assert _one_clean_error_line(result) == (f"cookbot calibrate: error: argument --out: {link}: {why} "
+                                                 f"(see 'cookbot calibrate --help')")
+        assert (tmp_path / link).is_symlink()
 
 
 def test_an_output_that_is_a_pipe_or_names_no_picture_format_is_refused_before_any_work(cookbot, tmp_path):

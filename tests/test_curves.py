@@ -4,7 +4,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cookbot.errors import CookbotError
-from cookbot.perception.curves import EDGE_TOLERANCE, SimilarityCurves, check_window, moving_average, spans, window_starts
+from cookbot.perception.curves import (
+    EDGE_TOLERANCE, SimilarityCurves, check_window, moving_average, spans, window_starts,
+)
 from cookbot.perception.similarity import SimilarityData
 
 
@@ -152,7 +154,6 @@ def test_the_least_range_that_scales_is_the_smallest_normal_float():
     tiny = np.finfo(np.float64).tiny
     low = np.array([0.0, 0.0, 0.0, 5.0])
     assert spans(low, np.array([tiny, np.nextafter(tiny, 0), 0.0, 5.0])).tolist() == [True, False, False, False]
-    assert np.isfinite(1.0 / tiny)
 
 
 @pytest.mark.parametrize("window", [-1e-9, -0.5, -3.0])

@@ -129,7 +129,6 @@ UNREADABLE = {
     "base 60": (b"a: 1:30\n", "1:4: '1:30' is not allowed: YAML 1.1 reads it as 90 (base 60), YAML 1.2 as text"),
     "null key": (b"a: 1\n~: 2\n", "2:1: a key must be text, not null; write it in quotes if it is a name ('~')"),
     "true key": (b"a: {true: 2}\n", "1:5: a key must be text, not true; write it in quotes if it is a name ('true')"),
-    "number key": (b"a: {1: 2}\n", "1:5: a key must be text, not a number; write it in quotes if it is a name ('1')"),
 }
 
 

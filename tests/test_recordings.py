@@ -339,3 +339,12 @@ def test_a_bag_file_without_its_folders_metadata_says_so(tmp_path):
     with pytest.raises(CookbotError, match=r"fake.db3: not a readable rosbag2 \(a .db3 file is read from its bag "
                                            r"folder, which must hold the bag's metadata.yaml\)"):
         open_recording(tmp_path / "fake.db3")
+
+
+def test_a_recordings_own_fields_keep_number_keys(tmp_path):
+    """meta.yaml's other fields are kept as their writer left them, a map of labels by frame number too (a key
+    that is null or true is refused, as in every file)."""
+    write_folder(cooking_frames(3), tmp_path / "rec", fps=10.0, t_data=0.1)
+    meta = tmp_path / "rec" / "meta.yaml"
+    meta.write_text(meta.read_text() + "labels: {0: cold, 2: boiling}\n")
+    assert open_recording(tmp_path / "rec").t_data == 0.1

@@ -498,6 +498,38 @@ def test_a_bad_log_is_one_line_before_the_model_loads(kitchen, tmp_path, read_on
         assert result.stderr.splitlines() == [f"cookbot: error: journal {log}: {message}"]
 
 
+def test_a_discarded_journal_is_removed_only_if_this_open_made_it_and_nothing_was_written(tmp_path):
+    """`JournalFile.discard` (a run that fails before it starts): the empty file it made goes; one written to,
+    one that was there before, and another file put in its place since stay; a file already gone is no error."""
+    made = JournalFile(tmp_path / "made.jsonl")
+    assert os.stat(made.path).st_mode & 0o777 == 0o644 & ~_umask()  # readable by all, written by its owner
+    made.discard()
+    assert not made.path.exists()
+    written = JournalFile(tmp_path / "written.jsonl")
+    written.write('{"t": 0.0, "run": "r", "event": "run_started"}\n')
+    written.discard()
+    assert written.path.read_text().startswith('{"t": 0.0')
+    (tmp_path / "before.jsonl").touch()
+    before = JournalFile(tmp_path / "before.jsonl")
+    before.discard()
+    assert before.path.exists()
+    replaced = JournalFile(tmp_path / "replaced.jsonl")
+    replaced.path.unlink()
+    replaced.path.touch()  # another, empty file now under the name
+    replaced.discard()
+    assert replaced.path.exists()
+    gone = JournalFile(tmp_path / "gone.jsonl")
+    gone.path.unlink()
+    gone.discard()  # never raises
+    assert not gone.path.exists()
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def test_two_recordings_for_the_same_waits_are_refused_not_decided_by_the_last(kitchen):
     root, hour, _ = kitchen
     frames = root / "frames"
@@ -528,6 +560,15 @@ def test_a_log_that_names_a_file_holding_something_else_is_refused_and_the_file_
         assert cli(*replay(kitchen, recipe, "--log", log)).returncode == 0
     assert [e["event"] for e in journal(tmp_path / "new.jsonl")].count("run_started") == 2
     assert journal(empty)[0]["event"] == "run_started"
+    # A journal's first line, however long (a parameter's long default), and one of a journal from before lines had
+    # "wall" and "run", are a journal's.
+    long = tmp_path / "long.jsonl"
+    long.write_text(json.dumps({"t": 0.0, "wall": "2026-12-21T20:44:30.487Z", "run": "0da6b825d0a2",
+                                "event": "run_started", "params": {"note": "x" * 70000}}) + "\n")
+    old = tmp_path / "old.jsonl"
+    old.write_text('{"t": 0.0, "event": "run_started", "recipe": "r.yaml"}\n')
+    for log in (long, old):
+        JournalFile(log).close()
 
 
 @pytest.mark.parametrize("args", [

@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import unicodedata
 from collections.abc import Callable, Mapping
 from pathlib import Path
+
+from cookbot.errors import CookbotError
+from cookbot.files import output_target
 
 
 def probability(text: str) -> float:
@@ -40,10 +44,15 @@ def refusing_options_of_another(parser: argparse.ArgumentParser, command: Callab
     return checked
 
 
+def hides_characters(text: str) -> bool:
+    """Whether ``text`` holds a control character (an escape sequence would repaint the terminal that shows it,
+    and YAML refuses most of them) or an invisible one (a zero-width space, a right-to-left override)."""
+    return any(unicodedata.category(character) in ("Cc", "Cf", "Zl", "Zp") for character in text)
+
+
 def printable_name(text: str) -> str:
-    """A name that goes into a file and onto terminals: not empty, and no control or invisible character (an escape
-    sequence would repaint the terminal, and YAML refuses most of them when the file is read back)."""
-    if not text or not text.isprintable():
+    """A name that goes into a file and onto terminals: not empty, nothing hidden (`hides_characters`)."""
+    if not text.strip() or hides_characters(text):
         raise argparse.ArgumentTypeError(f"must be a name of printable characters, got {text!r}")
     return text
 
@@ -52,14 +61,19 @@ def output_file(text: str) -> Path:
     """A file a command will write: checked before any work starts, so a typo or a read-only disk
     does not throw away a model load, a recording or a GA run."""
     path = Path(text)
-    if path.is_dir():
+    try:
+        target = output_target(path)  # what is written: the file a link points at
+    except CookbotError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+    if target.is_dir():
         raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
-    if path.exists() and not path.is_file():  # written by renaming a new file onto it, which would replace the node
+    if target.exists() and not target.is_file():  # written by renaming a new file onto it, which would replace it
         raise argparse.ArgumentTypeError(f"{text} is a device, pipe or socket, not a file")
-    folder = path.parent
+    folder = target.parent
     if not folder.is_dir():
-        raise argparse.ArgumentTypeError(f"{text}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise argparse.ArgumentTypeError(f"{text}: folder {folder if path.is_symlink() else path.parent} does not "
+                                         f"exist")
+    if not os.access(folder, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
         raise argparse.ArgumentTypeError(f"{text}: cannot write there (read-only or no permission)")
     return path
 

@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
-    ENCODER_HELP, add_recording_options, figure_file, non_negative_int, positive, refusing_options_of_another,
+    ENCODER_HELP, add_recording_options, figure_file, hides_characters, non_negative_int, positive,
+    refusing_options_of_another,
 )
 from cookbot.errors import CookbotError
 
@@ -18,7 +19,7 @@ def _assignment(text: str) -> tuple[str, str]:
     name, sep, value = text.partition("=")
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"{text!r} is not NAME=VALUE (e.g. --set burner=back_left)")
-    if not text.isprintable():  # an escape sequence in a value would repaint the terminal that shows the steps
+    if hides_characters(text):
         raise argparse.ArgumentTypeError(f"{text!r} holds a control or invisible character")
     return name, value
 

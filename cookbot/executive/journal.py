@@ -20,6 +20,7 @@ import fcntl
 import json
 import math
 import os
+import re
 import stat
 import sys
 import threading
@@ -34,23 +35,24 @@ from cookbot.hal import Clock
 Listener = Callable[[dict], None]
 
 
-#: How much of an existing file's first line `_holds_a_journal` reads (a journal's first line is short).
-_FIRST_LINE_BYTES = 1 << 16
+#: How every journal line starts, as `Journal` writes it (``t`` first, ``event`` among the fields after it; older
+#: journals had no ``wall`` or ``run``), whatever the length of the line.
+_JOURNAL_LINE = re.compile(rb'\{"t": [^,]*, ("[a-z_]+": ("[^"]*"|[^,"]*), ){0,3}"event": "[a-z_]+"')
 
 
 def _holds_a_journal(path: Path, fd: int) -> bool:
     """Whether the file open on ``fd`` may take a journal's lines: empty, not a regular file (``/dev/null``), or a
-    journal already, whose first line is a JSON event of a run. A recipe or a recognizer file named as the
-    ``--log`` by mistake is not, and appending would spoil it."""
+    journal already, whose first line starts as a journal's does. A recipe or a recognizer file named as the
+    ``--log`` by mistake does not, and appending would spoil it."""
     status = os.fstat(fd)
     if not stat.S_ISREG(status.st_mode) or status.st_size == 0:
         return True
     try:
         with open(path, "rb") as file:
-            first = json.loads(file.readline(_FIRST_LINE_BYTES))
-    except (OSError, ValueError):
-        return False
-    return isinstance(first, dict) and {"event", "run", "t"} <= first.keys()
+            start = file.read(4096).removeprefix(b"\xef\xbb\xbf")
+    except OSError:
+        return True  # unreadable, though writable: nothing to spoil that cookbot can tell
+    return _JOURNAL_LINE.match(start) is not None
 
 
 class JournalFile:

@@ -210,9 +210,9 @@ def _check_arm(document: Document, step: RobotStep, location: Location, vocabula
         document.problem(location + ("robot", "do"), f"the {backend} backend cannot {command.do} without inverse "
                                                      f"kinematics: its robot config names no ik_service")
     elif arms is not None and command.pose in vocabulary.poses and command.pose not in arms[command.arm]:
+        known = f"known for it: {', '.join(arms[command.arm])}" if arms[command.arm] else "it has none"
         document.problem(location + ("robot", "pose"), f"the {backend} backend has no pose '{command.pose}' for "
-                                                       f"the {command.arm} arm (known for it: "
-                                                       f"{', '.join(arms[command.arm])})")
+                                                       f"the {command.arm} arm ({known})")
 
 
 def _check_names(document: Document, step: Step, location: Location, vocabulary: Vocabulary, backend: str,
@@ -251,7 +251,7 @@ def _check_names(document: Document, step: Step, location: Location, vocabulary:
 def _check_parallel(document: Document, step: ParallelStep, location: Location) -> None:
     """Refuse a burner (or all of them), arm, camera or operator that two branches of a parallel block hold.
     Each resource is looked up where it was first held, so a block of thousands of branches checks in linear
-    time (comparing it with every one held before took 47 s for 20,000)."""
+    time (comparing it with every one held before took 121 s for 20,000)."""
     held: dict[str, int] = {}  # resource -> the first branch using it
     with_burners: dict[int, None] = {}  # the branches holding any burner, in order: what 'burner:all' meets
     for branch_index, branch in enumerate(step.parallel):
@@ -359,9 +359,9 @@ def _params(document: Document, declared: object,
 
 
 def _looks_like_a_reference(value: object) -> bool:
-    """Whether ``value`` is meant as a ``$name``: one word starting with ``$`` (``${burner}`` and ``$pose `` too,
-    which would otherwise be taken as written; a confirm's ``$5 tip?`` is text)."""
-    return isinstance(value, str) and value.startswith("$") and len(value.split()) == 1
+    """Whether ``value`` is meant as a ``$name``: one word starting with ``$`` (``${burner}`` and ``" $pose"`` too,
+    which would otherwise be taken as written; a confirm's ``$5 tip?``, of several words, is text)."""
+    return isinstance(value, str) and value.strip().startswith("$") and len(value.split()) == 1
 
 
 def _only_in_steps(document: Document, data: object, location: Location) -> None:
