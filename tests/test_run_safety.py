@@ -513,11 +513,14 @@ def test_a_discarded_journal_is_removed_only_if_this_open_made_it_and_nothing_wa
     before = JournalFile(tmp_path / "before.jsonl")
     before.discard()
     assert before.path.exists()
-    replaced = JournalFile(tmp_path / "replaced.jsonl")
-    replaced.path.unlink()
-    replaced.path.touch()  # another, empty file now under the name
-    replaced.discard()
-    assert replaced.path.exists()
+    (tmp_path / "older").touch()  # another empty file, made before the journal (an inode number below its) ...
+    for other in ("older", "newer"):
+        replaced = JournalFile(tmp_path / "replaced.jsonl")
+        (tmp_path / "newer").touch()  # ... or after it
+        (tmp_path / other).replace(replaced.path)  # now under the journal's name
+        replaced.discard()
+        assert replaced.path.exists()
+        replaced.path.unlink()
     gone = JournalFile(tmp_path / "gone.jsonl")
     gone.path.unlink()
     gone.discard()  # never raises
