@@ -307,6 +307,8 @@ def corrupted(lines: list[str], folder: Path, event: str, name: str, raw: str | 
     ("recognized", "average", "1e308", "'average' must be a number"),
     ("reading", "t", "1" * 400, "'t' must be a clock time in seconds from -1e12 to 1e12"),
     ("reading", "t", "NaN", "'t' must be a clock time"),
+    ("reading", "t", "1000000000000.5", "'t' must be a clock time"),  # just past the bound
+    ("reading", "value", "-1000000.5", "'value' must be a number from -1e6 to 1e6"),
     ("step_started", "kind", '["robot"]', "'kind' must be a string"),
     ("step_started", "step", '["1. stove front_left high"]', "'step' must be a string"),
     ("step_finished", "outcome", '["succeeded"]', "'outcome' must be a string"),
@@ -342,6 +344,13 @@ def test_a_long_recipe_name_is_cut_short_in_the_title(journal_lines, tmp_path):
     assert sorted(file.name for file in tmp_path.iterdir()) == ["run.jsonl", "run.svg"]
 
 
+def test_a_name_is_cut_short_past_its_longest_only():
+    from cookbot.executive.report import _LONGEST_NAME, _short
+
+    assert _short("x" * _LONGEST_NAME) == "x" * _LONGEST_NAME
+    assert _short("x" * (_LONGEST_NAME + 1)) == "x" * (_LONGEST_NAME - 1) + "\u2026"
+
+
 def test_numbers_at_their_bounds_and_the_fields_that_may_be_null_or_missing_are_read(tmp_path):
     from cookbot.executive.report import draw
 
@@ -350,7 +359,8 @@ def test_numbers_at_their_bounds_and_the_fields_that_may_be_null_or_missing_are_
               {"t": -1e12, "event": "reading", "recognizer": "w", "value": -1e6, "average": None},
               {"t": 10 ** 12, "event": "reading", "recognizer": "w", "value": None, "average": 10 ** 6},
               {"t": 1e12, "event": "recognized", "recognizer": "w", "threshold": 1e6},
-              {"t": 1e12, "event": "step_started", "step": "1. wait 1s"},
+              {"t": 1e12, "event": "step_started", "step": "1. wait 1s", "due_at": "soon"},  # not read: anything
+              {"t": 1e12, "event": "watching", "recognizer": "w", "seen_since": "dawn"},  # ("_at" is sim_truth's)
               {"t": 1e12, "event": "action", "device": "stove"},
               {"t": 1e12, "event": "sim_truth", "boiling_since": -1e12, "egg_set_at": None, "bubbles": "many"},
               {"t": 1e12, "event": "step_finished"}, {"t": 1e12, "event": "run_finished"}]
