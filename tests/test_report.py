@@ -359,9 +359,9 @@ def test_numbers_at_their_bounds_and_the_fields_that_may_be_null_or_missing_are_
               {"t": -1e12, "event": "reading", "recognizer": "w", "value": -1e6, "average": None},
               {"t": 10 ** 12, "event": "reading", "recognizer": "w", "value": None, "average": 10 ** 6},
               {"t": 1e12, "event": "recognized", "recognizer": "w", "threshold": 1e6},
-              {"t": 1e12, "event": "step_started", "step": "1. wait 1s", "due_at": "soon"},  # not read: anything
-              {"t": 1e12, "event": "watching", "recognizer": "w", "seen_since": "dawn"},  # ("_at" is sim_truth's)
-              {"t": 1e12, "event": "action", "device": "stove"},
+              {"t": 1e12, "event": "step_started", "step": "1. wait 1s"},
+              {"t": 1e12, "event": "watching", "recognizer": "w", "seen_since": "dawn"},  # not read, so anything
+              {"t": 1e12, "event": "action", "device": "stove", "due_at": "soon"},  # (the moments are sim_truth's)
               {"t": 1e12, "event": "sim_truth", "boiling_since": -1e12, "egg_set_at": None, "bubbles": "many"},
               {"t": 1e12, "event": "step_finished"}, {"t": 1e12, "event": "run_finished"}]
     summary = summarize(from_file(tmp_path, events))
