@@ -47,12 +47,12 @@ class Strict(BaseModel):
         if _holds(value, lambda item: isinstance(item, bool)):
             raise ValueError("true and false are neither text nor numbers (quote them for text)" if str in kinds
                              else "true and false are not numbers")
-        if str not in kinds and _holds(value, _a_number_to_python_only):
+        if str not in kinds and _holds(value, a_number_to_python_only):
             raise ValueError("a number is written in the digits 0 to 9, without '_'")
         return value
 
 
-def _a_number_to_python_only(item: object) -> bool:
+def a_number_to_python_only(item: object) -> bool:
     """Whether ``item`` is text that Python reads as a number and YAML does not: ``'1_000'``, Arabic-Indic or
     full-width digits."""
     if not isinstance(item, str) or item.isascii() and "_" not in item:

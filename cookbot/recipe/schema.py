@@ -27,7 +27,9 @@ from pydantic import BeforeValidator, Field, WithJsonSchema, field_validator, mo
 
 from cookbot.hal import POWERS
 from cookbot.hal.verbs import VERB_FIELDS, VERBS
-from cookbot.limits import MAX_SECONDS, Attempts, Passes, Probability, Seconds, Strict, Strokes
+from cookbot.limits import (
+    MAX_SECONDS, Attempts, Passes, Probability, Seconds, Strict, Strokes, a_number_to_python_only,
+)
 
 _UNITS = {"ms": 0.001, "s": 1.0, "sec": 1.0, "min": 60.0, "h": 3600.0}
 _DURATION_PART = re.compile(r"\s*(\d+(?:\.\d+)?)\s*(ms|sec|s|min|h)\s*", re.ASCII)  # digits 0-9, as the schema's
@@ -268,8 +270,8 @@ def param_value(kind: str, value: object) -> str | int | float:
             raise ValueError(f"a duration is 0 to 24 h (got {value!r})")
         return seconds
     try:
-        if isinstance(value, str) and not (value.isascii() and "_" not in value):
-            raise ValueError  # int() and float() read '1_000' and Arabic-Indic digits; a number in YAML is neither
+        if a_number_to_python_only(value):
+            raise ValueError
         number = int(value) if kind == "integer" and isinstance(value, (int, str)) else float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{'an' if kind == 'integer' else 'a'} {kind} parameter takes "
