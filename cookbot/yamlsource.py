@@ -189,7 +189,7 @@ class Document:
                 if not isinstance(key_node, yaml.ScalarNode):
                     raise _Refused("a key must be a plain value", key_node.start_mark)
                 key = self._scalar(loader, key_node)
-                if key is None or isinstance(key, bool):  # '~:' or 'yes:' for a name; a number may label something
+                if key is None or isinstance(key, bool):  # '~:' or 'true:' for a name; a number may label something
                     raise _Refused(f"a key must be text, not {str(key).lower() if key is not None else 'null'}; write "
                                    f"it in quotes if it is a name ('{key_node.value}')", key_node.start_mark)
                 if key in result:
