@@ -119,17 +119,19 @@ def _replay_backend(args: argparse.Namespace, loaded):
     default, recordings, given = None, {}, {}
     for entry in args.frames or []:
         name, sep, path = entry.partition("=")
-        if sep and name in loaded.recipe.recognizers:
-            recordings[name] = opened(path)
-        elif sep and not Path(entry).exists():
+        named = bool(sep) and name in loaded.recipe.recognizers
+        if sep and not named and not Path(entry).exists():
             raise CookbotError(f"--frames {entry}: '{name}' is not a recognizer of this recipe "
                                f"({', '.join(loaded.recipe.recognizers) or 'it has none'})")
+        key = name if named else None
+        if key in given:  # the last would win unsaid
+            which = f"recognizer '{key}'" if named else "every wait_until"
+            raise CookbotError(f"--frames {given[key]} and --frames {entry} are both for {which}: give one")
+        given[key] = entry
+        if named:
+            recordings[name] = opened(path)
         else:
-            name, default = None, opened(entry)
-        if name in given:  # the last would win unsaid
-            which = f"recognizer '{name}'" if name else "every wait_until"
-            raise CookbotError(f"--frames {given[name]} and --frames {entry} are both for {which}: give one")
-        given[name] = entry
+            default = opened(entry)
     return ReplayBackend(recordings, default, speed=args.speed)
 
 
