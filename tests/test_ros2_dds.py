@@ -94,7 +94,9 @@ def test_the_main_job_over_ros2_fires_when_the_sim_says_so(tmp_path):
     assert events[-1]["event"] == "run_finished" and events[-1]["outcome"] == "succeeded"
     fired = {e["recognizer"]: e["t"] for e in events if e["event"] == "recognized"}
     truth = [e for e in events if e["event"] == "sim_truth"][-1]
-    assert 0 <= fired["water_boiling"] - truth["boiling_since"] <= 5.0
+    # Never early; over DDS which frames arrive varies run to run, and the water's lag spans 1.3-6.8 s over the
+    # sim's seeds (docs/experiments.md): 5 s failed once at 5.2 s in a CI run, so the bound is the measured spread.
+    assert 0 <= fired["water_boiling"] - truth["boiling_since"] <= 7.0
     assert abs(fired["butter_melted"] - truth["butter_melted_at"]) <= 5.0
     assert truth["burners"]["front_left"] == "off"
     assert "stove: front_left high" in log.read_text()  # the driver was commanded over DDS
