@@ -77,6 +77,7 @@ def test_bad_configs_name_the_line_and_field(tmp_path, body, where, message):
 BURNER = "cookbot_robot: 1\nstove: {a: {interface: topic, name: /x}}\n"
 #: A robot with a right arm of one joint only.
 RIGHT_ARM = "arms:\n  right: {joints: [j], trajectory_action: /t, gripper_action: /g"
+OWN_NAME = "each topic, service and action needs a name of its own"
 NOT_A_ROS_NAME = ("not a ROS 2 name: words of letters, digits and _ (not starting with a digit) between single "
                   "slashes, e.g. /stove/front_left")
 NO_SAFE_POSE = ("has no 'safe' pose, where the safe stop moves it (every arm with a pose needs one, and every arm "
@@ -103,10 +104,31 @@ ZEROS = "[0, 0, 0, 0, 0, 0, 0]"
     # Burners: a name copied from another (topic or service), and 'all', which recipes take for every burner.
     ("cookbot_robot: 1\nstove:\n  front_left: {interface: topic, name: /stove/front_left/power}\n"
      "  front_right: {interface: topic, name: /stove/front_left/power}\n",
-     "4:35: stove.front_right.name: '/stove/front_left/power' is burner front_left's already: each burner needs a "
-     "topic or service of its own"),
+     f"4:35: stove.front_right.name: '/stove/front_left/power' is burner front_left's already: {OWN_NAME}"),
     ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: /stove/a}\n  b: {interface: service, name: /stove/a}\n",
-     "4:27: stove.b.name: '/stove/a' is burner a's already: each burner needs a topic or service of its own"),
+     f"4:27: stove.b.name: '/stove/a' is burner a's already: {OWN_NAME}"),
+    # ... as rclpy resolves the names (cookbot's node is /cookbot): relative, private, and clashing with the
+    # heartbeat, the ground truth, an arm's controller or an object's topic.
+    ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: /stove/a}\n  b: {interface: topic, name: stove/a}\n",
+     f"4:25: stove.b.name: 'stove/a' ('/stove/a' as resolved) is burner a's already: {OWN_NAME}"),
+    ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: ~/power}\n  b: {interface: topic, name: /cookbot/power}\n",
+     f"4:25: stove.b.name: '/cookbot/power' is burner a's already: {OWN_NAME}"),
+    ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: /cookbot/heartbeat}\n",
+     f"3:25: stove.a.name: '/cookbot/heartbeat' is the heartbeat's already: {OWN_NAME}"),
+    ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: /x}\nheartbeat: {topic: x}\n",
+     f"3:25: stove.a.name: '/x' is the heartbeat's already: {OWN_NAME}"),
+    ("cookbot_robot: 1\nstove:\n  a: {interface: service, name: /truth}\nground_truth_topic: /truth\n",
+     f"3:27: stove.a.name: '/truth' is the ground truth's already: {OWN_NAME}"),
+    (BURNER + RIGHT_ARM + "}\nik_service: /t\nposes: {safe: {right: [0]}}\n",
+     f"5:1: ik_service: '/t' is the right arm's already: {OWN_NAME}"),
+    ("cookbot_robot: 1\nstove: {a: {interface: topic, name: /kitchen/pot}}\nobjects_topics: /kitchen\n"
+     "objects: {pot: [0, 0, 0]}\n", f"4:11: objects.pot: '/kitchen/pot' is burner a's already: {OWN_NAME}"),
+    # A joint under two controllers.
+    (BURNER + RIGHT_ARM + "}\n  left: {trajectory_action: /l, joints: [j], gripper_action: /lg}\n",
+     "5:42: arms.left.joints.0: 'j' is the right arm's already: a joint is driven by one controller only"),
+    (BURNER + "head: {pivot: [0, 0, 1], joints: [pan, r_shoulder_pan_joint]}\n",
+     "3:40: head.joints.1: 'r_shoulder_pan_joint' is the right arm's already: a joint is driven by one "
+     "controller only"),
     ("cookbot_robot: 1\nstove: {all: {interface: topic, name: /x}}\n",
      "2:9: stove.all: 'all' stands for every burner in a recipe's stove step: name this burner otherwise"),
     # An arm a recipe can move and the safe stop could not.

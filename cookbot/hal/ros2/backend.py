@@ -22,7 +22,7 @@ import numpy as np
 from cookbot.errors import CookbotError
 from cookbot.hal import Frame, HardwareFault, MotionStatus
 from cookbot.hal.motions import Plan, PlannedMotion, together
-from cookbot.hal.ros2.config import RobotConfig
+from cookbot.hal.ros2.config import NODE_NAME, RobotConfig
 from cookbot.hal.ros2.introspection import Introspection
 from cookbot.hal.ros2.messages import TrajectoryTypes, frame_from_message, joint_trajectory, waypoints
 from cookbot.hal.ros2.operator import RosOperator
@@ -482,7 +482,7 @@ class Ros2Backend:
         from std_msgs.msg import String
 
         rclpy.init()
-        self.node = rclpy.create_node("cookbot", parameter_overrides=[
+        self.node = rclpy.create_node(NODE_NAME, parameter_overrides=[
             Parameter("use_sim_time", Parameter.Type.BOOL, config.use_sim_time)])
         self._spinner = Spinner(self.node)
         if config.use_sim_time:

@@ -8,6 +8,7 @@ another arm names its own controllers and joints. Errors are reported as
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -20,6 +21,10 @@ from cookbot.yamlsource import SourceErrors, read_document, validated
 
 #: A ROS 2 name: absolute, private (``~/``) or relative, of tokens that do not start with a digit.
 _ROS_NAME = re.compile(r"(/|~/)?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*")
+
+
+#: The node cookbot's ROS 2 backend runs as, in the root namespace: what relative and private names resolve under.
+NODE_NAME = "cookbot"
 
 
 def _ros_name(name: str) -> str:
@@ -45,6 +50,27 @@ MAX_DEAD_MAN = 60.0
 MAX_GRIPPER_OPENING = 1.0
 #: The most force a gripper may close with, in N (the PR2's squeezes with 50): more would crush what it holds.
 MAX_GRIPPER_EFFORT = 1000.0
+
+
+def resolved(name: str) -> str:
+    """``name`` as rclpy resolves it for cookbot's node: ``stove/a`` is ``/stove/a``, ``~/beat`` is
+    ``/cookbot/beat``."""
+    if name.startswith("~/"):
+        return f"/{NODE_NAME}/{name[2:]}"
+    return name if name.startswith("/") else f"/{name}"
+
+
+def _taken(named: list[tuple[tuple, str, str, bool]], key: Callable[[str], str],
+           needs: str) -> list[tuple[tuple, str, object]]:
+    """For each ``(loc, owner, name, given)`` whose ``key(name)`` an earlier one has, a problem at ``loc``
+    (``needs`` says why each needs its own); defaults count as earlier than names the file gives."""
+    problems, owners = [], {}
+    for loc, owner, name, _ in sorted(named, key=lambda item: item[3]):
+        if key(name) in owners:
+            shown = f"'{name}'" if name == key(name) else f"'{name}' ('{key(name)}' as resolved)"
+            problems.append((loc, f"{shown} is {owners[key(name)]} already: {needs}", name))
+        owners.setdefault(key(name), owner)
+    return problems
 
 
 def _refuse(title: str, problems: list[tuple[tuple, str, object]]) -> None:
@@ -218,20 +244,45 @@ class RobotConfig(Strict):
 
     @field_validator("stove")
     @classmethod
-    def _burners_apart(cls, stove: dict[str, Burner]) -> dict[str, Burner]:
-        """Each burner on a name of its own (one copied from the burner above would switch that one), and none
-        called 'all', which a recipe's stove step takes for every burner."""
-        problems, owners = [], {}
-        for burner, drive in stove.items():
-            if burner == "all":
-                problems.append(((burner,), "'all' stands for every burner in a recipe's stove step: name this "
-                                            "burner otherwise", burner))
-            if drive.name in owners:
-                problems.append(((burner, "name"), f"'{drive.name}' is burner {owners[drive.name]}'s already: each "
-                                                   f"burner needs a topic or service of its own", drive.name))
-            owners.setdefault(drive.name, burner)
-        _refuse(cls.__name__, problems)
+    def _no_burner_called_all(cls, stove: dict[str, Burner]) -> dict[str, Burner]:
+        """'all' is what a recipe's stove step takes for every burner."""
+        _refuse(cls.__name__, [((burner,), "'all' stands for every burner in a recipe's stove step: name this "
+                                           "burner otherwise", burner) for burner in stove if burner == "all"])
         return stove
+
+    @model_validator(mode="after")
+    def _names_apart(self) -> RobotConfig:
+        """Every topic, service and action on a name of its own, as rclpy resolves it: a burner's copied from the
+        burner above, or from the heartbeat, would switch that one or take the heartbeats for commands; and every
+        joint in one controller only, or two would drive it. A clash is reported at the name the file gives, not
+        at a default's."""
+        given = self.model_fields_set
+        names = [(("camera", "topic"), "the camera's", self.camera.topic, "topic" in self.camera.model_fields_set),
+                 (("heartbeat", "topic"), "the heartbeat's", self.heartbeat.topic,
+                  "topic" in self.heartbeat.model_fields_set)]
+        joints = []
+        if self.head is not None:
+            names.append((("head", "trajectory_action"), "the head's", self.head.trajectory_action,
+                          "trajectory_action" in self.head.model_fields_set))
+            joints += [(("head", "joints", index), "the head's", joint, "joints" in self.head.model_fields_set)
+                       for index, joint in enumerate(self.head.joints)]
+        for arm, drive in self.arms.items():
+            names += [(("arms", arm, "trajectory_action"), f"the {arm} arm's", drive.trajectory_action, "arms" in given),
+                      (("arms", arm, "gripper_action"), f"the {arm} gripper's", drive.gripper_action, "arms" in given)]
+            joints += [(("arms", arm, "joints", index), f"the {arm} arm's", joint, "arms" in given)
+                       for index, joint in enumerate(drive.joints)]
+        if self.ik_service is not None:
+            names.append((("ik_service",), "the ik_service's", self.ik_service, True))
+        if self.ground_truth_topic is not None:
+            names.append((("ground_truth_topic",), "the ground truth's", self.ground_truth_topic, True))
+        names += [(("stove", burner, "name"), f"burner {burner}'s", drive.name, True)
+                  for burner, drive in self.stove.items()]
+        if self.objects_topics is not None:
+            names += [(("objects", name), f"object {name}'s", f"{self.objects_topics}/{name}", True)
+                      for name in self.objects]
+        _refuse(type(self).__name__, _taken(names, resolved, "each topic, service and action needs a name of its own")
+                + _taken(joints, str, "a joint is driven by one controller only"))
+        return self
 
     def vocabulary(self) -> Vocabulary:
         """The names a recipe may use on this robot, checked before a run moves anything: its burners, the
