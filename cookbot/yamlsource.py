@@ -10,7 +10,8 @@ and with its position (``file:line:column: message``):
 - anchors and aliases (``&a``, ``*a``): no "billion laughs" expansion, no
   recursive structure;
 - nesting deeper than `MAX_DEPTH`, files larger than `MAX_BYTES`, duplicate
-  keys (reported at the second one), NUL and other control characters, and
+  keys (reported at the second one), NUL and other control characters,
+  invisible characters (a zero-width space, a right-to-left override), and
   bytes that are not UTF-8.
 
 Scalars are plain: strings, numbers, ``null`` and, as in YAML 1.2, only
@@ -25,6 +26,7 @@ digits, binary and a signed hexadecimal.
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TypeVar
@@ -42,8 +44,16 @@ MAX_BYTES = 1 << 20
 #: The deepest nesting of mappings, lists and their scalars (a recipe's nested sequences included).
 MAX_DEPTH = 64
 
-#: Characters no text in a cookbot YAML file may hold: the C0 and C1 controls but tab and line feed.
-_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+#: The Unicode categories of characters a reader of a text cannot see: controls (an escape sequence would drive
+#: the terminal that shows it), invisible format characters (a zero-width space makes two names that look the
+#: same, a right-to-left override shows a name backwards) and the line and paragraph separators.
+HIDDEN_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp"})
+
+
+def _hidden(text: str) -> str | None:
+    """The first character of ``text`` no text in a cookbot YAML file may hold (`HIDDEN_CATEGORIES`, but tab
+    and line feed), or None."""
+    return next((c for c in text if unicodedata.category(c) in HIDDEN_CATEGORIES and c not in "\t\n"), None)
 
 _CORE_TAGS = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:null")
 
@@ -211,11 +221,12 @@ class Document:
             raise _Refused("a number with thousands of digits", node.start_mark) from None
         if read_apart:
             raise _Refused(read_apart, node.start_mark)
-        control = _CONTROL.search(value) if isinstance(value, str) else None
-        if control:  # written as YAML's escapes ("\0", "\e"): a path with a NUL cannot be opened, and an escape
-            # sequence printed in a message would drive the terminal
-            raise _Refused(f"character U+{ord(control.group()):04X} is not allowed (a control character, written as "
-                           f"an escape)", node.start_mark)
+        hidden = _hidden(value) if isinstance(value, str) else None
+        if hidden:  # a control written as YAML's escapes ("\0", "\e": a path with a NUL cannot be opened), or an
+            # invisible character, which YAML allows as it is
+            why = ("a control character, written as an escape" if unicodedata.category(hidden) == "Cc"
+                   else "an invisible character, which hides what the text says")
+            raise _Refused(f"character U+{ord(hidden):04X} is not allowed ({why})", node.start_mark)
         return value
 
     def problem(self, location: Location, message: str) -> None:

@@ -129,6 +129,15 @@ UNREADABLE = {
     "base 60": (b"a: 1:30\n", "1:4: '1:30' is not allowed: YAML 1.1 reads it as 90 (base 60), YAML 1.2 as text"),
     "null key": (b"a: 1\n~: 2\n", "2:1: a key must be text, not null; write it in quotes if it is a name ('~')"),
     "true key": (b"a: {true: 2}\n", "1:5: a key must be text, not true; write it in quotes if it is a name ('true')"),
+    # Characters YAML allows as they are, which hide what a name or message says: two names that look the same,
+    # a name shown backwards, an escape sequence that repaints the terminal showing a message.
+    "zero-width space": ("a: 1\nfront\u200bleft: 2\n".encode(), "2:1: character U+200B is not allowed (an invisible "
+                                                                "character, which hides what the text says)"),
+    "right-to-left override": ('a: "pot \u202etfel"\n'.encode(), "1:4: character U+202E is not allowed (an "
+                                                                  "invisible character"),
+    "escape sequence": (b'a: "\\e[2J"\n', "1:4: character U+001B is not allowed (a control character, written as an "
+                                        "escape)"),
+    "line separator": (b'a: "x\\Ly"\n', "1:4: character U+2028 is not allowed (an invisible character"),
 }
 
 

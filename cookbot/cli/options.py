@@ -11,6 +11,7 @@ from pathlib import Path
 
 from cookbot.errors import CookbotError
 from cookbot.files import output_target
+from cookbot.yamlsource import HIDDEN_CATEGORIES
 
 
 def probability(text: str) -> float:
@@ -47,7 +48,7 @@ def refusing_options_of_another(parser: argparse.ArgumentParser, command: Callab
 def hides_characters(text: str) -> bool:
     """Whether ``text`` holds a control character (an escape sequence would repaint the terminal that shows it,
     and YAML refuses most of them) or an invisible one (a zero-width space, a right-to-left override)."""
-    return any(unicodedata.category(character) in ("Cc", "Cf", "Zl", "Zp") for character in text)
+    return any(unicodedata.category(character) in HIDDEN_CATEGORIES for character in text)
 
 
 def printable_name(text: str) -> str:
