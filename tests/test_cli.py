@@ -199,6 +199,8 @@ def test_run_reads_its_recordings_with_the_same_options_as_encode():
 
 @pytest.mark.parametrize("args, option, backend", [
     (("run", "--seed", "3"), "--seed", "sim"),  # the default backend is replay: a forgotten --backend sim
+    (("run", "--seed", "0"), "--seed", "sim"),  # given at its default value, and as ignored
+    (("run", "--backend", "sim", "--ros-distro", "humble"), "--ros-distro", "replay"),
     (("run", "--backend", "replay", "--gui"), "--gui", "sim"),
     (("run", "--backend", "sim", "--config", "robot.yaml"), "--config", "ros2"),
     (("run", "--backend", "sim", "--speed", "2"), "--speed", "replay"),
@@ -217,10 +219,11 @@ def test_an_option_of_another_backend_is_refused_not_ignored(cookbot, args, opti
     assert result.stdout == ""
 
 
-@pytest.mark.parametrize("method, option", [("one", "--generations"), ("all", "--seed"), ("one", "--population"),
-                                            ("all", "--tournament-size")])
-def test_a_genetic_algorithm_setting_for_another_method_is_refused_not_ignored(cookbot, method, option):
-    result = cookbot("calibrate", "--similarities", "x.npz", "--out", "r.yaml", "--method", method, option, "7")
+@pytest.mark.parametrize("method, option, value", [("one", "--generations", "7"), ("all", "--seed", "7"),
+                                                   ("one", "--population", "7"), ("all", "--tournament-size", "7"),
+                                                   ("one", "--population", "300"), ("all", "--seed", "0")])
+def test_a_genetic_algorithm_setting_for_another_method_is_refused_not_ignored(cookbot, method, option, value):
+    result = cookbot("calibrate", "--similarities", "x.npz", "--out", "r.yaml", "--method", method, option, value)
     assert _one_clean_error_line(result) == (f"cookbot calibrate: error: {option} is read with --method ga only, "
                                              f"and this one is {method} (see 'cookbot calibrate --help')")
 

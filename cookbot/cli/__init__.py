@@ -21,6 +21,7 @@ from typing import TextIO
 
 from cookbot import __version__
 from cookbot.cli import perception, recipes, ros2, sim
+from cookbot.cli.options import resolve_defaults
 from cookbot.errors import CookbotError
 
 
@@ -29,6 +30,11 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+    def parse_known_args(self, args=None, namespace=None):
+        """Parsed, with the defaults of the options whose being given matters in place (`options.Default`)."""
+        parsed, extras = super().parse_known_args(args, namespace)
+        return resolve_defaults(parsed), extras
 
 
 class _Guarded:

@@ -29,17 +29,41 @@ def threshold(text: str) -> float:
     return value
 
 
+class Default:
+    """The default of an option whose being given matters (`refusing_options_of_another`), as the parser holds it
+    until a parse puts ``value`` in its place and notes the option in ``args.defaulted``: an option given at its
+    default value (``--seed 0`` with replay) is still given, and ignoring it would be as silent."""
+
+    def __init__(self, value: object):
+        self.value = value
+
+
+def resolve_defaults(args: argparse.Namespace) -> argparse.Namespace:
+    """``args`` with every `Default` replaced by its value, each such option's dest added to ``args.defaulted``."""
+    defaulted = {dest for dest, value in vars(args).items() if isinstance(value, Default)}
+    for dest in defaulted:
+        setattr(args, dest, getattr(args, dest).value)
+    args.defaulted = getattr(args, "defaulted", set()) | defaulted
+    return args
+
+
 def refusing_options_of_another(parser: argparse.ArgumentParser, command: Callable[[argparse.Namespace], int],
                                 choice: str, readers: Mapping[str, str]) -> Callable[[argparse.Namespace], int]:
     """``command``, run only once no option is given that only another value of ``--{choice}`` reads (``readers``:
     each such option's dest -> that value): a ``--seed`` a replay ignores, or GA settings for ``--method one``,
-    is a user's mistake (a forgotten ``--backend sim``), not something to ignore without a word."""
+    is a user's mistake (a forgotten ``--backend sim``), not something to ignore without a word. The parser
+    must put the defaults in place (`resolve_defaults`)."""
+    defaults = {dest: parser.get_default(dest) for dest in readers}
+    # None needs no marking (no option gives it), and --frames appends to its default.
+    parser.set_defaults(**{dest: Default(default) for dest, default in defaults.items() if default is not None})
+
     def checked(args: argparse.Namespace) -> int:
         chosen = getattr(args, choice)
         for dest, reader in readers.items():
-            if getattr(args, dest) != parser.get_default(dest) and chosen != reader:
-                given = f"this one is {chosen}" if chosen else "none is given"
-                parser.error(f"--{dest.replace('_', '-')} is read with --{choice} {reader} only, and {given}")
+            given = dest not in args.defaulted and getattr(args, dest) is not None
+            if given and chosen != reader:
+                which = f"this one is {chosen}" if chosen else "none is given"
+                parser.error(f"--{dest.replace('_', '-')} is read with --{choice} {reader} only, and {which}")
         return command(args)
 
     return checked
