@@ -228,6 +228,22 @@ def test_a_genetic_algorithm_setting_for_another_method_is_refused_not_ignored(c
                                              f"and this one is {method} (see 'cookbot calibrate --help')")
 
 
+@pytest.mark.parametrize("command, option, value", [
+    (("evaluate", "weights/water_boiling.yaml"), "--encoder", "openclip:cookbot-sim"),
+    (("evaluate", "weights/water_boiling.yaml"), "--fps", "10"),
+    (("evaluate", "weights/water_boiling.yaml"), "--ros-distro", "humble"),  # at its default value
+    (("evaluate", "weights/water_boiling.yaml"), "--no-cache", None),
+    (("calibrate", "--out", "r.yaml"), "--prompts", "p.yaml"),
+    (("calibrate", "--out", "r.yaml", "--method", "one"), "--topic", "/camera"),
+    (("calibrate", "--out", "r.yaml"), "--batch-size", "16"),
+])
+def test_a_recording_option_without_a_recording_is_refused_not_ignored(cookbot, command, option, value):
+    """`--similarities` are encoded already: how to read and encode a recording would be ignored without a word."""
+    result = cookbot(*command, "--similarities", "x.npz", option, *([value] if value else []))
+    assert _one_clean_error_line(result) == (f"cookbot {command[0]}: error: {option} is read with --recording only, "
+                                             f"and none is given (see 'cookbot {command[0]} --help')")
+
+
 @pytest.mark.parametrize("option, value", [("--name", ""), ("--name", "\x1b[2J"), ("--look-at", ""),
                                            ("--look-at", "a\nb"), ("--look-at", "pot\u202e")])
 def test_a_recognizer_name_or_look_at_that_cannot_be_read_back_is_refused_before_the_fit(cookbot, tmp_path,

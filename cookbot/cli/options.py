@@ -48,11 +48,12 @@ def resolve_defaults(args: argparse.Namespace) -> argparse.Namespace:
 
 
 def refusing_options_of_another(parser: argparse.ArgumentParser, command: Callable[[argparse.Namespace], int],
-                                choice: str, readers: Mapping[str, str]) -> Callable[[argparse.Namespace], int]:
+                                choice: str, readers: Mapping[str, str | None]) -> Callable[[argparse.Namespace], int]:
     """``command``, run only once no option is given that only another value of ``--{choice}`` reads (``readers``:
-    each such option's dest -> that value): a ``--seed`` a replay ignores, or GA settings for ``--method one``,
-    is a user's mistake (a forgotten ``--backend sim``), not something to ignore without a word. The parser
-    must put the defaults in place (`resolve_defaults`)."""
+    each such option's dest -> that value, or None for any value, ``--{choice}`` given): a ``--seed`` a replay
+    ignores, GA settings for ``--method one``, or an ``--fps`` with no recording to read is a user's mistake (a
+    forgotten ``--backend sim``), not something to ignore without a word. The parser must put the defaults in
+    place (`resolve_defaults`)."""
     defaults = {dest: parser.get_default(dest) for dest in readers}
     # None needs no marking (no option gives it), and --frames appends to its default.
     parser.set_defaults(**{dest: Default(default) for dest, default in defaults.items() if default is not None})
@@ -61,9 +62,10 @@ def refusing_options_of_another(parser: argparse.ArgumentParser, command: Callab
         chosen = getattr(args, choice)
         for dest, reader in readers.items():
             given = dest not in args.defaulted and getattr(args, dest) is not None
-            if given and chosen != reader:
+            if given and (chosen != reader if reader is not None else chosen is None):
                 which = f"this one is {chosen}" if chosen else "none is given"
-                parser.error(f"--{dest.replace('_', '-')} is read with --{choice} {reader} only, and {which}")
+                parser.error(f"--{dest.replace('_', '-')} is read with --{choice}{f' {reader}' if reader else ''} "
+                             f"only, and {which}")
         return command(args)
 
     return checked
@@ -172,6 +174,11 @@ def add_recording_options(group: argparse._ActionsContainer) -> None:
                        help="ROS 2 distribution whose message definitions read a rosbag2 that stores none "
                             "(bags recorded before Iron); bags that store theirs are read with them "
                             "(default: humble)")
+
+
+#: The dests of the options only a recording to encode reads (`add_input_options`'s, `add_encoding_options`').
+RECORDING_OPTIONS = ("fps", "topic", "ros_distro", "batch_size", "cache", "no_cache", "on_corrupt", "encoder",
+                     "prompts", "roi")
 
 
 def add_encoding_options(parser: argparse.ArgumentParser) -> None:

@@ -8,9 +8,9 @@ import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
-    ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, add_encoding_options, add_input_options, figure_file,
-    frame_count, non_negative, non_negative_int, output_file, positive, positive_int, printable_name, probability,
-    refusing_options_of_another, stderr_console, threshold,
+    ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, RECORDING_OPTIONS, add_encoding_options, add_input_options,
+    figure_file, frame_count, non_negative, non_negative_int, output_file, positive, positive_int, printable_name,
+    probability, refusing_options_of_another, stderr_console, threshold,
 )
 from cookbot.errors import CookbotError
 
@@ -251,8 +251,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                         help="mutGaussian indpb, per gene (default: 0.2)"),
         ga.add_argument("--tournament-size", type=positive_int, default=5, help="selTournament size (default: 5)"),
     ]
-    cal.set_defaults(run=refusing_options_of_another(cal, _calibrate, "method",
-                                                     {option.dest: "ga" for option in ga_options}))
+    genetic = refusing_options_of_another(cal, _calibrate, "method", {option.dest: "ga" for option in ga_options})
+    cal.set_defaults(run=refusing_options_of_another(cal, genetic, "recording", dict.fromkeys(RECORDING_OPTIONS)))
 
     ev = commands.add_parser(
         "evaluate", help="run a recognizer over a recording and report when it fires",
@@ -268,7 +268,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                     help="draw raw value, average, sigmoid, detection and t_data, as the paper's figures "
                          "(.png, .svg or .pdf)")
     ev.add_argument("--json", action="store_true", help="print one JSON object instead of a line")
-    ev.set_defaults(run=_evaluate)
+    ev.set_defaults(run=refusing_options_of_another(ev, _evaluate, "recording",
+                                                    dict.fromkeys(set(RECORDING_OPTIONS) - {"prompts", "roi"})))
 
     enc = commands.add_parser(
         "encode", help="encode a recording against a prompt set into a similarity file",
