@@ -118,8 +118,8 @@ class SourceErrors(CookbotError):
         super().__init__("\n".join(map(str, self.problems)))
 
 
-def _cut(value: object) -> str:
-    """``value`` as text for a message, cut short past 40 characters."""
+def cut(value: object) -> str:
+    """``value`` as text for a message, cut short past 40 characters: a message is one line that a terminal shows."""
     text = str(value)
     return text if len(text) <= 40 else text[:37] + "..."
 
@@ -140,20 +140,20 @@ def _read_apart(text: str, value: object) -> str | None:
     """
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if number and ":" in text:
-        one, two, write = f"{_cut(value)} (base 60)", "text", f"{_cut(value)}, or quote it for text"
+        one, two, write = f"{cut(value)} (base 60)", "text", f"{cut(value)}, or quote it for text"
     elif number and "_" in text:
-        one, two, write = _cut(value), "text", f"{_cut(value)}, without the _"
+        one, two, write = cut(value), "text", f"{cut(value)}, without the _"
     elif number and _LEADING_ZERO.match(text):
         decimal = int(text)
-        one, two = f"{_cut(value)} (octal)", _cut(decimal)
-        write = f"{_cut(decimal)}{'' if decimal == value else f' or {_cut(value)}'}, without the leading zero"
+        one, two = f"{cut(value)} (octal)", cut(decimal)
+        write = f"{cut(decimal)}{'' if decimal == value else f' or {cut(value)}'}, without the leading zero"
     elif number and re.match(r"[-+]?0b", text):
-        one, two, write = f"{_cut(value)} (binary)", "text", _cut(value)
+        one, two, write = f"{cut(value)} (binary)", "text", cut(value)
     elif number and re.match(r"[-+]0x", text):
-        one, two, write = _cut(value), "text", _cut(value)
+        one, two, write = cut(value), "text", cut(value)
     else:
         return None
-    return f"'{_cut(text)}' is not allowed: YAML 1.1 reads it as {one}, YAML 1.2 as {two}; write {write}"
+    return f"'{cut(text)}' is not allowed: YAML 1.1 reads it as {one}, YAML 1.2 as {two}; write {write}"
 
 
 def _line_column(text: str, index: int) -> tuple[int, int]:

@@ -502,6 +502,10 @@ def test_a_set_that_names_no_parameter_or_gives_the_wrong_type_is_one_line_at_th
         f"{path}:4:3: --set blanch=soon: bad duration 'soon': use a number and a unit (ms, s, min, h), e.g. 90s, "
         f"3min, 1h 5min",
         f"{path}:5:3: --set strokes=2.5: an integer parameter takes a whole number (got '2.5')"]
+    with pytest.raises(SourceErrors) as err:  # beyond int()'s 4300 digits: no number at all to Python
+        load_recipe(path, params={"strokes": "9" * 5000})
+    assert str(err.value) == (f"{path}:5:3: --set strokes={'9' * 37}...: a number with thousands of digits is "
+                              f"beyond every limit (got 5000 digits)")  # the value cut short, as in every message
     with pytest.raises(SourceErrors) as err:
         load_recipe(path, params={"strokes": "0"})  # a value of the right type is still checked where it goes
     assert str(err.value) == (f"{path}:9:36: robot.times: Input should be greater than or equal to 1 "

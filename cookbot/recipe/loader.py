@@ -24,7 +24,7 @@ from cookbot.recipe.schema import (
     STEP_KINDS, ConfirmStep, ParallelStep, Param, Recipe, RepeatStep, RetryStep, RobotStep, SequenceStep, Step, StepBase,
     PARAM_NAME, PARAM_REFERENCE, StoveStep, WaitUntilStep, param_value,
 )
-from cookbot.yamlsource import Document, Location, SourceErrors, nearest, pydantic_problems, read_document
+from cookbot.yamlsource import Document, Location, SourceErrors, cut, nearest, pydantic_problems, read_document
 
 if TYPE_CHECKING:
     from cookbot.hal import Vocabulary
@@ -345,16 +345,16 @@ def _params(document: Document, declared: object,
     values.update({name: param.value for name, param in params.items()})
     origins = {name: f", whose default is {param.default!r}" for name, param in params.items()}
     for name, text in overrides.items():
-        where = ("params", name) if name in declared else ("params",)
+        where, given = ("params", name) if name in declared else ("params",), f"--set {name}={cut(text)}"
         if name not in declared:
             known = ", ".join(declared) or "it declares none"
-            document.problem(where, f"--set {name}={text}: this recipe has no parameter '{name}' ({known})")
+            document.problem(where, f"{given}: this recipe has no parameter '{name}' ({known})")
         elif name in params:
             try:
                 values[name] = param_value(params[name].type, text)
-                origins[name] = f" from --set {name}={text}"
+                origins[name] = f" from {given}"
             except ValueError as err:
-                document.problem(where, f"--set {name}={text}: {err}")
+                document.problem(where, f"{given}: {err}")
     return params, values, origins
 
 

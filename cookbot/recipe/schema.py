@@ -274,6 +274,10 @@ def param_value(kind: str, value: object) -> str | int | float:
             raise ValueError
         number = int(value) if kind == "integer" and isinstance(value, (int, str)) else float(value)
     except (TypeError, ValueError):
+        digits = value.strip().lstrip("+-") if isinstance(value, str) else ""
+        if digits.isascii() and digits.isdigit():  # past the 4300 digits int() converts
+            raise ValueError(f"a number with thousands of digits is beyond every limit (got {len(digits)} "
+                             f"digits)") from None
         raise ValueError(f"{'an' if kind == 'integer' else 'a'} {kind} parameter takes "
                          f"{'a whole number' if kind == 'integer' else 'a number'} (got {value!r})") from None
     if kind == "integer" and not isinstance(number, int):
