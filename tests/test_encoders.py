@@ -109,6 +109,27 @@ def test_an_encoder_id_of_an_unknown_spec_is_refused(spec):
         encoder_id(spec)
 
 
+@pytest.mark.parametrize("spec, message", [
+    ("openclip:ViT-B-23/openai", "unknown OpenCLIP architecture 'ViT-B-23' in 'openclip:ViT-B-23/openai': did you "
+                                 "mean ViT-B-32 or "),
+    ("openclip:nonsense", "unknown OpenCLIP architecture 'nonsense' in 'openclip:nonsense' (see "
+                          "open_clip.list_models())"),
+])
+def test_a_misspelt_open_clip_architecture_is_named_without_loading_open_clip(spec, message):
+    """A recipe's `encoder: openclip:nonsense` was reported as a mismatch with each recognizer's encoder; the names
+    come from open_clip's model configs, read without importing it (validate imports no torch)."""
+    pytest.importorskip("open_clip")
+    from cookbot.perception.encoders import encoder_id
+
+    for read in (encoder_id, load_encoder):
+        with pytest.raises(CookbotError) as raised:
+            read(spec)
+        assert str(raised.value).startswith(message), raised.value
+    code = "import sys, cookbot.perception.encoders as e; e.encoder_id('openclip:ViT-B-32'); print('torch' in sys.modules)"
+    imported = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert imported.stdout == "False\n", imported.stderr
+
+
 def test_a_checkpoint_is_found_beside_the_recipe_and_named_by_its_content(tmp_path):
     import hashlib
 

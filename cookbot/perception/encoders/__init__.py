@@ -14,7 +14,11 @@ Each backend imports its heavy libraries only when loaded.
 
 from __future__ import annotations
 
+import difflib
+import functools
 import hashlib
+import importlib.util
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Protocol, runtime_checkable
@@ -60,12 +64,35 @@ def encoder_id(spec: str, base: Path | None = None) -> str:
         raise CookbotError(f"unknown encoder '{spec}': use openclip:ARCH/TAG, openclip:ARCH/CHECKPOINT.pt, "
                            f"openclip:CONFIG.json/CHECKPOINT.pt or imagebind:huge")
     arch, weights = split_openclip_spec(rest, base)
+    known = _openclip_architectures()
+    if known is not None and not arch.endswith(".json") and ":" not in arch and arch not in known:  # not hf-hub:
+        close = difflib.get_close_matches(arch, known, n=3)
+        raise CookbotError(f"unknown OpenCLIP architecture '{arch}' in '{spec}'" + (
+            f": did you mean {' or '.join(close)}?" if close else " (see open_clip.list_models())"))
     name = Path(arch).stem if arch.endswith(".json") else arch
     if weights is None:
         return f"openclip:{name}/random"
     if Path(weights).is_file():
         return f"openclip:{name}/sha256-{file_digest(Path(weights))}"
     return f"openclip:{name}/{weights}"
+
+
+def _openclip_architectures() -> frozenset[str] | None:
+    """The model names open_clip knows: its own list once imported (configs added at run time count), else those
+    of the configs it ships, read off its package without importing it (or torch), so that `validate` names a
+    misspelt architecture; None where open_clip is not installed (loading says so)."""
+    if "open_clip" in sys.modules:
+        return frozenset(sys.modules["open_clip"].list_models())
+    return _shipped_openclip_configs()
+
+
+@functools.cache
+def _shipped_openclip_configs() -> frozenset[str] | None:
+    found = importlib.util.find_spec("open_clip")
+    if found is None or not found.submodule_search_locations:
+        return None
+    folder = Path(next(iter(found.submodule_search_locations))) / "model_configs"
+    return frozenset(config.stem for config in folder.glob("*.json")) or None
 
 
 #: Models that ship with cookbot: name -> (config, checkpoint) in weights/.

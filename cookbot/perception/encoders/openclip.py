@@ -74,6 +74,7 @@ class OpenClipEncoder:
         import torch
 
         arch, weights = split_openclip_spec(rest, base)
+        encoder = encoder_id(f"openclip:{rest}", base)  # first: it names a misspelt architecture
         if arch.endswith(".json"):
             config = Path(arch)
             if not config.is_file():
@@ -101,8 +102,7 @@ class OpenClipEncoder:
                 raise CookbotError(_offline_help(arch, weights)) from None
             raise CookbotError(f"cannot load OpenCLIP {arch} from {weights}: {_load_failure(err)}") from None
         model.eval()
-        return cls(model, preprocess, open_clip.get_tokenizer(arch), encoder_id(f"openclip:{rest}", base), device,
-                   batch_size)
+        return cls(model, preprocess, open_clip.get_tokenizer(arch), encoder, device, batch_size)
 
     def _encode(self, batches, encode) -> np.ndarray:
         import torch
