@@ -125,7 +125,8 @@ def test_a_misspelt_open_clip_architecture_is_named_without_loading_open_clip(sp
         with pytest.raises(CookbotError) as raised:
             read(spec)
         assert str(raised.value).startswith(message), raised.value
-    code = "import sys, cookbot.perception.encoders as e; e.encoder_id('openclip:ViT-B-32'); print('torch' in sys.modules)"
+    code = ("import sys, cookbot.perception.encoders as e; e.encoder_id('openclip:ViT-B-32'); "
+            "print('torch' in sys.modules)")
     imported = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert imported.stdout == "False\n", imported.stderr
 

@@ -111,7 +111,8 @@ ZEROS = "[0, 0, 0, 0, 0, 0, 0]"
     # heartbeat, the ground truth, an arm's controller or an object's topic.
     ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: /stove/a}\n  b: {interface: topic, name: stove/a}\n",
      f"4:25: stove.b.name: 'stove/a' ('/stove/a' as resolved) is burner a's already: {OWN_NAME}"),
-    ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: ~/power}\n  b: {interface: topic, name: /cookbot/power}\n",
+    ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: ~/power}\n"
+     "  b: {interface: topic, name: /cookbot/power}\n",
      f"4:25: stove.b.name: '/cookbot/power' is burner a's already: {OWN_NAME}"),
     ("cookbot_robot: 1\nstove:\n  a: {interface: topic, name: /cookbot/heartbeat}\n",
      f"3:25: stove.a.name: '/cookbot/heartbeat' is the heartbeat's already: {OWN_NAME}"),

@@ -52,7 +52,7 @@ MAX_GRIPPER_OPENING = 1.0
 MAX_GRIPPER_EFFORT = 1000.0
 
 
-def resolved(name: str) -> str:
+def _resolved(name: str) -> str:
     """``name`` as rclpy resolves it for cookbot's node: ``stove/a`` is ``/stove/a``, ``~/beat`` is
     ``/cookbot/beat``."""
     if name.startswith("~/"):
@@ -256,7 +256,6 @@ class RobotConfig(Strict):
         burner above, or from the heartbeat, would switch that one or take the heartbeats for commands; and every
         joint in one controller only, or two would drive it. A clash is reported at the name the file gives, not
         at a default's."""
-        given = self.model_fields_set
         names = [(("camera", "topic"), "the camera's", self.camera.topic, "topic" in self.camera.model_fields_set),
                  (("heartbeat", "topic"), "the heartbeat's", self.heartbeat.topic,
                   "topic" in self.heartbeat.model_fields_set)]
@@ -266,10 +265,11 @@ class RobotConfig(Strict):
                           "trajectory_action" in self.head.model_fields_set))
             joints += [(("head", "joints", index), "the head's", joint, "joints" in self.head.model_fields_set)
                        for index, joint in enumerate(self.head.joints)]
+        arms_given = "arms" in self.model_fields_set
         for arm, drive in self.arms.items():
-            names += [(("arms", arm, "trajectory_action"), f"the {arm} arm's", drive.trajectory_action, "arms" in given),
-                      (("arms", arm, "gripper_action"), f"the {arm} gripper's", drive.gripper_action, "arms" in given)]
-            joints += [(("arms", arm, "joints", index), f"the {arm} arm's", joint, "arms" in given)
+            names += [(("arms", arm, "trajectory_action"), f"the {arm} arm's", drive.trajectory_action, arms_given),
+                      (("arms", arm, "gripper_action"), f"the {arm} gripper's", drive.gripper_action, arms_given)]
+            joints += [(("arms", arm, "joints", index), f"the {arm} arm's", joint, arms_given)
                        for index, joint in enumerate(drive.joints)]
         if self.ik_service is not None:
             names.append((("ik_service",), "the ik_service's", self.ik_service, True))
@@ -280,7 +280,7 @@ class RobotConfig(Strict):
         if self.objects_topics is not None:
             names += [(("objects", name), f"object {name}'s", f"{self.objects_topics}/{name}", True)
                       for name in self.objects]
-        _refuse(type(self).__name__, _taken(names, resolved, "each topic, service and action needs a name of its own")
+        _refuse(type(self).__name__, _taken(names, _resolved, "each topic, service and action needs a name of its own")
                 + _taken(joints, str, "a joint is driven by one controller only"))
         return self
 
