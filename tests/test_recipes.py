@@ -385,6 +385,21 @@ def test_two_wait_untils_may_not_share_the_camera_in_parallel(tmp_path):
         load_recipe(path)
 
 
+def test_parallel_branches_may_hold_different_resources_of_every_kind(tmp_path):
+    """A burner, either arm, the camera and the operator, each in a branch of its own, are no conflict: in
+    particular an arm beside 'stove: all' (an arm's resource sorts before every burner's)."""
+    path = tmp_path / "apart.yaml"
+    path.write_text("name: apart\nsteps:\n  - parallel:\n    - - stove: {burner: all, power: high}\n"
+                    "    - - robot: {do: move, pose: tuck, arm: left}\n    - - robot: {do: move, pose: tuck}\n"
+                    "    - - wait_until: {recognizer: w}\n    - - confirm: ready?\n")
+    path.write_text(path.read_text().replace("steps:", "recognizers: {w: ok.yaml}\nencoder: openclip:ViT-B-32/openai\n"
+                                                       "steps:"))
+    data = synthetic_similarities("late", n_frames=400, n_prompts=6, seed=0)
+    data = type(data)(**{**data.__dict__, "encoder": "openclip:ViT-B-32/openai"})
+    calibrate(data, "ga", name="w", settings=GASettings(population=10, generations=2)).save(tmp_path / "ok.yaml")
+    assert len(load_recipe(path).recipe.steps[0].parallel) == 5
+
+
 def test_graph_labels_are_escaped_so_a_name_cannot_inject_into_dot_or_mermaid(tmp_path):
     # F-26: an object named with a quote, a line break and dot syntax.
     path = tmp_path / "quotes.yaml"
