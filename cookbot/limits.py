@@ -10,6 +10,7 @@ value that would hang, overflow or misfire at run time.
 from __future__ import annotations
 
 import functools
+import unicodedata
 from collections.abc import Callable, Sequence
 from typing import Annotated, Literal, get_args
 
@@ -28,6 +29,18 @@ MAX_ATTEMPTS = 100
 #: baseline level): a cosine is at most 1 in size, so this leaves room for unnormalised scores (logits),
 #: while numbers near the float limit (similarities times 1e300) overflow the fit's squares.
 MAX_SIMILARITY = 1e6
+
+
+#: The Unicode categories of characters a reader of a text cannot see: controls (an escape sequence would drive
+#: the terminal that shows it), invisible format characters (a zero-width space makes two names that look the
+#: same, a right-to-left override shows a name backwards) and the line and paragraph separators.
+HIDDEN_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp"})
+
+
+def hides_characters(text: str) -> bool:
+    """Whether ``text`` holds a character of `HIDDEN_CATEGORIES`: a name or a prompt is one line that shows all
+    it says."""
+    return any(unicodedata.category(character) in HIDDEN_CATEGORIES for character in text)
 
 
 class Strict(BaseModel):

@@ -35,6 +35,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from cookbot.errors import CookbotError
+from cookbot.limits import HIDDEN_CATEGORIES
 
 Location = tuple  # a path of keys and indices into the document
 Model = TypeVar("Model", bound=BaseModel)
@@ -43,12 +44,6 @@ Model = TypeVar("Model", bound=BaseModel)
 MAX_BYTES = 1 << 20
 #: The deepest nesting of mappings, lists and their scalars (a recipe's nested sequences included).
 MAX_DEPTH = 64
-
-#: The Unicode categories of characters a reader of a text cannot see: controls (an escape sequence would drive
-#: the terminal that shows it), invisible format characters (a zero-width space makes two names that look the
-#: same, a right-to-left override shows a name backwards) and the line and paragraph separators.
-HIDDEN_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp"})
-
 
 def _hidden(text: str) -> str | None:
     """The first character of ``text`` no text in a cookbot YAML file may hold (`HIDDEN_CATEGORIES`, but tab

@@ -104,6 +104,29 @@ def test_evaluate_refuses_another_prompt_set(spec, boiling):
         evaluate(spec, other)
 
 
+def test_evaluate_refuses_other_prompt_texts_or_another_crop(spec, boiling):
+    """Another recipe's prompts, as many and of the same signs (water's weights on the egg's prompts), or frames
+    cropped otherwise, were scored without a word."""
+    texts = tuple(prompt.text for prompt in spec.prompts)
+    same = SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, prompts=texts)
+    assert evaluate(spec, same).t_detected is not None
+    for data, differs in [
+        (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, prompts=("egg",) + texts[1:]),
+         "prompt texts"),
+        (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, roi=(0.0, 0.0, 0.5, 0.5)), "crop (roi)"),
+        (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, prompts=texts[::-1], roi=(0, 0, 1, 1)),
+         "prompt texts and crop (roi)")]:
+        with pytest.raises(CookbotError) as raised:
+            evaluate(spec, data, source="s.npz")
+        assert str(raised.value) == (f"s.npz: its {differs} differ from recognizer 'water_boiling''s; encode the "
+                                     f"recording with the recognizer's (evaluate --recording does)")
+    cropped = spec.model_copy(update={"roi": [0.0, 0.0, 0.5, 0.5]})
+    assert evaluate(cropped, SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0,
+                                                   roi=(0.0, 0.0, 0.5, 0.5))).t_detected is not None
+    with pytest.raises(CookbotError, match="crop"):
+        evaluate(cropped, boiling)
+
+
 def test_caution_only_when_the_calibrated_change_is_near_or_past_the_recordings_ends(spec, boiling):
     from cookbot.perception.calibration import fit_caution
 

@@ -89,12 +89,12 @@ def test_a_text_file_named_npz_is_said_to_be_no_npz_archive(tmp_path, content):
 
 
 def _npz_with(path, member: str, edit) -> None:
-    """A similarity file of `GOOD` whose ``member`` (its .npy bytes) is rewritten by ``edit``."""
+    """A similarity file of `GOOD` and two prompts whose ``member`` (its .npy bytes) is rewritten by ``edit``."""
     import io
     import zipfile
 
     with zipfile.ZipFile(path, "w") as archive:
-        for name, value in GOOD.items():
+        for name, value in {**GOOD, "prompts": ["a", "b"]}.items():
             buffer = io.BytesIO()
             np.save(buffer, np.asarray(value))
             archive.writestr(f"{name}.npy", edit(buffer.getvalue()) if name == member else buffer.getvalue())
@@ -103,15 +103,69 @@ def _npz_with(path, member: str, edit) -> None:
 @pytest.mark.parametrize("member, edit, message", [
     ("fps", lambda data: b"just text", "field 'fps' is not a numpy array (no .npy header)"),
     ("similarities", lambda data: data.replace(b"(5, 2)", b"(9999999999, 99999)"),
-     "not a readable .npz similarity file (a field claims more memory than there is)"),
+     "field 'similarities' has shape (9999999999, 99999), past the limits of a similarity file (50,000,000 numbers, "
+     "1000 prompts)"),
+    # No numbers at all, but the frames' times would be built for each of 10^13 frames: 73 TiB.
+    ("similarities", lambda data: data.replace(b"(5, 2)", b"(10000000000000, 0)"),
+     "field 'similarities' has shape (10000000000000, 0), past the limits of a similarity file (50,000,000 "
+     "numbers, 1000 prompts)"),
+    ("similarities", lambda data: data.replace(b"(5, 2)", b"(1, 200000)"),  # ONE's prompts x prompts: 298 GiB
+     "field 'similarities' has shape (1, 200000), past the limits of a similarity file (50,000,000 numbers, "
+     "1000 prompts)"),
+    ("prompts", lambda data: data.replace(b"'<U1'", b"'<U0'").replace(b"(2,)", b"(1000000000000,)"),
+     "field 'prompts' has shape (1000000000000,), past the limits of a similarity file (50,000,000 numbers, "
+     "1000 prompts)"),
 ])
 def test_a_member_without_its_header_or_with_a_lying_one_is_one_line(tmp_path, member, edit, message):
     """numpy returns a member without the .npy magic as bytes, and allocates whatever shape a header
-    claims: both were tracebacks (AttributeError, MemoryError)."""
+    claims: both were tracebacks (AttributeError, MemoryError). The shapes are checked on the headers, before
+    anything is decompressed or built."""
     _npz_with(tmp_path / "bad.npz", member, edit)
     with pytest.raises(CookbotError) as raised:
         load_similarities(tmp_path / "bad.npz")
     assert str(raised.value) == f"{tmp_path / 'bad.npz'}: {message}"
+
+
+def test_an_unknown_or_repeated_field_is_refused(tmp_path):
+    """A misspelt `timestamp` beside `fps` was dropped without a word (the frames' times lost), and an unused
+    400 MB member was decompressed in full."""
+    np.savez(tmp_path / "typo.npz", **GOOD, timestamp=np.arange(5.0))
+    with pytest.raises(CookbotError) as raised:
+        load_similarities(tmp_path / "typo.npz")
+    assert str(raised.value) == (f"{tmp_path / 'typo.npz'}: unknown field 'timestamp' (a similarity file has "
+                                 f"similarities, polarity, timestamps, fps, prompts, t_data, encoder, roi)")
+    import zipfile
+
+    with zipfile.ZipFile(tmp_path / "twice.npz", "a") as archive:  # 'fps' and 'fps.npy'
+        np.savez(tmp_path / "base.npz", **GOOD)
+        with zipfile.ZipFile(tmp_path / "base.npz") as base:
+            for name in base.namelist():
+                archive.writestr(name, base.read(name))
+            archive.writestr("fps", base.read("fps.npy"))
+    with pytest.raises(CookbotError, match=r"twice.npz: field 'fps' is given twice$"):
+        load_similarities(tmp_path / "twice.npz")
+
+
+@pytest.mark.parametrize("flags, method, reason", [
+    (0x1, 0, "File 'similarities.npy' is encrypted, password required for extraction"),
+    (0x0, 93, "That compression method is not supported"),  # zstd, which Python's zipfile reads from 3.14 only
+])
+def test_a_member_zipfile_cannot_read_is_one_line(tmp_path, flags, method, reason):
+    """Encrypted members and compression methods zipfile lacks were tracebacks (RuntimeError,
+    NotImplementedError)."""
+    np.savez(tmp_path / "s.npz", **GOOD)
+    data = bytearray((tmp_path / "s.npz").read_bytes())
+    for header, flag_at, method_at in ((b"PK\x03\x04", 6, 8), (b"PK\x01\x02", 8, 10)):  # local and central
+        at = data.find(header)
+        while at >= 0:
+            data[at + flag_at] |= flags
+            if method:
+                data[at + method_at:at + method_at + 2] = method.to_bytes(2, "little")
+            at = data.find(header, at + 4)
+    (tmp_path / "s.npz").write_bytes(bytes(data))
+    with pytest.raises(CookbotError) as raised:
+        load_similarities(tmp_path / "s.npz")
+    assert str(raised.value) == f"{tmp_path / 's.npz'}: not a readable .npz similarity file ({reason})"
 
 
 def test_calibrate_names_the_bad_field_before_any_work(cookbot, tmp_path):
@@ -202,11 +256,40 @@ def test_the_smallest_matrices_and_the_fps_bounds_are_accepted():
     assert data(2, 3).validate().n_prompts == 3
     assert data(2, 300, prompts=tuple(f"p{i}" for i in range(300))).validate().n_prompts == 300
     for fps in (0.5, 1000.0):
-        assert data(fps=fps).validate().fps == fps
+        assert data(fps=fps, timestamps=np.arange(4) / fps).validate().fps == fps
     with pytest.raises(CookbotError, match="field 'fps' must be a positive number"):
         data(fps=0.0).validate()
     extremes = np.array([[1e6, -1e6], [0.0, 0.0]])  # the similarity bound itself is kept, as the fps's is
     assert data(2, 2, similarities=extremes).validate().similarities.tolist() == extremes.tolist()
+
+
+def test_an_fps_that_disagrees_with_the_timestamps_is_refused():
+    """Each was used for something else (the averaging window, the fit's seconds): a recognizer fitted at 1000 fps
+    to frames a second apart put the change at 0.43 s. Within a microsecond they agree, as encode keeps them."""
+    assert data(fps=1.0, timestamps=np.arange(4) + 5.0).validate().fps == 1.0  # a rate from any first frame
+    assert data(fps=1.0, timestamps=np.arange(4) + np.array([0, 1e-7, 0, 0])).validate().fps == 1.0
+    with pytest.raises(CookbotError, match=r"^s: field 'fps' \(1000\) disagrees with field 'timestamps' \(frames "
+                                           r"0.001 s apart from 0 s\); give one, or both alike$"):
+        data(fps=1000.0).validate("s")
+    with pytest.raises(CookbotError, match="disagrees"):
+        data(fps=1.0, timestamps=np.array([0.0, 1.0, 2.5, 3.0])).validate()
+
+
+@pytest.mark.parametrize("field, value, shown", [
+    ("prompts", ("", "b"), "an empty text"),
+    ("prompts", ("a\x1b[2J", "b"), "a control or invisible character ('a\\x1b[2J')"),
+    ("prompts", ("a", "front\u200bleft"), "a control or invisible character ('front\\u200bleft')"),
+    ("prompts", ("a\nb", "c"), "a control or invisible character ('a\\nb')"),
+    ("prompts", ("a" * 1001, "b"), "a text of 1,001 characters (at most 1000)"),
+    ("encoder", "openclip:x\x1b[2J", "a control or invisible character ('openclip:x\\x1b[2J')"),
+    ("encoder", " ", "an empty text"),
+])
+def test_a_prompt_or_encoder_a_recognizer_file_could_not_keep_is_refused_before_any_work(field, value, shown):
+    """calibrate wrote such a file, exit 0, printing the escapes raw, and cookbot then refused to read it."""
+    with pytest.raises(CookbotError) as raised:
+        data(**{field: value}).validate("s.npz")
+    assert str(raised.value) == f"s.npz: field '{field}' holds {shown}; a recognizer file could not keep it"
+    assert data(prompts=("a" * 1000, "b"), encoder="openclip:cookbot-sim").validate().prompts[0] == "a" * 1000
 
 
 def test_validate_names_the_first_frame_that_is_not_finite():

@@ -5,13 +5,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import unicodedata
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
 from cookbot.errors import CookbotError
 from cookbot.files import output_target
-from cookbot.yamlsource import HIDDEN_CATEGORIES
+from cookbot.limits import hides_characters
 
 
 def probability(text: str) -> float:
@@ -69,12 +68,6 @@ def refusing_options_of_another(parser: argparse.ArgumentParser, command: Callab
         return command(args)
 
     return checked
-
-
-def hides_characters(text: str) -> bool:
-    """Whether ``text`` holds a control character (an escape sequence would repaint the terminal that shows it,
-    and YAML refuses most of them) or an invisible one (a zero-width space, a right-to-left override)."""
-    return any(unicodedata.category(character) in HIDDEN_CATEGORIES for character in text)
 
 
 def printable_name(text: str) -> str:

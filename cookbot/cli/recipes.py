@@ -8,10 +8,10 @@ import sys
 from pathlib import Path
 
 from cookbot.cli.options import (
-    ENCODER_HELP, add_recording_options, figure_file, hides_characters, non_negative_int, positive,
-    refusing_options_of_another,
+    ENCODER_HELP, add_recording_options, figure_file, non_negative_int, positive, refusing_options_of_another,
 )
 from cookbot.errors import CookbotError
+from cookbot.limits import hides_characters
 
 
 def _assignment(text: str) -> tuple[str, str]:

@@ -7,6 +7,7 @@ one format both sides agree on (``docs/formats.md``).
 
 from __future__ import annotations
 
+import math
 import zipfile
 import zlib
 from dataclasses import dataclass
@@ -16,7 +17,7 @@ import numpy as np
 
 from cookbot.errors import CookbotError
 from cookbot.files import atomic_output, check_reachable
-from cookbot.limits import MAX_FPS, MAX_SIMILARITY, check_box
+from cookbot.limits import MAX_FPS, MAX_SIMILARITY, check_box, hides_characters
 
 
 @dataclass(frozen=True)
@@ -82,8 +83,15 @@ class SimilarityData:
             raise CookbotError(f"{source}: field 'fps' must be a positive number of at most {MAX_FPS:g}, got {self.fps}")
         if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
             raise CookbotError(f"{source}: field 'timestamps' must be finite and strictly increasing")
+        if self.fps is not None and not keeps_rate(t, self.fps):
+            raise CookbotError(f"{source}: field 'fps' ({self.fps:g}) disagrees with field 'timestamps' (frames "
+                               f"{1 / self.fps:g} s apart from {t[0]:g} s); give one, or both alike")
         if self.prompts is not None and len(self.prompts) != s.shape[1]:
             raise CookbotError(f"{source}: field 'prompts' must name each of the {s.shape[1]} prompts, got {len(self.prompts)}")
+        for what, text in [*(("prompts", prompt) for prompt in self.prompts or ()), ("encoder", self.encoder or "-")]:
+            if not text.strip() or hides_characters(text) or len(text) > MAX_TEXT:
+                raise CookbotError(f"{source}: field '{what}' holds {_unfit(text)}; a recognizer file could not "
+                                   f"keep it")
         if self.t_data is not None and not np.isfinite(self.t_data):
             raise CookbotError(f"{source}: field 't_data' must be a finite number of seconds, got {self.t_data}")
         if self.roi is not None:
@@ -92,6 +100,53 @@ class SimilarityData:
             except ValueError as err:
                 raise CookbotError(f"{source}: field 'roi': {err}") from None
         return self
+
+
+def keeps_rate(timestamps: np.ndarray, fps: float) -> bool:
+    """Whether ``timestamps`` are frames at ``fps`` from the first (to a microsecond or 1e-5 of the time): one
+    rate, or irregular frames that the averaging window must follow by their times."""
+    return np.allclose(timestamps, timestamps[0] + np.arange(len(timestamps)) / fps, atol=1e-6)
+
+
+#: The longest prompt text or encoder id, in characters: a prompt is a sentence (CLIP reads 77 tokens).
+MAX_TEXT = 1000
+#: The most frames times prompts a similarity file may hold (400 MB as float64: a day at 10 fps against 50
+#: prompts), and the most prompts (calibrating on ONE builds a prompts x prompts matrix).
+MAX_ELEMENTS = 50_000_000
+MAX_PROMPTS = 1000
+#: The fields of a similarity file (`save_similarities`); any other is refused, as a misspelt one would be lost.
+FIELDS = ("similarities", "polarity", "timestamps", "fps", "prompts", "t_data", "encoder", "roi")
+
+
+def _unfit(text: str) -> str:
+    """What makes ``text`` no prompt or encoder id, for a message that must not print it raw."""
+    if len(text) > MAX_TEXT:
+        return f"a text of {len(text):,} characters (at most {MAX_TEXT})"
+    return "an empty text" if not text.strip() else f"a control or invisible character ({ascii(text)[:60]})"
+
+
+def _check_sizes(npz: np.lib.npyio.NpzFile, path: Path) -> None:
+    """Refuse, from the members' .npy headers and before any is decompressed, a field this module does not read
+    and a shape beyond the limits: a file of kilobytes can claim terabytes (numpy allocates a header's shape)."""
+    names = [name.removesuffix(".npy") for name in npz.zip.namelist()]
+    unknown = next((name for name in names if name not in FIELDS), None)
+    if unknown is not None:
+        raise CookbotError(f"{path}: unknown field {ascii(unknown)} (a similarity file has {', '.join(FIELDS)})")
+    twice = next((name for name in names if names.count(name) > 1), None)
+    if twice is not None:
+        raise CookbotError(f"{path}: field '{twice}' is given twice")
+    for member in npz.zip.namelist():
+        with npz.zip.open(member) as stream:
+            if stream.read(6) != b"\x93NUMPY":
+                continue  # no .npy member: refused as such once read
+            major = stream.read(2)[0]
+            read_header = np.lib.format.read_array_header_1_0 if major == 1 else np.lib.format.read_array_header_2_0
+            shape, _, _ = read_header(stream, max_header_size=10_000)
+        name, count = member.removesuffix(".npy"), math.prod(shape)
+        if count > MAX_ELEMENTS or name == "similarities" and len(shape) == 2 and not (
+                shape[0] <= MAX_ELEMENTS and 1 <= shape[1] <= MAX_PROMPTS):
+            raise CookbotError(f"{path}: field '{name}' has shape {shape}, past the limits of a similarity file "
+                               f"({MAX_ELEMENTS:,} numbers, {MAX_PROMPTS} prompts)")
 
 
 #: How the files numpy reads begin: a zip (an .npz; an empty one), a .npy array, a pickle (protocol 2 or later).
@@ -140,11 +195,13 @@ def load_similarities(path: str | Path) -> SimilarityData:
         if not isinstance(loaded, np.lib.npyio.NpzFile):
             raise CookbotError(f"{path}: a single .npy array, not a .npz similarity file")
         with loaded as npz:
+            _check_sizes(npz, path)
             fields = {name: npz[name] for name in npz.files}
     except MemoryError:  # a member's header that claims a shape far beyond this machine's memory
         raise CookbotError(f"{path}: not a readable .npz similarity file (a field claims more memory than "
                            f"there is)") from None
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as err:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error, NotImplementedError, RuntimeError) as err:
+        # RuntimeError: an encrypted member; NotImplementedError: a compression method zipfile cannot read
         reason = "it holds pickled objects, which cookbot never loads" if "pickle" in str(err) else \
             str(err) or type(err).__name__
         raise CookbotError(f"{path}: not a readable .npz similarity file ({reason})") from None
