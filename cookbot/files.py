@@ -1,4 +1,4 @@
-"""Reading and writing cookbot's own YAML files: versioned, validated, written atomically."""
+"""Reading and writing cookbot's own files: versioned, validated, written atomically."""
 
 from __future__ import annotations
 
@@ -9,6 +9,18 @@ from pathlib import Path
 
 from cookbot.errors import CookbotError
 from cookbot.yamlsource import Document, SourceErrors, read_document
+
+
+def pyplot():
+    """matplotlib's pyplot for pictures written to files: off-screen (Agg), and every text drawn as written, since
+    names come from files (a recipe ``soup_$^$.yaml`` is no formula, and mathtext refused to draw it)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    matplotlib.rcParams["text.parse_math"] = False
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def check_reachable(path: Path, what: str) -> None:

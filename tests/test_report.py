@@ -344,6 +344,18 @@ def test_a_long_recipe_name_is_cut_short_in_the_title(journal_lines, tmp_path):
     assert sorted(file.name for file in tmp_path.iterdir()) == ["run.jsonl", "run.svg"]
 
 
+@pytest.mark.parametrize("event, name, text", [("run_started", "recipe", "soup_$^$"),
+                                               ("recognized", "recognizer", "$\\frac{$")])
+def test_a_name_with_dollar_signs_is_drawn_as_written_not_as_a_formula(journal_lines, tmp_path, event, name, text):
+    """matplotlib read '$...$' as mathtext: a recipe file called soup_$^$.yaml ran, and its report failed with 52
+    lines of ParseSyntaxException."""
+    path, _ = corrupted(journal_lines, tmp_path, event, name, json.dumps(text))
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "report", str(path), "--out",
+                             str(tmp_path / "run.svg")], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert f"<!-- {text}" in (tmp_path / "run.svg").read_text()  # the title or the axis label, as written
+
+
 def test_a_name_is_cut_short_past_its_longest_only():
     from cookbot.executive.report import _LONGEST_NAME, _short
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from cookbot.errors import CookbotError
-from cookbot.files import atomic_output
+from cookbot.files import atomic_output, pyplot
 
 #: How a step's kind maps to its timeline lane: a robot step's is its arm's (named by its action), a step that
 #: watches a recognizer is on the camera's from its ``watching`` event (a repeat without one is on none).
@@ -262,11 +262,7 @@ def draw(summary: RunSummary, out: str | Path, dpi: int = 100) -> Path:
     if height * dpi > _MOST_PIXELS:  # a hostile journal's million lanes would exhaust memory
         raise CookbotError(f"{out}: {len(summary.series)} recognizers and {len(lanes)} lanes are too many to draw "
                            f"in one picture")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     figure, axes = plt.subplots(len(heights), 1, figsize=(12, height), sharex=True, squeeze=False,
                                 gridspec_kw={"height_ratios": heights})
     axes = [row[0] for row in axes]

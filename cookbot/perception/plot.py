@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cookbot.files import atomic_output
+from cookbot.files import atomic_output, pyplot
 from cookbot.perception.calibration import Judgement
 from cookbot.perception.sigmoid import frame_index, sigmoid
 
@@ -33,11 +33,7 @@ def draw_judgement(ax, judgement: Judgement, title: str = "") -> None:
 
 def plot_judgement(judgement: Judgement, path: str | Path, title: str = "") -> None:
     """One recognizer on one recording, as the paper's result figures, to a PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.2), dpi=120)
     draw_judgement(ax, judgement, title)
     ax.legend(loc="upper left", fontsize=8, ncol=4)
