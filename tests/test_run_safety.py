@@ -574,6 +574,49 @@ def test_a_log_that_names_a_file_holding_something_else_is_refused_and_the_file_
         JournalFile(log).close()
 
 
+def test_a_journal_cut_off_mid_line_takes_the_next_run_on_a_line_of_its_own(kitchen, tmp_path):
+    """A run killed mid-line left a fragment: the next run's first line was glued to it, and `report` then refused
+    the whole journal, the new run's lines intact though they were."""
+    root, _, _ = kitchen
+    recipe = tmp_path / "short.yaml"
+    recipe.write_text((root / "hour.yaml").read_text().replace("1h", "1s"))
+    log = tmp_path / "run.jsonl"
+    assert cli(*replay(kitchen, recipe, "--log", log)).returncode == 0
+    log.write_bytes(log.read_bytes()[:-40])  # the last line cut short, as by a crash
+    assert cli(*replay(kitchen, recipe, "--log", log)).returncode == 0
+    lines = log.read_text().splitlines()
+    runs = [json.loads(line)["run"] for line in lines[-3:]]
+    assert json.loads(lines[-1])["event"] == "run_finished" and len(set(runs)) == 1
+    cut = next(number for number, line in enumerate(lines) if not line.endswith("}"))
+    assert json.loads(lines[cut + 1])["event"] == "run_started"  # the fragment ends its own line
+    drawn = cli("report", log, "--out", tmp_path / "run.png")
+    assert drawn.returncode == 0 and (tmp_path / "run.png").is_file(), drawn.stderr
+
+
+def test_a_named_pipe_as_a_journal_is_refused_at_once_without_a_reader_and_written_with_one(kitchen, tmp_path):
+    """Opening a pipe that nobody reads (or, for `report`, writes) waited for ever."""
+    import threading
+
+    root, _, _ = kitchen
+    recipe = tmp_path / "short.yaml"
+    recipe.write_text((root / "hour.yaml").read_text().replace("1h", "1s"))
+    pipe = tmp_path / "pipe.jsonl"
+    os.mkfifo(pipe)
+    result = cli(*replay(kitchen, recipe, "--log", pipe))
+    assert (result.returncode, result.stderr.splitlines()) == (
+        2, [f"cookbot: error: journal {pipe}: a named pipe that nobody reads; start its reader first"])
+    drawn = cli("report", pipe, "--out", tmp_path / "run.png")
+    assert (drawn.returncode, drawn.stderr) == (2, f"cookbot: error: {pipe}: the journal is empty\n")
+    heard: list[bytes] = []
+    reader = threading.Thread(target=lambda: heard.append(pipe.read_bytes()))  # waits in open() for a writer
+    reader.start()
+    try:
+        assert cli(*replay(kitchen, recipe, "--log", pipe)).returncode == 0  # a second's start: the reader is there
+    finally:
+        reader.join(30)
+    assert [json.loads(line)["event"] for line in heard[0].splitlines()][-1] == "run_finished"
+
+
 @pytest.mark.parametrize("args", [
     ("--speed", "0"), ("--speed", "-1"), ("--speed", "nan"), ("--speed", "inf"),
     ("--camera-timeout", "0"), ("--camera-timeout", "-5"), ("--camera-timeout", "nan"), ("--seed", "-1")])

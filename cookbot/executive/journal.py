@@ -55,6 +55,19 @@ def _holds_a_journal(path: Path, fd: int) -> bool:
     return _JOURNAL_LINE.match(start) is not None
 
 
+def _ends_a_line(path: Path, fd: int) -> bool:
+    """Whether the file open on ``fd`` (for writing only) is empty, not a regular file, or ends with a line feed."""
+    status = os.fstat(fd)
+    if not stat.S_ISREG(status.st_mode) or status.st_size == 0:
+        return True
+    try:
+        with open(path, "rb") as file:
+            file.seek(status.st_size - 1)
+            return file.read(1) == b"\n"
+    except OSError:
+        return True  # unreadable, though writable: as `_holds_a_journal`
+
+
 class JournalFile:
     """A journal file opened for appending and locked against other runs.
 
@@ -65,7 +78,8 @@ class JournalFile:
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
-        flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_CLOEXEC
+        # O_NONBLOCK: a named pipe that nobody reads is refused at once instead of waiting for a reader for ever.
+        flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_CLOEXEC | os.O_NONBLOCK
         try:
             try:
                 self._fd: int | None = os.open(self.path, flags | os.O_EXCL, 0o644)
@@ -78,7 +92,11 @@ class JournalFile:
         except FileNotFoundError:
             raise CookbotError(f"journal {self.path}: there is no folder {self.path.parent}") from None
         except OSError as err:
+            if err.errno == errno.ENXIO:
+                raise CookbotError(f"journal {self.path}: a named pipe that nobody reads; start its reader "
+                                   f"first") from None
             raise CookbotError(f"journal {self.path}: cannot be written ({err.strerror})") from None
+        os.set_blocking(self._fd, True)  # a reader that is slow for a moment must not fail the run
         try:
             fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
@@ -89,6 +107,8 @@ class JournalFile:
             self.close()
             raise CookbotError(f"journal {self.path}: this file holds something else (its first line is no journal "
                                f"event), which the run would append to; name a new file or an earlier journal")
+        if not self.created and not _ends_a_line(self.path, self._fd):
+            self.write("\n")  # an earlier run cut off mid-line: this run's lines start on a line of their own
 
     def write(self, line: str) -> None:
         """Append one whole line, or raise `OSError` leaving the file as it was (no half line at its end)."""

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -136,37 +137,54 @@ class RunSummary:
 
 def read_journal(path: str | Path) -> list[dict]:
     """The events of the last run in a journal file (a file may hold several runs, appended), each field that
-    `summarize` reads checked (`_FIELDS`): a line that is not a journal's is a `CookbotError` naming it."""
+    `summarize` reads checked (`_FIELDS`): a line that is not a journal's is a `CookbotError` naming it, but for
+    one just before a run's start, which is the end of an earlier run cut off mid-line."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        # Without O_NONBLOCK, opening a named pipe that nobody writes to would wait for ever.
+        with open(os.open(path, os.O_RDONLY | os.O_NONBLOCK), encoding="utf-8") as file:
+            os.set_blocking(file.fileno(), True)
+            text = file.read()
     except FileNotFoundError:
         raise CookbotError(f"{path}: no such journal file") from None
     except (OSError, UnicodeDecodeError) as err:
         raise CookbotError(f"{path}: cannot read the journal ({getattr(err, 'strerror', None) or err})") from None
-    events = []
+    parsed: list[dict | CookbotError] = []
     for number, line in enumerate(text.splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            event = json.loads(line)
-        except json.JSONDecodeError as err:
-            raise CookbotError(f"{path}:{number}:{err.colno}: not a journal line ({err.msg})") from None
-        except ValueError:  # Python's limit on an integer's digits (4300), which JSON has none of
-            raise CookbotError(f"{path}:{number}:1: not a journal line (an integer with too many digits)") from None
-        except RecursionError:
-            raise CookbotError(f"{path}:{number}:1: not a journal line (arrays or objects nested too deep)") from None
-        if not isinstance(event, dict) or not isinstance(event.get("event"), str) \
-                or not isinstance(event.get("t"), (int, float)):
-            raise CookbotError(f"{path}:{number}:1: not a journal line (an object with 'event' and 't')")
-        problem = _field_problem(event)
-        if problem:
-            raise CookbotError(f"{path}:{number}:1: not a journal line ({problem})")
-        events.append(event)
+        if line.strip():
+            try:
+                parsed.append(_event(path, number, line))
+            except CookbotError as err:
+                parsed.append(err)
+    cut = [isinstance(item, CookbotError) and isinstance(after, dict) and after["event"] == "run_started"
+           for item, after in zip(parsed, parsed[1:] + [None])]  # an earlier run's last line, cut short
+    problem = next((item for item, dropped in zip(parsed, cut) if isinstance(item, CookbotError) and not dropped), None)
+    if problem is not None:
+        raise problem
+    events = [event for event in parsed if isinstance(event, dict)]
     if not events:
         raise CookbotError(f"{path}: the journal is empty")
     last = events[-1].get("run")
     return [event for event in events if event.get("run") == last]
+
+
+def _event(path: Path, number: int, line: str) -> dict:
+    """Line ``number`` of a journal as its event, or a `CookbotError` saying why it is none."""
+    try:
+        event = json.loads(line)
+    except json.JSONDecodeError as err:
+        raise CookbotError(f"{path}:{number}:{err.colno}: not a journal line ({err.msg})") from None
+    except ValueError:  # Python's limit on an integer's digits (4300), which JSON has none of
+        raise CookbotError(f"{path}:{number}:1: not a journal line (an integer with too many digits)") from None
+    except RecursionError:
+        raise CookbotError(f"{path}:{number}:1: not a journal line (arrays or objects nested too deep)") from None
+    if not isinstance(event, dict) or not isinstance(event.get("event"), str) \
+            or not isinstance(event.get("t"), (int, float)):
+        raise CookbotError(f"{path}:{number}:1: not a journal line (an object with 'event' and 't')")
+    problem = _field_problem(event)
+    if problem:
+        raise CookbotError(f"{path}:{number}:1: not a journal line ({problem})")
+    return event
 
 
 def summarize(events: list[dict]) -> RunSummary:
