@@ -18,8 +18,10 @@ from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fie
 
 #: The longest wait, timeout or averaging window, in seconds (24 h): longer is a typo, not a recipe.
 MAX_SECONDS = 24 * 3600.0
-#: The highest camera frame rate a recognizer or recording may name.
+#: The highest camera frame rate a recognizer or recording may name, and the lowest, a frame every 3 hours (a
+#: rate of 1e-300 collapsed the averaging window to one frame without a word).
 MAX_FPS = 1000.0
+MIN_FPS = 1e-4
 #: The most strokes one ``stir`` may take; a robot action cannot be interrupted midway.
 MAX_STROKES = 1000
 #: The most passes a ``repeat`` may make, and attempts a ``retry``: more is a typo, not a recipe.
@@ -102,8 +104,8 @@ Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 Seconds = Annotated[float, Field(ge=0.0, le=MAX_SECONDS)]
 #: A similarity, raw or weighted: -MAX_SIMILARITY <= s <= MAX_SIMILARITY.
 Similarity = Annotated[float, Field(ge=-MAX_SIMILARITY, le=MAX_SIMILARITY)]
-#: Frames per second: 0 < fps <= MAX_FPS.
-FrameRate = Annotated[float, Field(gt=0.0, le=MAX_FPS)]
+#: Frames per second: MIN_FPS <= fps <= MAX_FPS.
+FrameRate = Annotated[float, Field(ge=MIN_FPS, le=MAX_FPS)]
 #: Strokes of a stir: 1 to MAX_STROKES.
 Strokes = Annotated[int, Field(ge=1, le=MAX_STROKES)]
 #: Passes of a repeat: 1 to MAX_PASSES.

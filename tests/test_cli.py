@@ -257,6 +257,17 @@ def test_a_recognizer_name_or_look_at_that_cannot_be_read_back_is_refused_before
     assert not (tmp_path / "r.yaml").exists()
 
 
+@pytest.mark.parametrize("command", [("encode", "rec", "--prompts", "p.yaml", "--encoder", "e", "--out", "s.npz"),
+                                     ("synthesize", "--out", "s.npz"), ("sim", "record", "--scenario", "water_boiling",
+                                                                        "--out", "rec")])
+@pytest.mark.parametrize("fps", ["5000", "1e-300"])
+def test_a_frame_rate_no_file_may_hold_is_refused_as_the_option_is_read(cookbot, command, fps):
+    """`--fps 5000` was refused only after the model had loaded and every frame was encoded, naming a field the
+    user never wrote; `--fps 1e-300` was taken."""
+    line = _one_clean_error_line(cookbot(*command, "--fps", fps))
+    assert f"error: argument --fps: must be 0.0001 to 1000 frames per second, got {fps}" in line, line
+
+
 @pytest.mark.parametrize("value", ["nan", "inf", "-5"])
 def test_evaluate_refuses_a_t_data_that_is_no_moment(cookbot, value):
     """--t-data nan was judged 't_diff = nan s (late)', and --json then printed NaN, which is not JSON."""

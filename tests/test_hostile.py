@@ -218,7 +218,8 @@ def _recognizer(tmp_path: Path, old: str, new: str) -> Path:
     ("window_seconds: 3.0", "window_seconds: .inf", "8:1: window_seconds: Input should be a finite number (got inf)"),
     ("window_seconds: 3.0", "window_seconds: 1.0e6", "8:1: window_seconds: Input should be less than or equal to 86400"),
     ("fps: 10.0", "fps: 1.0e300", "9:1: fps: Input should be less than or equal to 1000 (got '1.0e300')"),
-    ("fps: 10.0", "fps: 0", "9:1: fps: Input should be greater than 0 (got 0)"),
+    ("fps: 10.0", "fps: 0", "9:1: fps: Input should be greater than or equal to 0.0001 (got 0)"),
+    ("fps: 10.0", "fps: 1.0e-300", "9:1: fps: Input should be greater than or equal to 0.0001 (got 1e-300)"),
     ("a_min: -0.01", "a_min: -.inf", "10:1: a_min: Input should be a finite number (got -inf)"),
     ("a_max: 0.02", "a_max: -0.02", "11:1: a_max: must be greater than a_min (-0.01) (got -0.02)"),
     ("roi: [0.2, 0.3, 0.8, 0.9]", "roi: [0.9, 0.9, 0.1, 0.1]",
@@ -247,7 +248,7 @@ def test_validate_refuses_a_recipe_whose_recognizer_has_a_bad_threshold(tmp_path
 
 
 @pytest.mark.parametrize("text, expected", [
-    ("fps: -10\nt_data: 3.0\n", "1:1: fps: Input should be greater than 0 (got -10)"),
+    ("fps: -10\nt_data: 3.0\n", "1:1: fps: Input should be greater than or equal to 0.0001 (got -10)"),
     ("fps: 10\nt_data: .nan\n", "2:1: t_data: Input should be a finite number (got nan)"),
 ])
 def test_recording_annotations_are_checked(tmp_path, text, expected):

@@ -31,7 +31,7 @@ def test_fps_alone_gives_timestamps(tmp_path):
     (dict(similarities=np.ones((5, 2)), polarity=[1, -1]), "needs field 'fps' or field 'timestamps'"),
     (dict(similarities=np.ones((3, 2)), polarity=[1, -1], timestamps=[0, 2, 1]), "strictly increasing"),
     (dict(polarity=[1, -1], fps=10.0), "missing field 'similarities'"),
-    (dict(similarities=np.ones((5, 2)), polarity=[1, -1], fps=-1.0), "'fps' must be a positive"),
+    (dict(similarities=np.ones((5, 2)), polarity=[1, -1], fps=-1.0), "'fps' must be a frame rate from 0.0001 to 1000"),
 ])
 def test_bad_files_name_the_field(tmp_path, fields, message):
     path = tmp_path / "bad.npz"
@@ -50,7 +50,7 @@ GOOD = dict(similarities=np.ones((5, 2)), polarity=[1, -1], fps=10.0)
     ("prompts", np.array("one"), "field 'prompts' must be a list of strings, got shape () of <U3"),
     ("encoder", np.array(["a", "b"]), "field 'encoder' must be one string, got shape (2,) of <U1"),
     ("fps", np.complex128(1 + 2j), "field 'fps' must be one real number, got shape () of complex128"),
-    ("fps", 1e300, "field 'fps' must be a positive number of at most 1000, got 1e+300"),
+    ("fps", 1e300, "field 'fps' must be a frame rate from 0.0001 to 1000, got 1e+300"),
     ("t_data", np.nan, "field 't_data' must be a finite number of seconds, got nan"),
     ("similarities", np.array([["a", "b"]] * 5), "field 'similarities' must be a T x N matrix of real numbers"),
     ("similarities", np.array([[0.1, 0.2]] * 3 + [[0.3, -1e300]] * 2), "field 'similarities' holds numbers past "
@@ -257,8 +257,10 @@ def test_the_smallest_matrices_and_the_fps_bounds_are_accepted():
     assert data(2, 300, prompts=tuple(f"p{i}" for i in range(300))).validate().n_prompts == 300
     for fps in (0.5, 1000.0):
         assert data(fps=fps, timestamps=np.arange(4) / fps).validate().fps == fps
-    with pytest.raises(CookbotError, match="field 'fps' must be a positive number"):
+    with pytest.raises(CookbotError, match="field 'fps' must be a frame rate from 0.0001 to 1000, got 0.0"):
         data(fps=0.0).validate()
+    with pytest.raises(CookbotError, match="field 'fps' must be a frame rate from 0.0001 to 1000, got 1e-300"):
+        data(fps=1e-300, timestamps=np.arange(4) * 1e300).validate()
     extremes = np.array([[1e6, -1e6], [0.0, 0.0]])  # the similarity bound itself is kept, as the fps's is
     assert data(2, 2, similarities=extremes).validate().similarities.tolist() == extremes.tolist()
 

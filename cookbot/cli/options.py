@@ -10,7 +10,7 @@ from pathlib import Path
 
 from cookbot.errors import CookbotError
 from cookbot.files import output_target
-from cookbot.limits import hides_characters
+from cookbot.limits import MAX_FPS, MIN_FPS, hides_characters
 
 
 def probability(text: str) -> float:
@@ -144,6 +144,15 @@ def positive(text: str) -> float:
     return value
 
 
+def frame_rate(text: str) -> float:
+    """Frames per second from `MIN_FPS` to `MAX_FPS`, as every file that names a rate is held to:
+    checked as the option is read, not after a recording has been encoded at it."""
+    value = positive(text)
+    if not MIN_FPS <= value <= MAX_FPS:
+        raise argparse.ArgumentTypeError(f"must be {MIN_FPS:g} to {MAX_FPS:g} frames per second, got {text}")
+    return value
+
+
 def non_negative(text: str) -> float:
     """A finite number of 0 or more (a window, a moment in a recording): NaN compares as nothing, inf as no limit."""
     value = float(text)
@@ -161,7 +170,7 @@ ENCODER_HELP = ("openclip:ARCH/TAG (downloads once), openclip:ARCH/CHECKPOINT.pt
 def add_recording_options(group: argparse._ActionsContainer) -> None:
     """How to read a recording that does not say everything itself: a folder's rate, a bag's camera topic
     and, for a bag that stores no message definitions, whose to use."""
-    group.add_argument("--fps", type=positive, help="frame rate of an image folder without frames.csv")
+    group.add_argument("--fps", type=frame_rate, help="frame rate of an image folder without frames.csv")
     group.add_argument("--topic", help="camera topic of a rosbag2 (needed when it has several)")
     group.add_argument("--ros-distro", default="humble", metavar="NAME",
                        help="ROS 2 distribution whose message definitions read a rosbag2 that stores none "

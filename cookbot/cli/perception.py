@@ -9,8 +9,8 @@ from pathlib import Path
 
 from cookbot.cli.options import (
     ENCODER_HELP, MAX_SYNTHETIC_FRAMES, RECORDING_HELP, RECORDING_OPTIONS, add_encoding_options, add_input_options,
-    figure_file, frame_count, non_negative, non_negative_int, output_file, positive, positive_int, printable_name,
-    probability, refusing_options_of_another, stderr_console, threshold,
+    figure_file, frame_count, frame_rate, non_negative, non_negative_int, output_file, positive, positive_int,
+    printable_name, probability, refusing_options_of_another, stderr_console, threshold,
 )
 from cookbot.errors import CookbotError
 
@@ -317,7 +317,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                           "(iv) middle as butter melting (default: late)")
     syn.add_argument("--frames", type=frame_count, default=3000, help=f"T, 2 to {MAX_SYNTHETIC_FRAMES:,} (default: 3000)")
     syn.add_argument("--prompts", type=positive_int, default=50, help="N (default: 50)")
-    syn.add_argument("--fps", type=positive, default=10.0, help="frame rate (default: 10)")
+    syn.add_argument("--fps", type=frame_rate, default=10.0, help="frame rate (default: 10)")
     syn.add_argument("--seed", type=non_negative_int, default=0, help="random seed (default: 0)")
     syn.add_argument("--out", required=True, type=output_file, metavar="S.npz",
                      help="file to write (replaced if it exists)")

@@ -7,7 +7,7 @@ import os
 import sys
 from pathlib import Path
 
-from cookbot.cli.options import non_negative_int, positive, positive_int, stderr_console
+from cookbot.cli.options import frame_rate, non_negative_int, positive, positive_int, stderr_console
 from cookbot.errors import CookbotError
 
 
@@ -134,7 +134,7 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                      choices=("water_boiling", "butter_melting", "egg_frying", "onion_stir_frying"))
     rec.add_argument("--seed", type=non_negative_int, default=0, help="(default: 0)")
     rec.add_argument("--out", required=True, type=Path, metavar="DIR", help="recording folder to write")
-    rec.add_argument("--fps", type=positive, default=10.0, help="frames per simulated second (default: 10)")
+    rec.add_argument("--fps", type=frame_rate, default=10.0, help="frames per simulated second (default: 10)")
     rec.add_argument("--size", type=positive_int, default=224, help="image width and height (default: 224)")
     rec.set_defaults(run=_sim_record)
 

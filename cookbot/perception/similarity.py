@@ -17,7 +17,7 @@ import numpy as np
 
 from cookbot.errors import CookbotError
 from cookbot.files import atomic_output, check_reachable
-from cookbot.limits import MAX_FPS, MAX_SIMILARITY, check_box, hides_characters
+from cookbot.limits import MAX_FPS, MAX_SIMILARITY, MIN_FPS, check_box, hides_characters
 
 
 @dataclass(frozen=True)
@@ -79,8 +79,9 @@ class SimilarityData:
             raise CookbotError(f"{source}: field 'polarity' must be +1 or -1 for every prompt, got {sorted(set(p.tolist()))}")
         if t.shape != (s.shape[0],):
             raise CookbotError(f"{source}: field 'timestamps' must have one entry per frame ({s.shape[0]}), got shape {t.shape}")
-        if self.fps is not None and not (np.isfinite(self.fps) and 0 < self.fps <= MAX_FPS):
-            raise CookbotError(f"{source}: field 'fps' must be a positive number of at most {MAX_FPS:g}, got {self.fps}")
+        if self.fps is not None and not (np.isfinite(self.fps) and MIN_FPS <= self.fps <= MAX_FPS):
+            raise CookbotError(f"{source}: field 'fps' must be a frame rate from {MIN_FPS:g} to {MAX_FPS:g}, "
+                               f"got {self.fps}")
         if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
             raise CookbotError(f"{source}: field 'timestamps' must be finite and strictly increasing")
         if self.fps is not None and not keeps_rate(t, self.fps):
