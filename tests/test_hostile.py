@@ -222,6 +222,8 @@ def _recognizer(tmp_path: Path, old: str, new: str) -> Path:
     ("fps: 10.0", "fps: 1.0e-300", "9:1: fps: Input should be greater than or equal to 0.0001 (got 1e-300)"),
     ("a_min: -0.01", "a_min: -.inf", "10:1: a_min: Input should be a finite number (got -inf)"),
     ("a_max: 0.02", "a_max: -0.02", "11:1: a_max: must be greater than a_min (-0.01) (got -0.02)"),
+    ("a_min: -0.01\na_max: 0.02", "a_min: 0\na_max: 5.0e-324",  # 12 lines of numpy warnings, and it never fired
+     "11:1: a_max: must exceed a_min (0.0) by 2.23e-308 at least, as calibrate's scaling does (got 5e-324)"),
     ("roi: [0.2, 0.3, 0.8, 0.9]", "roi: [0.9, 0.9, 0.1, 0.1]",
      "4:1: roi: [0.9, 0.9, 0.1, 0.1] must satisfy 0 <= left < right <= 1 and 0 <= top < bottom <= 1"),
     ("roi: [0.2, 0.3, 0.8, 0.9]", "roi: [0.2, 0.3]", "4:1: roi: must be 4 numbers (left, top, right, bottom), got 2"),

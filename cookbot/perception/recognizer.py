@@ -32,7 +32,7 @@ from cookbot.limits import (
     MAX_SECONDS, Box, Fraction, FrameRate, Polarity, Probability, Seconds, Similarity, Strict,
 )
 from cookbot.perception.curves import (
-    EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, window_starts,
+    EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, spans, window_starts,
 )
 from cookbot.perception.similarity import SimilarityData
 from cookbot.yamlsource import validated
@@ -166,8 +166,10 @@ class RecognizerSpec(Strict):
     @classmethod
     def _above_a_min(cls, a_max: float, info: ValidationInfo) -> float:
         a_min = info.data.get("a_min")
-        if a_min is not None and not a_max > a_min:
-            raise ValueError(f"must be greater than a_min ({a_min})")
+        if a_min is not None and not spans(a_min, a_max):  # a range of 5e-324 scales by infinity: it never fires
+            raise ValueError(f"must be greater than a_min ({a_min})" if not a_max > a_min else
+                             f"must exceed a_min ({a_min}) by {np.finfo(np.float64).tiny:.3g} at least, as calibrate's "
+                             f"scaling does")
         return a_max
 
     @property
