@@ -39,6 +39,20 @@ MAX_SIMILARITY = 1e6
 HIDDEN_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp"})
 
 
+#: The longest prompt text or encoder id, in characters: a prompt is a sentence (CLIP reads 77 tokens).
+MAX_TEXT = 1000
+
+
+def _said(text: str) -> str:
+    if not text.strip():
+        raise ValueError("must say something, not only spaces")
+    return text
+
+
+#: A prompt's text: words (not blank), at most `MAX_TEXT` characters.
+PromptText = Annotated[str, Field(min_length=1, max_length=MAX_TEXT), AfterValidator(_said)]
+
+
 def hides_characters(text: str) -> bool:
     """Whether ``text`` holds a character of `HIDDEN_CATEGORIES`: a name or a prompt is one line that shows all
     it says."""

@@ -17,7 +17,7 @@ import yaml
 from pydantic import Field, field_validator
 
 from cookbot.files import read_versioned_yaml, write_atomically
-from cookbot.limits import Polarity, Strict
+from cookbot.limits import Polarity, PromptText, Strict
 from cookbot.yamlsource import validated
 
 #: The paper's five articles, the last being none.
@@ -34,7 +34,7 @@ PLACEHOLDERS = ("article", "state", "object", "container")
 
 
 class Prompt(Strict):
-    text: str = Field(min_length=1)
+    text: PromptText
     polarity: Polarity = Field(description="+1: the change has happened; -1: it has not")
 
 

@@ -29,7 +29,7 @@ from pydantic import Field, ValidationInfo, field_validator
 from cookbot.errors import CookbotError
 from cookbot.files import read_versioned_yaml, write_atomically
 from cookbot.limits import (
-    MAX_SECONDS, Box, Fraction, FrameRate, Polarity, Probability, Seconds, Similarity, Strict,
+    MAX_SECONDS, Box, Fraction, FrameRate, Polarity, Probability, PromptText, Seconds, Similarity, Strict,
 )
 from cookbot.perception.curves import (
     EDGE_TOLERANCE, THRESHOLD, anchored_bounds, baseline_frames, spans, window_starts,
@@ -85,7 +85,7 @@ def window_means(values: np.ndarray, starts: np.ndarray) -> np.ndarray:
 
 
 class WeightedPrompt(Strict):
-    text: str = Field(min_length=1)
+    text: PromptText
     polarity: Polarity
     weight: Fraction
 

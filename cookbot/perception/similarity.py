@@ -17,7 +17,7 @@ import numpy as np
 
 from cookbot.errors import CookbotError
 from cookbot.files import atomic_output, check_reachable
-from cookbot.limits import MAX_FPS, MAX_SIMILARITY, MIN_FPS, check_box, hides_characters
+from cookbot.limits import MAX_FPS, MAX_SIMILARITY, MAX_TEXT, MIN_FPS, check_box, hides_characters
 
 
 @dataclass(frozen=True)
@@ -109,12 +109,10 @@ def keeps_rate(timestamps: np.ndarray, fps: float) -> bool:
     return np.allclose(timestamps, timestamps[0] + np.arange(len(timestamps)) / fps, atol=1e-6)
 
 
-#: The longest prompt text or encoder id, in characters: a prompt is a sentence (CLIP reads 77 tokens).
-MAX_TEXT = 1000
 #: The most frames times prompts a similarity file may hold (400 MB as float64: a day at 10 fps against 50
-#: prompts), and the most prompts (calibrating on ONE builds a prompts x prompts matrix).
+#: prompts), and the most prompts, its columns (calibrating on ONE builds a prompts x prompts matrix).
 MAX_ELEMENTS = 50_000_000
-MAX_PROMPTS = 1000
+MAX_COLUMNS = 1000
 #: The fields of a similarity file (`save_similarities`); any other is refused, as a misspelt one would be lost.
 FIELDS = ("similarities", "polarity", "timestamps", "fps", "prompts", "t_data", "encoder", "roi")
 
@@ -145,9 +143,9 @@ def _check_sizes(npz: np.lib.npyio.NpzFile, path: Path) -> None:
             shape, _, _ = read_header(stream, max_header_size=10_000)
         name, count = member.removesuffix(".npy"), math.prod(shape)
         if count > MAX_ELEMENTS or name == "similarities" and len(shape) == 2 and not (
-                shape[0] <= MAX_ELEMENTS and 1 <= shape[1] <= MAX_PROMPTS):
+                shape[0] <= MAX_ELEMENTS and 1 <= shape[1] <= MAX_COLUMNS):
             raise CookbotError(f"{path}: field '{name}' has shape {shape}, past the limits of a similarity file "
-                               f"({MAX_ELEMENTS:,} numbers, {MAX_PROMPTS} prompts)")
+                               f"({MAX_ELEMENTS:,} numbers, {MAX_COLUMNS} prompts)")
 
 
 #: How the files numpy reads begin: a zip (an .npz; an empty one), a .npy array, a pickle (protocol 2 or later).
