@@ -59,6 +59,12 @@ def hides_characters(text: str) -> bool:
     return any(unicodedata.category(character) in HIDDEN_CATEGORIES for character in text)
 
 
+def printable(text: str) -> str:
+    """``text`` as a terminal may show it: each `hides_characters` character written as its escape (``\\x1b``,
+    ``\\u200b``), for a message about a name read from a file that could hold anything (a journal, a bag)."""
+    return "".join(ascii(c)[1:-1] if unicodedata.category(c) in HIDDEN_CATEGORIES else c for c in text)
+
+
 class Strict(BaseModel):
     """Unknown fields are errors, values are frozen, no float may be NaN or infinite, and a number is written as
     YAML writes one (`_as_yaml_writes_numbers`)."""

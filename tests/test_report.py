@@ -356,6 +356,19 @@ def test_a_name_with_dollar_signs_is_drawn_as_written_not_as_a_formula(journal_l
     assert f"<!-- {text}" in (tmp_path / "run.svg").read_text()  # the title or the axis label, as written
 
 
+def test_names_from_a_journal_reach_the_terminal_with_their_escape_sequences_written_out(journal_lines, tmp_path):
+    """A journal's recipe name or key with an escape sequence repainted the terminal that ran `report`."""
+    path, _ = corrupted(journal_lines, tmp_path, "run_started", "recipe", json.dumps("soup\u001b[2J\u200b"))
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "report", str(path), "--out",
+                             str(tmp_path / "run.png")], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and "soup\\x1b[2J\\u200b (succeeded)" in result.stdout, result.stdout
+    path, number = corrupted(journal_lines, tmp_path, "sim_truth", "\u001b[31mred_at", '"soon"')
+    result = subprocess.run([sys.executable, "-m", "cookbot.cli", "report", str(path), "--out",
+                             str(tmp_path / "run.png")], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and "\x1b" not in result.stderr, result.stderr
+    assert "'\\x1b[31mred_at' must be a clock time" in result.stderr
+
+
 def test_a_name_is_cut_short_past_its_longest_only():
     from cookbot.executive.report import _LONGEST_NAME, _short
 

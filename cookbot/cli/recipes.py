@@ -11,7 +11,7 @@ from cookbot.cli.options import (
     ENCODER_HELP, add_recording_options, figure_file, non_negative_int, positive, refusing_options_of_another,
 )
 from cookbot.errors import CookbotError
-from cookbot.limits import hides_characters
+from cookbot.limits import hides_characters, printable
 
 
 def _assignment(text: str) -> tuple[str, str]:
@@ -93,8 +93,9 @@ def _report(args: argparse.Namespace) -> int:
 
     summary = summarize(read_journal(args.journal))
     draw(summary, args.out)
-    print(f"wrote {args.out}: {summary.recipe or 'a run'} ({summary.outcome}), {len(summary.series)} recognizers, "
-          f"{len(summary.bars)} steps and burner settings on {len(summary.lanes)} lanes")
+    print(f"wrote {args.out}: {printable(summary.recipe) or 'a run'} ({printable(summary.outcome)}), "
+          f"{len(summary.series)} recognizers, {len(summary.bars)} steps and burner settings on "
+          f"{len(summary.lanes)} lanes")
     return 0
 
 

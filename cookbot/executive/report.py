@@ -18,6 +18,7 @@ from pathlib import Path
 
 from cookbot.errors import CookbotError
 from cookbot.files import atomic_output, pyplot
+from cookbot.limits import printable
 
 #: How a step's kind maps to its timeline lane: a robot step's is its arm's (named by its action), a step that
 #: watches a recognizer is on the camera's from its ``watching`` event (a repeat without one is on none).
@@ -85,7 +86,7 @@ def _field_problem(event: dict) -> str | None:
         return f"a '{kind}' event needs '{_NEEDED[kind]}', {rules[_NEEDED[kind]][0]}"
     for name, (what, ok) in rules.items():
         if name in event and not ok(event[name]):
-            return f"'{_short(name)}' must be {what}"
+            return f"'{printable(_short(name))}' must be {what}"
     return None
 
 
