@@ -26,12 +26,22 @@ from pydantic import ConfigDict
 
 from cookbot.errors import CookbotError
 from cookbot.files import check_reachable
-from cookbot.limits import FrameRate, Strict
+from cookbot.limits import FrameRate, Strict, a_number_to_python_only
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
 #: The most pixels a frame may have (4096 x 4096): a small file that decodes to more is a bomb.
 MAX_PIXELS = 4096 * 4096
+#: The most a frame's long side may be of its short side: no camera's frame is a strip, and an encoder that
+#: scales the short side to its 224 pixels would make a 1 x 4096 strip 917,504 pixels long (12 GiB of work).
+MAX_ASPECT = 8
+
+
+def camera_shaped(width: int, height: int) -> bool:
+    """Whether a frame of ``width`` x ``height`` pixels is one a camera gives: not empty, at most `MAX_PIXELS`
+    and no longer than `MAX_ASPECT` times its short side."""
+    return 0 < min(width, height) and width * height <= MAX_PIXELS and max(width, height) <= MAX_ASPECT * min(
+        width, height)
 VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm")
 BAG_SUFFIXES = (".mcap", ".db3")
 
@@ -44,10 +54,20 @@ class RecordedFrame:
     timestamp: float
     key: str
     _decode: Callable[[], np.ndarray | None] = field(repr=False)
+    file: Path | None = None  # where the frame is a file of its own (an image folder's): what a warning names
 
     def image(self) -> np.ndarray | None:
         """HxWx3 uint8 RGB, or None when the stored bytes do not decode."""
         return self._decode()
+
+
+def _check_file(path: Path, what: str) -> None:
+    """Refuse ``path`` where something other than a file is there: opening a pipe waits for a writer for ever
+    (OpenCV's and SQLite's opens too), and a folder or a broken link would fail later, or be passed over."""
+    if path.is_file() or not (path.exists() or path.is_symlink()):
+        return  # a file, or nothing at all, which each reader answers in its own way
+    kind = "a folder" if path.is_dir() else "a pipe, socket or device" if path.exists() else "a broken link"
+    raise CookbotError(f"{path}: not a file ({kind}); {what}")
 
 
 def content_key(*parts: bytes) -> str:
@@ -86,7 +106,7 @@ def decode_image(data: bytes) -> np.ndarray | None:
 
     try:
         with Image.open(io.BytesIO(data)) as image:  # reads the header only
-            if image.width * image.height > MAX_PIXELS:
+            if not camera_shaped(image.width, image.height):
                 return None  # a decompression bomb, or no camera frame cookbot can use
             return np.asarray(image.convert("RGB"))
     except (UnidentifiedImageError, Image.DecompressionBombError, OSError, SyntaxError, ValueError):
@@ -123,6 +143,7 @@ def _read_meta(recording_path: Path) -> Annotations:
 
 def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> list[float]:
     sidecar = folder / "frames.csv"
+    _check_file(sidecar, "a recording's frames.csv is a CSV file of the frames' timestamps")
     if sidecar.is_file():
         data = sidecar.read_bytes()
         try:
@@ -134,6 +155,9 @@ def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> li
         line = 1  # the header's; a row's read
         try:
             for line, row in enumerate(csv.DictReader(io.StringIO(text, newline="")), start=2):
+                if a_number_to_python_only(row.get("timestamp")):  # float() reads '1_0' as 10, as YAML does not
+                    raise CookbotError(f"{sidecar}:{line}: timestamp '{row['timestamp']}' is not a number of "
+                                       f"seconds (a number is written in the digits 0 to 9, without '_')")
                 try:
                     stamps[row["file"]] = float(row["timestamp"])
                 except (KeyError, TypeError, ValueError):
@@ -158,7 +182,8 @@ def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> li
                                f"order of their file names)")
         return times
     if fps is None:
-        raise CookbotError(f"{folder}: no frames.csv with timestamps and no frame rate; pass --fps or add fps to meta.yaml")
+        raise CookbotError(f"{folder}: no frames.csv with timestamps and no frame rate; pass --fps or add fps to "
+                           f"meta.yaml")
     return [i / fps for i in range(len(files))]
 
 
@@ -166,16 +191,14 @@ def _open_folder(folder: Path, fps: float | None) -> Recording:
     meta = _read_meta(folder)
     fps = fps if fps is not None else meta.fps
     files = sorted(p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
-    odd = next((p for p in files if not p.is_file()), None)
-    if odd is not None:  # reading a pipe would wait for ever, a folder or a broken link fail half way
-        raise CookbotError(f"{odd}: not a file (a folder, a pipe or a broken link); a recording's frames are "
-                           f"image files")
+    for file in files:  # refused now rather than half way through a replay
+        _check_file(file, "a recording's frames are image files")
     timestamps = _folder_timestamps(folder, files, fps) if files else []
 
     def frames() -> Iterator[RecordedFrame]:
         for index, (file, stamp) in enumerate(zip(files, timestamps)):
             data = file.read_bytes()
-            yield RecordedFrame(index, stamp, content_key(data), lambda data=data: decode_image(data))
+            yield RecordedFrame(index, stamp, content_key(data), lambda data=data: decode_image(data), file)
 
     return Recording(folder, "folder", frames, meta.t_data, fps, len(files))
 
@@ -183,12 +206,17 @@ def _open_folder(folder: Path, fps: float | None) -> Recording:
 def _open_video(path: Path, fps: float | None) -> Recording:
     import cv2
 
+    _check_file(path, "a video is a file")
     capture = cv2.VideoCapture(str(path))
     if not capture.isOpened():
         raise CookbotError(f"{path}: OpenCV cannot open this video")
     native_fps = capture.get(cv2.CAP_PROP_FPS) or None
     length = int(capture.get(cv2.CAP_PROP_FRAME_COUNT)) or None
+    width, height = int(capture.get(cv2.CAP_PROP_FRAME_WIDTH)), int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT))
     capture.release()
+    if not camera_shaped(width, height):
+        raise CookbotError(f"{path}: its frames are {width} x {height} pixels, which no camera gives (at most "
+                           f"{MAX_PIXELS:,} pixels, the long side at most {MAX_ASPECT} times the short)")
     rate = fps or native_fps
     if not rate:
         raise CookbotError(f"{path}: the video has no frame rate; pass --fps")
@@ -216,13 +244,23 @@ _RAW_ENCODINGS = {"rgb8": (3, None), "bgr8": (3, "BGR"), "rgba8": (4, None), "bg
 
 
 def image_from_message(message) -> np.ndarray | None:
-    """A `sensor_msgs/Image` or `CompressedImage` message to RGB, or None if it does not decode."""
+    """A `sensor_msgs/Image` or `CompressedImage` message to RGB, or None if it does not decode (or, read with a
+    bag's own definition, lacks the fields of one)."""
+    try:
+        return _image_from_message(message)
+    except (AttributeError, TypeError):
+        return None
+
+
+def _image_from_message(message) -> np.ndarray | None:
     if hasattr(message, "format"):  # CompressedImage
         return decode_image(bytes(message.data))
     layout = _RAW_ENCODINGS.get(message.encoding)
     if layout is None:
         return None
     channels, order = layout
+    if not camera_shaped(message.width, message.height):
+        return None
     data = np.frombuffer(bytes(message.data), np.uint8)
     if message.step < message.width * channels or data.size < message.height * message.step:
         return None  # rows shorter than the image is wide, or fewer rows than it is high: corrupt
@@ -290,6 +328,9 @@ def _open_bag(path: Path, topic: str | None, distro: str) -> Recording:
     if not (bag / "metadata.yaml").is_file():
         raise CookbotError(f"{path}: not a readable rosbag2 (a {path.suffix} file is read from its bag folder, "
                            f"which must hold the bag's metadata.yaml)")
+    for storage in bag.iterdir():  # bag_0.db3, bag_0.mcap.zstd, ...
+        if any(suffix.lower() in BAG_SUFFIXES for suffix in storage.suffixes):
+            _check_file(storage, "a rosbag2's storage files are files")
     try:
         with Reader(bag) as reader:
             connections = list(reader.connections)
@@ -310,13 +351,21 @@ def _open_bag(path: Path, topic: str | None, distro: str) -> Recording:
     typestores = {c.id: _bag_typestore(path, c, distro) for c in chosen}
 
     def frames() -> Iterator[RecordedFrame]:
+        from rosbags.serde import SerdeError
+
+        offset = 0.0  # header stamp less bag time, of the last message read: dates one that cannot be read
         with Reader(bag) as reader:
             camera = [c for c in reader.connections if c.topic == topic and c.msgtype in IMAGE_TYPES]
             for index, (connection, bag_time, raw) in enumerate(reader.messages(connections=camera)):
-                message = typestores[connection.id].deserialize_cdr(raw, connection.msgtype)
-                stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+                try:
+                    message = typestores[connection.id].deserialize_cdr(raw, connection.msgtype)
+                    stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+                except (SerdeError, AttributeError, TypeError):  # cut short, garbage, or a definition without header
+                    yield RecordedFrame(index, bag_time * 1e-9 + offset, content_key(bytes(raw)), lambda: None)
+                    continue
                 if stamp == 0:
                     stamp = bag_time * 1e-9
+                offset = stamp - bag_time * 1e-9
                 yield RecordedFrame(index, stamp, content_key(bytes(raw)), lambda m=message: image_from_message(m))
 
     return Recording(path, "rosbag2", frames, _read_meta(path).t_data, None, sum(c.msgcount for c in chosen))
@@ -342,8 +391,12 @@ def open_recording(path: str | Path, fps: float | None = None, topic: str | None
                        f"or a rosbag2 folder, .mcap or .db3)")
 
 
-def checked_frames(recording: Recording) -> Iterator[RecordedFrame]:
-    """The recording's frames, refusing any not later than the one before it, or none at all."""
+def checked_frames(recording: Recording, on_corrupt: str = "skip") -> Iterator[RecordedFrame]:
+    """The recording's frames, refusing any not later than the one before it, or none at all.
+
+    Fewer frames than the container declares (a video cut short, whose reader just stops) are frames that do
+    not decode, reported as ``on_corrupt`` says; more are not, as some containers only estimate their count.
+    """
     previous = -np.inf
     count = 0
     for frame in recording.frames():
@@ -353,13 +406,22 @@ def checked_frames(recording: Recording) -> Iterator[RecordedFrame]:
         previous = frame.timestamp
         count += 1
         yield frame
+    if recording.length is not None and count < recording.length:
+        _report(f"{recording.path}: only {count} of its {recording.length} frames could be read; the rest do "
+                f"not decode", on_corrupt)
     if count == 0:
         raise CookbotError(f"{recording.path}: the recording holds no frames")
 
 
 def report_corrupt(recording: Recording, frame: RecordedFrame, on_corrupt: str) -> None:
-    """A frame did not decode: ``fail`` refuses the recording, ``skip`` says so on stderr and goes on."""
-    message = f"{recording.path}: frame {frame.index} (t = {frame.timestamp:.3f} s) does not decode"
+    """A frame did not decode: ``fail`` refuses the recording, ``skip`` says so on stderr and goes on. The frame's
+    own file is named where it has one, as its index alone does not say which file to look at."""
+    _report(f"{frame.file or recording.path}: frame {frame.index} (t = {frame.timestamp:.3f} s) does not decode",
+            on_corrupt)
+
+
+def _report(message: str, on_corrupt: str) -> None:
+    """What `report_corrupt` does with its message, for frames that came out of the recording or did not come."""
     if on_corrupt == "fail":
         raise CookbotError(message + " (use --on-corrupt skip to leave such frames out)")
     print(f"cookbot: warning: {message}; skipped", file=sys.stderr)

@@ -1,3 +1,10 @@
+import contextlib
+import os
+import re
+import threading
+from collections.abc import Callable
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -90,6 +97,58 @@ def test_corrupt_frame_is_reported_by_index_then_skipped_or_refused(tmp_path, ca
         report_corrupt(recording, broken[0], "fail")
 
 
+def test_a_skipped_frame_of_an_image_folder_is_named_by_its_file(tmp_path, capsys):
+    """Its index counts the folder's image files, so it does not say which file to look at where one is missing:
+    here frame 1 is frame_000002.png."""
+    write_folder(cooking_frames(4), tmp_path / "rec", fps=10.0)
+    (tmp_path / "rec" / "frames.csv").unlink()  # timed by the frame rate alone
+    (tmp_path / "rec" / "frame_000001.png").unlink()
+    file = tmp_path / "rec" / "frame_000002.png"
+    file.write_bytes(b"\x89PNG broken")
+    recording = open_recording(tmp_path / "rec")
+    (broken,) = [f for f in checked_frames(recording) if f.image() is None]
+    report_corrupt(recording, broken, "skip")
+    assert capsys.readouterr().err == f"cookbot: warning: {file}: frame 1 (t = 0.100 s) does not decode; skipped\n"
+    with pytest.raises(CookbotError, match=rf"^{re.escape(str(file))}: frame 1 \(t = 0.100 s\) does not decode "):
+        report_corrupt(recording, broken, "fail")
+
+
+class _MeanColour:
+    """An encoder with no model to load: an image's embedding is its mean colour, enough to see which frames
+    were encoded."""
+
+    id = "test:mean-colour"
+
+    def embed_images(self, images: list[np.ndarray]) -> np.ndarray:
+        vectors = np.array([image.reshape(-1, 3).mean(axis=0) + 1.0 for image in images], np.float32)
+        return vectors / np.linalg.norm(vectors, axis=1, keepdims=True)
+
+
+def test_a_video_cut_short_is_a_corrupt_recording(tmp_path, capsys):
+    """OpenCV just stops at the first frame it cannot read: a video cut to 60 % was encoded as its first third,
+    with no word, and --on-corrupt fail changed nothing."""
+    cv2 = pytest.importorskip("cv2")
+    from cookbot.perception.encoding import embed_recording
+
+    writer = cv2.VideoWriter(str(tmp_path / "whole.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 10.0, (64, 64))
+    for image, _ in cooking_frames(30, size=64):
+        writer.write(cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+    writer.release()
+    whole = (tmp_path / "whole.avi").read_bytes()
+    (tmp_path / "cut.avi").write_bytes(whole[:len(whole) * 6 // 10])
+    assert len(embed_recording(open_recording(tmp_path / "whole.avi"), _MeanColour(), on_corrupt="fail")[0]) == 30
+    cut = open_recording(tmp_path / "cut.avi")
+    assert cut.length == 30  # what the container declares
+    stamps, _ = embed_recording(cut, _MeanColour())
+    assert 0 < len(stamps) < 30
+    assert capsys.readouterr().err == (f"cookbot: warning: {tmp_path / 'cut.avi'}: only {len(stamps)} of its 30 "
+                                       f"frames could be read; the rest do not decode; skipped\n")
+    with pytest.raises(CookbotError, match=rf"^{re.escape(str(tmp_path / 'cut.avi'))}: only {len(stamps)} of its "
+                                           rf"30 frames could be read; the rest do not decode \(use --on-corrupt "
+                                           rf"skip to leave such frames out\)$"):
+        embed_recording(cut, _MeanColour(), on_corrupt="fail")
+
+
 def test_timestamps_must_increase(tmp_path):
     """A folder's frames.csv is refused as it is opened (a replay would otherwise fail half way); a bag's
     stamps, known only as its frames are read, then."""
@@ -104,18 +163,74 @@ def test_timestamps_must_increase(tmp_path):
         list(checked_frames(open_recording(tmp_path / "bag")))
 
 
-@pytest.mark.parametrize("make", ["pipe", "folder", "broken link"])
+_NOT_FILES = {"pipe": ("a pipe, socket or device", os.mkfifo), "folder": ("a folder", os.mkdir),
+              "broken link": ("a broken link", lambda path: os.symlink(path.with_name("gone"), path))}
+
+
+@pytest.mark.parametrize("make", _NOT_FILES)
 def test_a_frame_that_is_not_a_file_is_refused_as_the_folder_opens(tmp_path, make):
     """A pipe named like a frame would block its read for ever; a folder or a broken link would fail the
     replay half way."""
-    import os
-
     write_folder(cooking_frames(3), tmp_path / "rec", fps=10.0)
     odd = tmp_path / "rec" / "frame_000001.png"
     odd.unlink()
-    {"pipe": os.mkfifo, "folder": os.mkdir, "broken link": lambda p: os.symlink(tmp_path / "gone.png", p)}[make](odd)
-    with pytest.raises(CookbotError, match=r"frame_000001.png: not a file \(a folder, a pipe or a broken link\)"):
+    kind, build = _NOT_FILES[make]
+    build(odd)
+    with pytest.raises(CookbotError, match=rf"frame_000001.png: not a file \({kind}\); a recording's frames are "
+                                           rf"image files$"):
         open_recording(tmp_path / "rec")
+
+
+@pytest.mark.parametrize("make", _NOT_FILES)
+def test_a_frames_csv_that_is_not_a_file_is_refused_not_passed_over(tmp_path, make):
+    """It was ignored, and the frame rate in meta.yaml timed the frames instead of the timestamps meant."""
+    write_folder(cooking_frames(3), tmp_path / "rec", fps=10.0)
+    sidecar = tmp_path / "rec" / "frames.csv"
+    sidecar.unlink()
+    kind, build = _NOT_FILES[make]
+    build(sidecar)
+    with pytest.raises(CookbotError, match=rf"^{re.escape(str(sidecar))}: not a file \({kind}\); "):
+        open_recording(tmp_path / "rec")
+
+
+def _raised_in_time(call: Callable[[], object], pipe: Path, seconds: float = 10.0) -> BaseException | None:
+    """What ``call`` raises, or None. A call still waiting on ``pipe`` after ``seconds`` fails the test rather than
+    hang the run: the pipe is opened and closed for writing, so that the open waiting for a writer returns (and
+    frees what it holds: OpenCV holds a lock every later video open waits for)."""
+    raised: list[BaseException] = []
+
+    def attempt() -> None:
+        try:
+            call()
+        except BaseException as err:
+            raised.append(err)
+
+    thread = threading.Thread(target=attempt, daemon=True)
+    thread.start()
+    thread.join(seconds)
+    if thread.is_alive():
+        with contextlib.suppress(OSError):  # no reader has it open: the call waits on something else
+            os.close(os.open(pipe, os.O_WRONLY | os.O_NONBLOCK))
+        thread.join(seconds)
+        pytest.fail(f"still waiting on {pipe} after {seconds} s")
+    return raised[0] if raised else None
+
+
+@pytest.mark.parametrize("storage", ["video", "sqlite3", "mcap"])
+def test_a_pipe_as_a_video_or_a_bags_storage_file_is_refused_at_once(tmp_path, storage):
+    """OpenCV's and SQLite's opens of a pipe wait for a writer: encode hung for ever."""
+    if storage == "video":
+        pipe = tmp_path / "clip.mp4"
+    else:
+        pytest.importorskip("rosbags")
+        _write_bag(tmp_path / "bag", cooking_frames(2), storage=storage)
+        (pipe,) = (tmp_path / "bag").glob(f"*.{storage.replace('sqlite3', 'db3')}")
+        pipe.unlink()
+    os.mkfifo(pipe)
+    error = _raised_in_time(lambda: open_recording(pipe if storage == "video" else tmp_path / "bag"), pipe)
+    assert isinstance(error, CookbotError)
+    assert str(error) == f"{pipe}: not a file (a pipe, socket or device); " + (
+        "a video is a file" if storage == "video" else "a rosbag2's storage files are files")
 
 
 def test_video(tmp_path):
@@ -283,6 +398,69 @@ def test_an_image_with_rows_shorter_than_its_width_is_a_corrupt_frame(tmp_path):
     assert good.image().shape == (10, 10, 3) and bad.image() is None
 
 
+def _write_camera_bag(path, storage="sqlite3", definition=None, damage=None):
+    """A bag of three 8 x 8 rgb8 frames stamped 101, 102, 103 s and written at bag times 1, 2, 3 s; ``definition``:
+    the one stored for sensor_msgs/msg/Image (and the messages serialized to match); ``damage``: what becomes of
+    the second message's bytes."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    typestore = get_typestore(Stores.ROS2_HUMBLE if definition is None else Stores.EMPTY)
+    if definition is not None:
+        typestore.register(get_types_from_msg(definition, "sensor_msgs/msg/Image"))
+    Image = typestore.types["sensor_msgs/msg/Image"]
+    fields = {"header": lambda k: typestore.types["std_msgs/msg/Header"](
+                  stamp=typestore.types["builtin_interfaces/msg/Time"](sec=k + 101, nanosec=0), frame_id="c"),
+              "height": lambda k: 8, "width": lambda k: 8, "encoding": lambda k: "rgb8", "is_bigendian": lambda k: 0,
+              "step": lambda k: 24, "data": lambda k: np.full(8 * 24, k * 50, np.uint8)}
+    plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
+    with Writer(path, version=8, storage_plugin=plugin) as writer:
+        stored = {"typestore": typestore} if definition is None else {"msgdef": definition,
+                                                                      "rihs01": "RIHS01_" + "0" * 64}
+        connection = writer.add_connection("/cam", "sensor_msgs/msg/Image", **stored)
+        for k in range(3):
+            message = Image(**{name: make(k) for name, make in fields.items() if name in Image.__dataclass_fields__})
+            raw = typestore.serialize_cdr(message, "sensor_msgs/msg/Image")
+            writer.write(connection, (k + 1) * 10 ** 9, damage(raw) if damage and k == 1 else raw)
+
+
+@pytest.mark.parametrize("storage", ["sqlite3", "mcap"])
+@pytest.mark.parametrize("damage", [lambda raw: raw[:20], lambda raw: b"\x00\x01\x00\x00" + b"\xff" * 64],
+                         ids=["cut short", "garbage"])
+def test_a_bag_message_that_does_not_deserialize_is_a_frame_that_does_not_decode(tmp_path, capsys, storage, damage):
+    """It was a SerdeError traceback, and stopped a replay naming neither the bag nor the frame. It is dated by its
+    bag time, moved as far as the message before it was from its own: here the stamps are 100 s later."""
+    pytest.importorskip("rosbags")
+    _write_camera_bag(tmp_path / "bag", storage, damage=damage)
+    recording = open_recording(tmp_path / "bag")
+    frames = list(checked_frames(recording))
+    assert [f.timestamp for f in frames] == [101.0, 102.0, 103.0]
+    assert [f.image() is None for f in frames] == [False, True, False] and frames[2].image()[0, 0, 0] == 100
+    report_corrupt(recording, frames[1], "skip")
+    bag = tmp_path / "bag"
+    assert capsys.readouterr().err == f"cookbot: warning: {bag}: frame 1 (t = 102.000 s) does not decode; skipped\n"
+    with pytest.raises(CookbotError, match=rf"^{re.escape(str(bag))}: frame 1 \(t = 102.000 s\) does not decode "):
+        report_corrupt(recording, frames[1], "fail")
+
+
+_SEPARATOR = "=" * 80 + "\n"
+
+
+@pytest.mark.parametrize("definition", [
+    "uint8[] data\n",
+    "std_msgs/Header header\nuint8[] data\n" + _SEPARATOR + "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\n"
+    "string frame_id\n" + _SEPARATOR + "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n",
+], ids=["no header", "no encoding, width or height"])
+def test_a_bag_message_without_the_fields_cookbot_reads_is_a_frame_that_does_not_decode(tmp_path, definition):
+    """A bag's own definition of sensor_msgs/msg/Image that lacks them gave an AttributeError traceback; a message
+    without a header is dated by its bag time."""
+    pytest.importorskip("rosbags")
+    _write_camera_bag(tmp_path / "bag", definition=definition)
+    frames = list(checked_frames(open_recording(tmp_path / "bag")))
+    assert [f.image() for f in frames] == [None] * 3
+    assert [f.timestamp for f in frames] == ([1.0, 2.0, 3.0] if "header" not in definition else [101.0, 102.0, 103.0])
+
+
 def test_the_commands_default_distribution_is_the_readers():
     from cookbot.cli import build_parser
     from cookbot.media import DEFAULT_ROS_DISTRO
@@ -320,10 +498,47 @@ def test_a_frame_over_the_pixel_limit_but_under_pillows_is_refused_too():
     assert decode_image(buffer.getvalue()) is None
 
 
+def test_a_frame_that_is_a_strip_no_camera_gives_does_not_decode(tmp_path):
+    """A 96-byte 1 x 4096 PNG passed the pixel limit, and the encoder, scaling its short side to the model's size,
+    tried to allocate 12 GiB; a raw bag image and a video of such frames the same. 8 to 1 is still a frame."""
+    import io
+    from types import SimpleNamespace
+
+    import cv2
+    from PIL import Image
+
+    from cookbot.media import camera_shaped, decode_image, image_from_message
+
+    def png(width: int, height: int) -> bytes:
+        buffer = io.BytesIO()
+        Image.new("RGB", (width, height)).save(buffer, format="PNG")
+        return buffer.getvalue()
+
+    assert decode_image(png(1, 4096)) is None and decode_image(png(4096, 1)) is None and decode_image(png(9, 1)) is None
+    assert decode_image(png(8, 1)).shape == (1, 8, 3) and decode_image(png(64, 512)).shape == (512, 64, 3)
+    assert not camera_shaped(0, 0) and not camera_shaped(4097, 4096) and camera_shaped(4096, 4096)
+    raw = SimpleNamespace(encoding="rgb8", width=1, height=4096, step=3, data=bytes(3 * 4096))
+    assert image_from_message(raw) is None
+    assert image_from_message(SimpleNamespace(**{**vars(raw), "height": 8})).shape == (8, 1, 3)
+    strip = tmp_path / "strip.avi"
+    writer = cv2.VideoWriter(str(strip), cv2.VideoWriter_fourcc(*"MJPG"), 10.0, (16, 256))
+    for _ in range(3):
+        writer.write(np.zeros((256, 16, 3), np.uint8))
+    writer.release()
+    with pytest.raises(CookbotError, match=r"strip.avi: its frames are 16 x 256 pixels, which no camera gives "
+                                           r"\(at most 16,777,216 pixels, the long side at most 8 times the short\)"):
+        open_recording(strip)
+
+
 @pytest.mark.parametrize("sidecar, message", [
     (b"file,timestamp\nframe_000000.png,0.0\nframe_000001.png,\xff\xfe\n", "frames.csv:3: not UTF-8 text"),
     (b"file,timestamp\nframe_000000.png,0.0\x00\n", "frames.csv:2: needs columns 'file' and 'timestamp'"),
     (b"file,timestamp\nframe_000000.png,nan\n", "frames.csv:2: timestamp 'nan' is not a finite number"),
+    (b"file,timestamp\nframe_000000.png,0\nframe_000001.png,1_0\n",  # float() reads it as 10, YAML does not
+     r"frames.csv:3: timestamp '1_0' is not a number of seconds \(a number is written in the digits 0 to 9, "
+     r"without '_'\)$"),
+    ("file,timestamp\nframe_000000.png,\u0660\nframe_000001.png,\u0661\n".encode(),  # Arabic-Indic 0 and 1
+     "frames.csv:2: timestamp '\u0660' is not a number of seconds"),
     (b"file,timestamp\nframe_000000.png,0.0\nframe_000001.png," + b"1" * 200_000 + b"\n",
      r"frames.csv:3: not a CSV row \(field larger than field limit"),
 ])

@@ -22,7 +22,7 @@ from cookbot.limits import check_box
 from cookbot.perception.encoders import Encoder
 from cookbot.perception.prompts import Prompt
 from cookbot.media import RecordedFrame, Recording, checked_frames, report_corrupt
-from cookbot.perception.similarity import SimilarityData
+from cookbot.perception.similarity import SimilarityData, keeps_rate
 
 
 def default_cache_path() -> Path:
@@ -166,7 +166,7 @@ def embed_recording(
             progress(len(chunk))
         chunk.clear()
 
-    for frame in checked_frames(recording):
+    for frame in checked_frames(recording, on_corrupt):
         chunk.append(frame)
         if len(chunk) == _CHUNK:
             flush()
@@ -210,7 +210,7 @@ def encode_recording(
     text = embed_texts(encoder, [p.text for p in prompts], cache)
     fps = recording.fps
     # Skipped frames or irregular timestamps: the averaging window follows the timestamps instead.
-    if fps is not None and not np.allclose(timestamps, timestamps[0] + np.arange(len(timestamps)) / fps, atol=1e-6):
+    if fps is not None and not keeps_rate(timestamps, fps):
         fps = None
     return SimilarityData(
         (embeddings @ text.T).astype(np.float64), np.array([p.polarity for p in prompts], np.float64),
