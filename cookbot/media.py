@@ -26,7 +26,7 @@ from pydantic import ConfigDict
 
 from cookbot.errors import CookbotError
 from cookbot.files import check_reachable
-from cookbot.limits import FrameRate, Strict, a_number_to_python_only
+from cookbot.limits import FrameRate, Strict, a_number_to_python_only, printable
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
@@ -311,8 +311,9 @@ def _bag_typestore(path: Path, connection, distro: str):
 
 
 def _topic_list(connections: list, most: int = 6) -> str:
-    """``/a (type), /b (type), ...`` for an error message, shortened past ``most``."""
-    listed = [f"{c.topic} ({c.msgtype})" for c in sorted(connections, key=lambda c: c.topic)]
+    """``/a (type), /b (type), ...`` for an error message, shortened past ``most``; a bag's names as a terminal may
+    show them (`printable`: a bag can hold any text)."""
+    listed = [printable(f"{c.topic} ({c.msgtype})") for c in sorted(connections, key=lambda c: c.topic)]
     if len(listed) > most:
         listed = listed[:most] + [f"and {len(listed) - most} more"]
     return ", ".join(listed) or "none"
@@ -345,7 +346,7 @@ def _open_bag(path: Path, topic: str | None, distro: str) -> Recording:
             raise CookbotError(f"{path}: {problem} (topics: {_topic_list(connections)})")
         topic = images[0]
     elif topic not in images:
-        raise CookbotError(f"{path}: no sensor_msgs Image or CompressedImage topic '{topic}' "
+        raise CookbotError(f"{path}: no sensor_msgs Image or CompressedImage topic '{printable(topic)}' "
                            f"(topics: {_topic_list(connections)})")
     chosen = [c for c in connections if c.topic == topic and c.msgtype in IMAGE_TYPES]
     typestores = {c.id: _bag_typestore(path, c, distro) for c in chosen}

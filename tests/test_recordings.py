@@ -378,6 +378,12 @@ def test_a_bag_without_images_names_the_topics_it_holds(tmp_path):
     with pytest.raises(CookbotError, match=r"holds no sensor_msgs Image or CompressedImage topic \(topics: "
                                            r"/chatter0 \(std_msgs/msg/String\), .* and 2 more\)$"):
         open_recording(tmp_path / "bag")
+    with Writer(tmp_path / "hostile", version=8) as writer:  # a bag can name a topic with anything
+        connection = writer.add_connection("/a\x1b[2J", "std_msgs/msg/String", typestore=typestore)
+        writer.write(connection, 1, typestore.serialize_cdr(String(data="hi"), "std_msgs/msg/String"))
+    with pytest.raises(CookbotError) as raised:
+        open_recording(tmp_path / "hostile", topic="/b\u200b")
+    assert str(raised.value).endswith("topic '/b\\u200b' (topics: /a\\x1b[2J (std_msgs/msg/String))")
 
 
 def test_an_image_with_rows_shorter_than_its_width_is_a_corrupt_frame(tmp_path):
