@@ -73,12 +73,12 @@ declare -A TESTS=(
   [executive/composites.py]="tests/test_executive.py"
   [executive/state.py]="tests/test_executive.py tests/test_behaviours.py"
   [executive/run.py]="tests/test_executive.py tests/test_run.py tests/test_run_safety.py tests/test_ros2.py"
-  [executive/journal.py]="tests/test_executive.py tests/test_run.py tests/test_run_safety.py"
+  [executive/journal.py]="tests/test_executive.py tests/test_run.py tests/test_run_safety.py tests/test_cli.py"
   [executive/graph.py]="tests/test_recipes.py"
   [executive/view.py]="tests/test_view.py tests/test_run.py"
   [executive/report.py]="tests/test_report.py"
   [recipe/schema.py]="tests/test_recipes.py"
-  [recipe/loader.py]="tests/test_recipes.py tests/test_hostile.py"
+  [recipe/loader.py]="tests/test_recipes.py tests/test_hostile.py tests/test_ros2.py"
   [recipe/compiler.py]="tests/test_recipes.py"
 )
 # Module -> a quicker selection of TESTS for the first pass (see above): test_sigmoid.py
