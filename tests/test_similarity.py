@@ -126,6 +126,52 @@ def test_a_member_without_its_header_or_with_a_lying_one_is_one_line(tmp_path, m
     assert str(raised.value) == f"{tmp_path / 'bad.npz'}: {message}"
 
 
+def test_the_limits_on_a_files_size_hold_at_their_bounds(tmp_path, monkeypatch):
+    """At most MAX_ELEMENTS numbers in a field and MAX_COLUMNS prompts, both taken; a 2-D field other than
+    `similarities` gets its own field's message, and a member in the .npy format 2.0 reads."""
+    import cookbot.perception.similarity as module
+
+    monkeypatch.setattr(module, "MAX_ELEMENTS", 10)
+    monkeypatch.setattr(module, "MAX_COLUMNS", 2)
+    np.savez(tmp_path / "at.npz", **GOOD)  # 5 x 2: ten numbers, two prompts
+    assert load_similarities(tmp_path / "at.npz").similarities.shape == (5, 2)
+    for name, similarities, polarity in (("similarities", np.ones((11, 1)), [1]), ("similarities", np.ones((3, 3)),
+                                                                                  [1, -1, 1])):
+        np.savez(tmp_path / "past.npz", similarities=similarities, polarity=polarity, fps=10.0)
+        with pytest.raises(CookbotError, match=f"field '{name}' has shape {re.escape(str(similarities.shape))}, past"):
+            load_similarities(tmp_path / "past.npz")
+    for field in ("polarity", "timestamps"):  # sorting before and after 'similarities'
+        np.savez(tmp_path / "flat.npz", **{**GOOD, field: np.ones((1, 0))})
+        with pytest.raises(CookbotError, match=f"field '{field}' must be a list of real numbers, got shape \\(1, 0\\)"):
+            load_similarities(tmp_path / "flat.npz")
+    import io
+    import zipfile
+
+    with zipfile.ZipFile(tmp_path / "v2.npz", "w") as archive:
+        for name, value in GOOD.items():
+            buffer = io.BytesIO()
+            np.lib.format.write_array(buffer, np.asarray(value), version=(2, 0))
+            archive.writestr(f"{name}.npy", buffer.getvalue())
+    assert load_similarities(tmp_path / "v2.npz").fps == 10.0
+
+
+def test_a_member_without_a_header_ahead_of_a_field_past_the_limits_leaves_it_checked(tmp_path):
+    """The members are checked in the archive's order: one that is no .npy array (its first bytes sorting after
+    the magic's, too) does not end the check of those after it."""
+    import io
+    import zipfile
+
+    buffer = io.BytesIO()
+    np.save(buffer, np.ones((5, 2)))
+    huge = buffer.getvalue().replace(b"(5, 2)", b"(1, 200000)")
+    for raw in (b"just text", b"\xff" * 10):
+        with zipfile.ZipFile(tmp_path / "s.npz", "w") as archive:
+            archive.writestr("fps.npy", raw)
+            archive.writestr("similarities.npy", huge)
+        with pytest.raises(CookbotError, match=r"field 'similarities' has shape \(1, 200000\), past the limits"):
+            load_similarities(tmp_path / "s.npz")
+
+
 def test_an_unknown_or_repeated_field_is_refused(tmp_path):
     """A misspelt `timestamp` beside `fps` was dropped without a word (the frames' times lost), and an unused
     400 MB member was decompressed in full."""
@@ -255,7 +301,7 @@ def test_the_smallest_matrices_and_the_fps_bounds_are_accepted():
     assert data(2, 1).validate().n_frames == 2
     assert data(2, 3).validate().n_prompts == 3
     assert data(2, 300, prompts=tuple(f"p{i}" for i in range(300))).validate().n_prompts == 300
-    for fps in (0.5, 1000.0):
+    for fps in (1e-4, 0.5, 1000.0):
         assert data(fps=fps, timestamps=np.arange(4) / fps).validate().fps == fps
     with pytest.raises(CookbotError, match="field 'fps' must be a frame rate from 0.0001 to 1000, got 0.0"):
         data(fps=0.0).validate()
@@ -292,6 +338,8 @@ def test_a_prompt_or_encoder_a_recognizer_file_could_not_keep_is_refused_before_
         data(**{field: value}).validate("s.npz")
     assert str(raised.value) == f"s.npz: field '{field}' holds {shown}; a recognizer file could not keep it"
     assert data(prompts=("a" * 1000, "b"), encoder="openclip:cookbot-sim").validate().prompts[0] == "a" * 1000
+    with pytest.raises(CookbotError, match=r"holds a control or invisible character \('a{59}"):  # 1000 long
+        data(prompts=("a" * 999 + "\x1b", "b")).validate()
 
 
 def test_validate_names_the_first_frame_that_is_not_finite():

@@ -56,7 +56,7 @@ timeout=${TIMEOUT:-120}
 # Module (under cookbot/) -> the test files that cover it.
 declare -A TESTS=(
   [perception/curves.py]="tests/test_curves.py tests/test_transfer.py"
-  [perception/recognizer.py]="tests/test_recognizer.py tests/test_transfer.py"
+  [perception/recognizer.py]="tests/test_recognizer.py tests/test_transfer.py tests/test_hostile.py"
   [perception/calibration.py]="tests/test_recognizer.py tests/test_transfer.py"
   [perception/optimize.py]="tests/test_optimize.py"
   [perception/sigmoid.py]="tests/test_sigmoid.py"

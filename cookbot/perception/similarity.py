@@ -140,10 +140,10 @@ def _check_sizes(npz: np.lib.npyio.NpzFile, path: Path) -> None:
                 continue  # no .npy member: refused as such once read
             major = stream.read(2)[0]
             read_header = np.lib.format.read_array_header_1_0 if major == 1 else np.lib.format.read_array_header_2_0
-            shape, _, _ = read_header(stream, max_header_size=10_000)
+            shape, _, _ = read_header(stream)
         name, count = member.removesuffix(".npy"), math.prod(shape)
-        if count > MAX_ELEMENTS or name == "similarities" and len(shape) == 2 and not (
-                shape[0] <= MAX_ELEMENTS and 1 <= shape[1] <= MAX_COLUMNS):
+        # Prompts from 1 to MAX_COLUMNS also bound the frames: (10^13, 0) holds no number but 10^13 frame times.
+        if count > MAX_ELEMENTS or name == "similarities" and len(shape) == 2 and not 1 <= shape[1] <= MAX_COLUMNS:
             raise CookbotError(f"{path}: field '{name}' has shape {shape}, past the limits of a similarity file "
                                f"({MAX_ELEMENTS:,} numbers, {MAX_COLUMNS} prompts)")
 
