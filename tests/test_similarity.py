@@ -140,6 +140,10 @@ def test_the_limits_on_a_files_size_hold_at_their_bounds(tmp_path, monkeypatch):
         np.savez(tmp_path / "past.npz", similarities=similarities, polarity=polarity, fps=10.0)
         with pytest.raises(CookbotError, match=f"field '{name}' has shape {re.escape(str(similarities.shape))}, past"):
             load_similarities(tmp_path / "past.npz")
+    np.savez(tmp_path / "cube.npz", **{**GOOD, "similarities": np.ones((5, 0, 2))})  # no matrix, of no numbers
+    with pytest.raises(CookbotError, match=r"field 'similarities' must be a T x N matrix of real numbers, got shape "
+                                           r"\(5, 0, 2\)"):
+        load_similarities(tmp_path / "cube.npz")
     for field in ("polarity", "timestamps"):  # sorting before and after 'similarities'
         np.savez(tmp_path / "flat.npz", **{**GOOD, field: np.ones((1, 0))})
         with pytest.raises(CookbotError, match=f"field '{field}' must be a list of real numbers, got shape \\(1, 0\\)"):
