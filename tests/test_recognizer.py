@@ -113,8 +113,8 @@ def test_evaluate_refuses_other_prompt_texts_or_another_crop(spec, boiling):
     for data, differs in [
         (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, prompts=("egg",) + texts[1:]),
          "prompt texts"),
-        (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, prompts=("zzz",) + texts[1:]),
-         "prompt texts"),  # sorting after the recognizer's first, as "egg" sorts before
+        (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, prompts=("a pot",) + texts[1:]),
+         "prompt texts"),  # sorting before the recognizer's first ("changed state, ..."), as "egg" sorts after
         (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, roi=(0.0, 0.0, 0.5, 0.5)), "crop (roi)"),
         (SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0, prompts=texts[::-1], roi=(0, 0, 1, 1)),
          "prompt texts and crop (roi)")]:
