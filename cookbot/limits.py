@@ -46,10 +46,12 @@ MAX_TEXT = 1000
 def _said(text: str) -> str:
     if not text.strip():
         raise ValueError("must say something, not only spaces")
+    if hides_characters(text):  # a tab or a line break too: a similarity file could not keep it
+        raise ValueError("must be one line of visible characters")
     return text
 
 
-#: A prompt's text: words (not blank), at most `MAX_TEXT` characters.
+#: A prompt's text: one line of words (not blank, nothing hidden), at most `MAX_TEXT` characters.
 PromptText = Annotated[str, Field(min_length=1, max_length=MAX_TEXT), AfterValidator(_said)]
 
 

@@ -114,14 +114,17 @@ def test_a_hand_written_prompt_set_of_format_1_is_read_and_one_of_no_prompts_is_
         load_prompt_set(path)
 
 
-def test_a_prompt_of_only_spaces_or_past_a_thousand_characters_is_refused(tmp_path):
+def test_a_prompt_of_only_spaces_or_past_a_thousand_characters_or_of_two_lines_is_refused(tmp_path):
     """A blank prompt scores nothing the recognizer can tell apart; a megabyte one was written into recognizer
-    files cookbot then refused as too large. A thousand characters are taken."""
+    files cookbot then refused as too large; one of two lines was encoded, and the similarity file then refused.
+    A thousand characters are taken."""
     path = tmp_path / "p.yaml"
     path.write_text("cookbot_prompts: 1\nprompts:\n  - {text: '  ', polarity: 1}\n"
-                    f"  - {{text: {'x' * 1001}, polarity: -1}}\n  - {{text: {'y' * 1000}, polarity: -1}}\n")
+                    f"  - {{text: {'x' * 1001}, polarity: -1}}\n  - {{text: {'y' * 1000}, polarity: -1}}\n"
+                    '  - {text: "boiling\\nwater", polarity: 1}\n')
     with pytest.raises(SourceErrors) as raised:
         load_prompt_set(path)
     assert str(raised.value).splitlines() == [
         f"{path}:3:6: prompts.0.text: must say something, not only spaces (got '  ')",
-        f"{path}:4:6: prompts.1.text: String should have at most 1000 characters (got '{'x' * 36}...)"]
+        f"{path}:4:6: prompts.1.text: String should have at most 1000 characters (got '{'x' * 36}...)",
+        f"{path}:6:6: prompts.3.text: must be one line of visible characters (got 'boiling\\nwater')"]
