@@ -18,9 +18,9 @@ from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fie
 
 #: The longest wait, timeout or averaging window, in seconds (24 h): longer is a typo, not a recipe.
 MAX_SECONDS = 24 * 3600.0
-#: The highest camera frame rate a recognizer or recording may name, and the lowest, a frame every 3 hours (a
-#: rate of 1e-300 collapsed the averaging window to one frame without a word).
+#: The highest camera frame rate a recognizer or recording may name.
 MAX_FPS = 1000.0
+#: The lowest, a frame every 2.8 hours: a rate of 1e-300 collapsed the averaging window to one frame unsaid.
 MIN_FPS = 1e-4
 #: The most strokes one ``stir`` may take; a robot action cannot be interrupted midway.
 MAX_STROKES = 1000
@@ -33,10 +33,20 @@ MAX_ATTEMPTS = 100
 MAX_SIMILARITY = 1e6
 
 
-#: The Unicode categories of characters a reader of a text cannot see: controls (an escape sequence would drive
-#: the terminal that shows it), invisible format characters (a zero-width space makes two names that look the
-#: same, a right-to-left override shows a name backwards) and the line and paragraph separators.
-HIDDEN_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp"})
+#: Characters that hide what a text says: the controls (an escape sequence would drive the terminal that shows
+#: it), the line and paragraph separators, and the invisible format characters that change how a text reads or
+#: which text it is: zero-width spaces and joiners of words (``front`` U+200B ``left`` looks like ``frontleft``)
+#: and the bidirectional overrides and isolates (U+202E shows a name backwards). Format characters that writing
+#: needs are kept: the zero-width joiner and non-joiner of emoji and of Persian or Indic words, the left-to-right
+#: and right-to-left marks, the soft hyphen, the tags of flag emoji.
+HIDDEN_CATEGORIES = frozenset({"Cc", "Zl", "Zp"})
+HIDDEN_FORMATS = frozenset("\u061c\u180e\u200b\u2060\u2061\u2062\u2063\u2064\ufeff"
+                           "\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069")
+
+
+def hidden(character: str) -> bool:
+    """Whether ``character`` hides what a text says (`HIDDEN_CATEGORIES`, `HIDDEN_FORMATS`)."""
+    return character in HIDDEN_FORMATS or unicodedata.category(character) in HIDDEN_CATEGORIES
 
 
 #: The longest prompt text or encoder id, in characters: a prompt is a sentence (CLIP reads 77 tokens).
@@ -56,15 +66,15 @@ PromptText = Annotated[str, Field(min_length=1, max_length=MAX_TEXT), AfterValid
 
 
 def hides_characters(text: str) -> bool:
-    """Whether ``text`` holds a character of `HIDDEN_CATEGORIES`: a name or a prompt is one line that shows all
-    it says."""
-    return any(unicodedata.category(character) in HIDDEN_CATEGORIES for character in text)
+    """Whether ``text`` holds a character that `hidden` says hides what it says: a name or a prompt is one line
+    that shows all it says."""
+    return any(map(hidden, text))
 
 
 def printable(text: str) -> str:
-    """``text`` as a terminal may show it: each `hides_characters` character written as its escape (``\\x1b``,
+    """``text`` as a terminal may show it: each `hidden` character written as its escape (``\\x1b``,
     ``\\u200b``), for a message about a name read from a file that could hold anything (a journal, a bag)."""
-    return "".join(ascii(c)[1:-1] if unicodedata.category(c) in HIDDEN_CATEGORIES else c for c in text)
+    return "".join(ascii(c)[1:-1] if hidden(c) else c for c in text)
 
 
 class Strict(BaseModel):

@@ -26,7 +26,7 @@ from pydantic import ConfigDict
 
 from cookbot.errors import CookbotError
 from cookbot.files import check_reachable
-from cookbot.limits import FrameRate, Strict, a_number_to_python_only, printable
+from cookbot.limits import MAX_FPS, MIN_FPS, FrameRate, Strict, a_number_to_python_only, printable
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
@@ -214,12 +214,15 @@ def _open_video(path: Path, fps: float | None) -> Recording:
     length = int(capture.get(cv2.CAP_PROP_FRAME_COUNT)) or None
     width, height = int(capture.get(cv2.CAP_PROP_FRAME_WIDTH)), int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT))
     capture.release()
-    if not camera_shaped(width, height):
+    if width and height and not camera_shaped(width, height):  # 0: a size the container does not say
         raise CookbotError(f"{path}: its frames are {width} x {height} pixels, which no camera gives (at most "
                            f"{MAX_PIXELS:,} pixels, the long side at most {MAX_ASPECT} times the short)")
     rate = fps or native_fps
     if not rate:
         raise CookbotError(f"{path}: the video has no frame rate; pass --fps")
+    if not MIN_FPS <= rate <= MAX_FPS:  # refused now, not once every frame has been encoded
+        raise CookbotError(f"{path}: the video says {rate:g} frames per second, past {MIN_FPS:g} to {MAX_FPS:g}; "
+                           f"pass its real rate with --fps")
     video_key = content_key(path.read_bytes())
 
     def frames() -> Iterator[RecordedFrame]:
@@ -329,7 +332,11 @@ def _open_bag(path: Path, topic: str | None, distro: str) -> Recording:
     if not (bag / "metadata.yaml").is_file():
         raise CookbotError(f"{path}: not a readable rosbag2 (a {path.suffix} file is read from its bag folder, "
                            f"which must hold the bag's metadata.yaml)")
-    for storage in bag.iterdir():  # bag_0.db3, bag_0.mcap.zstd, ...
+    try:
+        stored = list(bag.iterdir())
+    except OSError as err:
+        raise CookbotError(f"{bag}: cannot read the bag folder ({err.strerror})") from None
+    for storage in stored:  # bag_0.db3, bag_0.mcap.zstd, ...
         if any(suffix.lower() in BAG_SUFFIXES for suffix in storage.suffixes):
             _check_file(storage, "a rosbag2's storage files are files")
     try:
@@ -378,8 +385,8 @@ def open_recording(path: str | Path, fps: float | None = None, topic: str | None
     names the message definitions for a bag that stores none)."""
     path = Path(path)
     check_reachable(path, "recording")
-    if fps is not None and not fps > 0:
-        raise CookbotError(f"{path}: the frame rate must be positive, got {fps}")
+    if fps is not None and not MIN_FPS <= fps <= MAX_FPS:
+        raise CookbotError(f"{path}: the frame rate must be {MIN_FPS:g} to {MAX_FPS:g} frames per second, got {fps}")
     if path.is_dir() and (path / "metadata.yaml").is_file():
         return _open_bag(path, topic, ros_distro)
     if path.is_dir():
@@ -396,7 +403,8 @@ def checked_frames(recording: Recording, on_corrupt: str = "skip") -> Iterator[R
     """The recording's frames, refusing any not later than the one before it, or none at all.
 
     Fewer frames than the container declares (a video cut short, whose reader just stops) are frames that do
-    not decode, reported as ``on_corrupt`` says; more are not, as some containers only estimate their count.
+    not decode, reported as ``on_corrupt`` says; but for a frame or 1 % short, or more frames than declared,
+    since some containers (mkv, webm, an mp4's edit lists) only estimate their count.
     """
     previous = -np.inf
     count = 0
@@ -407,7 +415,7 @@ def checked_frames(recording: Recording, on_corrupt: str = "skip") -> Iterator[R
         previous = frame.timestamp
         count += 1
         yield frame
-    if recording.length is not None and count < recording.length:
+    if recording.length is not None and count < recording.length - max(1, recording.length // 100):
         _report(f"{recording.path}: only {count} of its {recording.length} frames could be read; the rest do "
                 f"not decode", on_corrupt)
     if count == 0:

@@ -35,7 +35,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from cookbot.errors import CookbotError
-from cookbot.limits import HIDDEN_CATEGORIES
+from cookbot.limits import hidden
 
 Location = tuple  # a path of keys and indices into the document
 Model = TypeVar("Model", bound=BaseModel)
@@ -46,9 +46,16 @@ MAX_BYTES = 1 << 20
 MAX_DEPTH = 64
 
 def _hidden(text: str) -> str | None:
-    """The first character of ``text`` no text in a cookbot YAML file may hold (`HIDDEN_CATEGORIES`, but tab
-    and line feed), or None."""
-    return next((c for c in text if unicodedata.category(c) in HIDDEN_CATEGORIES and c not in "\t\n"), None)
+    """The first character of ``text`` no text in a cookbot YAML file may hold (`limits.hidden`, but tab and line
+    feed), or None."""
+    if text.isascii():
+        control = _CONTROL.search(text)
+        return control.group() if control else None
+    return next((c for c in text if hidden(c) and c not in "\t\n"), None)
+
+
+#: The ASCII controls but tab and line feed.
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 
 _CORE_TAGS = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:null")
 
@@ -216,12 +223,12 @@ class Document:
             raise _Refused("a number with thousands of digits", node.start_mark) from None
         if read_apart:
             raise _Refused(read_apart, node.start_mark)
-        hidden = _hidden(value) if isinstance(value, str) else None
-        if hidden:  # a control written as YAML's escapes ("\0", "\e": a path with a NUL cannot be opened), or an
+        found = _hidden(value) if isinstance(value, str) else None
+        if found:  # a control written as YAML's escapes ("\0", "\e": a path with a NUL cannot be opened), or an
             # invisible character, which YAML allows as it is
-            why = ("a control character, written as an escape" if unicodedata.category(hidden) == "Cc"
+            why = ("a control character, written as an escape" if unicodedata.category(found) == "Cc"
                    else "an invisible character, which hides what the text says")
-            raise _Refused(f"character U+{ord(hidden):04X} is not allowed ({why})", node.start_mark)
+            raise _Refused(f"character U+{ord(found):04X} is not allowed ({why})", node.start_mark)
         return value
 
     def problem(self, location: Location, message: str) -> None:

@@ -521,6 +521,10 @@ def test_a_set_that_names_no_parameter_or_gives_the_wrong_type_is_one_line_at_th
         load_recipe(path, params={"strokes": "9" * 5000})
     assert str(err.value) == (f"{path}:5:3: --set strokes={'9' * 37}...: a number with thousands of digits is "
                               f"beyond every limit (got 5000 digits)")  # the value cut short, as in every message
+    for text in ("+-5", "--5", "9" * 4300):  # no number, and the longest Python converts (then out of range)
+        with pytest.raises(SourceErrors) as err:
+            load_recipe(path, params={"strokes": text})
+        assert "thousands of digits" not in str(err.value), err.value
     with pytest.raises(SourceErrors) as err:
         load_recipe(path, params={"strokes": "0"})  # a value of the right type is still checked where it goes
     assert str(err.value) == (f"{path}:9:36: robot.times: Input should be greater than or equal to 1 "

@@ -120,8 +120,8 @@ def test_evaluate_refuses_other_prompt_texts_or_another_crop(spec, boiling):
          "prompt texts and crop (roi)")]:
         with pytest.raises(CookbotError) as raised:
             evaluate(spec, data, source="s.npz")
-        assert str(raised.value) == (f"s.npz: its {differs} differ from recognizer 'water_boiling''s; encode the "
-                                     f"recording with the recognizer's (evaluate --recording does)")
+        assert str(raised.value) == (f"s.npz: its {differs} differ from those of recognizer 'water_boiling'; encode "
+                                     f"the recording with the recognizer's (evaluate --recording does)")
     cropped = spec.model_copy(update={"roi": [0.0, 0.0, 0.5, 0.5]})
     assert evaluate(cropped, SimilarityData.at_fps(boiling.similarities, boiling.polarity, 10.0,
                                                    roi=(0.0, 0.0, 0.5, 0.5))).t_detected is not None

@@ -115,6 +115,10 @@ def _npz_with(path, member: str, edit) -> None:
     ("prompts", lambda data: data.replace(b"'<U1'", b"'<U0'").replace(b"(2,)", b"(1000000000000,)"),
      "field 'prompts' has shape (1000000000000,), past the limits of a similarity file (50,000,000 numbers, "
      "1000 prompts)"),
+    ("prompts", lambda data: data.replace(b"'<U1'", b"'<U100000000'"),  # two texts of 400 MB each
+     "field 'prompts' has shape (2,), past the limits of a similarity file (50,000,000 numbers, 1000 prompts)"),
+    ("fps", lambda data: data[:6],  # the magic, cut short: an IndexError traceback
+     "not a readable .npz similarity file (EOF: reading magic string, expected 8 bytes got 6)"),
 ])
 def test_a_member_without_its_header_or_with_a_lying_one_is_one_line(tmp_path, member, edit, message):
     """numpy returns a member without the .npy magic as bytes, and allocates whatever shape a header
@@ -325,6 +329,8 @@ def test_an_fps_that_disagrees_with_the_timestamps_is_refused():
         data(fps=1000.0).validate("s")
     with pytest.raises(CookbotError, match="disagrees"):
         data(fps=1.0, timestamps=np.array([0.0, 1.0, 2.5, 3.0])).validate()
+    with pytest.raises(CookbotError, match="disagrees"):  # a ROS clock's times: 1e-5 of 1.7e9 s is not 17000 s
+        data(fps=1.0, timestamps=1.7e9 + np.array([0.0, 1.0, 2.0, 6.0])).validate()
 
 
 @pytest.mark.parametrize("field, value, shown", [

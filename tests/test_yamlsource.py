@@ -172,3 +172,14 @@ def test_what_cookbot_writes_reads_back_even_text_that_yaml_1_2_reads_as_a_numbe
     assert load_prompt_set(tmp_path / "p.yaml") == prompts
     exact_spec().model_copy(update={"name": "08"}).save(tmp_path / "08.yaml")
     assert "name: 08\n" in (tmp_path / "08.yaml").read_text() and load_recognizer(tmp_path / "08.yaml").name == "08"
+
+
+def test_the_format_characters_writing_needs_are_kept(tmp_path):
+    """Emoji's zero-width joiner, Persian's zero-width non-joiner, the direction marks, a soft hyphen and a flag's
+    tags read as written; the zero-width space and the direction overrides, which hide what a text says, do not
+    (test_hostile.py: UNREADABLE)."""
+    texts = ["Blanched broccoli \U0001F468\u200d\U0001F373", "\u0645\u06cc\u200c\u062e\u0648\u0627\u0647\u0645",
+             "a\u200eb\u200fc", "broc\u00adcoli", "\U0001F3F4\U000E0067\U000E0062\U000E0073\U000E0063\U000E0074\U000E007F"]
+    path = tmp_path / "kept.yaml"
+    path.write_text("".join(f"k{i}: \"{text}\"\n" for i, text in enumerate(texts)), encoding="utf-8")
+    assert list(read_document(path, "test").data.values()) == texts

@@ -36,6 +36,9 @@ class Default:
     def __init__(self, value: object):
         self.value = value
 
+    def __repr__(self) -> str:  # as help's %(default)s would show it
+        return repr(self.value)
+
 
 def resolve_defaults(args: argparse.Namespace) -> argparse.Namespace:
     """``args`` with every `Default` replaced by its value, each such option's dest added to ``args.defaulted``."""

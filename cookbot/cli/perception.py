@@ -268,8 +268,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                     help="draw raw value, average, sigmoid, detection and t_data, as the paper's figures "
                          "(.png, .svg or .pdf)")
     ev.add_argument("--json", action="store_true", help="print one JSON object instead of a line")
-    ev.set_defaults(run=refusing_options_of_another(ev, _evaluate, "recording",
-                                                    dict.fromkeys(set(RECORDING_OPTIONS) - {"prompts", "roi"})))
+    encoding = [option for option in RECORDING_OPTIONS if option not in ("prompts", "roi")]  # evaluate has neither
+    ev.set_defaults(run=refusing_options_of_another(ev, _evaluate, "recording", dict.fromkeys(encoding)))
 
     enc = commands.add_parser(
         "encode", help="encode a recording against a prompt set into a similarity file",

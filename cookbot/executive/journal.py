@@ -92,7 +92,7 @@ class JournalFile:
         except FileNotFoundError:
             raise CookbotError(f"journal {self.path}: there is no folder {self.path.parent}") from None
         except OSError as err:
-            if err.errno == errno.ENXIO:
+            if err.errno == errno.ENXIO and self.path.is_fifo():
                 raise CookbotError(f"journal {self.path}: a named pipe that nobody reads; start its reader "
                                    f"first") from None
             raise CookbotError(f"journal {self.path}: cannot be written ({err.strerror})") from None
@@ -108,7 +108,11 @@ class JournalFile:
             raise CookbotError(f"journal {self.path}: this file holds something else (its first line is no journal "
                                f"event), which the run would append to; name a new file or an earlier journal")
         if not self.created and not _ends_a_line(self.path, self._fd):
-            self.write("\n")  # an earlier run cut off mid-line: this run's lines start on a line of their own
+            try:
+                self.write("\n")  # an earlier run cut off mid-line: this run's lines start on a line of their own
+            except OSError as err:
+                self.close()
+                raise CookbotError(f"journal {self.path}: cannot be written ({err.strerror})") from None
 
     def write(self, line: str) -> None:
         """Append one whole line, or raise `OSError` leaving the file as it was (no half line at its end)."""

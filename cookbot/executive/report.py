@@ -157,9 +157,9 @@ def read_journal(path: str | Path) -> list[dict]:
                 parsed.append(_event(path, number, line))
             except CookbotError as err:
                 parsed.append(err)
-    cut = [isinstance(item, CookbotError) and isinstance(after, dict) and after["event"] == "run_started"
-           for item, after in zip(parsed, parsed[1:] + [None])]  # an earlier run's last line, cut short
-    problem = next((item for item, dropped in zip(parsed, cut) if isinstance(item, CookbotError) and not dropped), None)
+    cut_short = [isinstance(item, CookbotError) and isinstance(after, dict) and after["event"] == "run_started"
+                 for item, after in zip(parsed, parsed[1:] + [None])]  # an earlier run's last line
+    problem = next((item for item, cut in zip(parsed, cut_short) if isinstance(item, CookbotError) and not cut), None)
     if problem is not None:
         raise problem
     events = [event for event in parsed if isinstance(event, dict)]

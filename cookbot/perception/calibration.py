@@ -211,8 +211,8 @@ def evaluate(spec: RecognizerSpec, data: SimilarityData, t_data: float | None = 
         ("prompt texts", data.prompts is None or data.prompts == tuple(prompt.text for prompt in spec.prompts)),
         ("crop (roi)", data.roi == (tuple(spec.roi) if spec.roi else None))) if not same]
     if differs:  # another recipe's prompts of the same signs, say: the weights would score what they were not fit to
-        raise CookbotError(f"{source or 'similarities'}: its {' and '.join(differs)} differ from recognizer "
-                           f"'{spec.name}''s; encode the recording with the recognizer's (evaluate --recording does)")
+        raise CookbotError(f"{source or 'similarities'}: its {' and '.join(differs)} differ from those of recognizer "
+                           f"'{spec.name}'; encode the recording with the recognizer's (evaluate --recording does)")
     recognizer = Recognizer(spec)
     values, averages, done = recognizer.replay(data)
     t_detected = float(data.timestamps[done.argmax()]) if done.any() else None

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import zipfile
+from collections import Counter
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
@@ -104,9 +105,10 @@ class SimilarityData:
 
 
 def keeps_rate(timestamps: np.ndarray, fps: float) -> bool:
-    """Whether ``timestamps`` are frames at ``fps`` from the first (to a microsecond or 1e-5 of the time): one
-    rate, or irregular frames that the averaging window must follow by their times."""
-    return np.allclose(timestamps, timestamps[0] + np.arange(len(timestamps)) / fps, atol=1e-6)
+    """Whether ``timestamps`` are frames at ``fps`` from the first (to a microsecond, or 1e-5 of the time since
+    the first: a clock that counts from 1970 must not widen it), one rate, or irregular frames that the averaging
+    window must follow by their times."""
+    return np.allclose(timestamps - timestamps[0], np.arange(len(timestamps)) / fps, atol=1e-6)
 
 
 #: The most frames times prompts a similarity file may hold (400 MB as float64: a day at 10 fps against 50
@@ -131,19 +133,21 @@ def _check_sizes(npz: np.lib.npyio.NpzFile, path: Path) -> None:
     unknown = next((name for name in names if name not in FIELDS), None)
     if unknown is not None:
         raise CookbotError(f"{path}: unknown field {ascii(unknown)} (a similarity file has {', '.join(FIELDS)})")
-    twice = next((name for name in names if names.count(name) > 1), None)
+    twice = next((name for name, count in Counter(names).items() if count > 1), None)
     if twice is not None:
         raise CookbotError(f"{path}: field '{twice}' is given twice")
     for member in npz.zip.namelist():
         with npz.zip.open(member) as stream:
-            if stream.read(6) != b"\x93NUMPY":
+            magic = stream.read(8)
+            if len(magic) < 8 or not magic.startswith(b"\x93NUMPY"):
                 continue  # no .npy member: refused as such once read
-            major = stream.read(2)[0]
-            read_header = np.lib.format.read_array_header_1_0 if major == 1 else np.lib.format.read_array_header_2_0
-            shape, _, _ = read_header(stream)
+            read_header = np.lib.format.read_array_header_1_0 if magic[6] == 1 else np.lib.format.read_array_header_2_0
+            shape, _, dtype = read_header(stream)
         name, count = member.removesuffix(".npy"), math.prod(shape)
-        # Prompts from 1 to MAX_COLUMNS also bound the frames: (10^13, 0) holds no number but 10^13 frame times.
-        if count > MAX_ELEMENTS or name == "similarities" and len(shape) == 2 and not 1 <= shape[1] <= MAX_COLUMNS:
+        # Prompts from 1 to MAX_COLUMNS also bound the frames: (10^13, 0) holds no number but 10^13 frame times;
+        # and bytes as many as of MAX_ELEMENTS numbers bound the texts ('<U1000000' holds 4 MB each).
+        if count > MAX_ELEMENTS or count * dtype.itemsize > 8 * MAX_ELEMENTS or name == "similarities" and len(
+                shape) == 2 and not 1 <= shape[1] <= MAX_COLUMNS:
             raise CookbotError(f"{path}: field '{name}' has shape {shape}, past the limits of a similarity file "
                                f"({MAX_ELEMENTS:,} numbers, {MAX_COLUMNS} prompts)")
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from typing import Annotated, Literal, Union
 
 from pydantic import BeforeValidator, Field, WithJsonSchema, field_validator, model_validator
@@ -274,15 +275,15 @@ def param_value(kind: str, value: object) -> str | int | float:
             raise ValueError
         number = int(value) if kind == "integer" and isinstance(value, (int, str)) else float(value)
     except (TypeError, ValueError):
-        digits = value.strip().lstrip("+-") if isinstance(value, str) else ""
-        if digits.isascii() and digits.isdigit():  # past the 4300 digits int() converts
+        digits = value.strip().removeprefix("-").removeprefix("+") if isinstance(value, str) else ""
+        if digits.isascii() and digits.isdigit() and len(digits) > sys.get_int_max_str_digits():
             raise ValueError(f"a number with thousands of digits is beyond every limit (got {len(digits)} "
                              f"digits)") from None
         raise ValueError(f"{'an' if kind == 'integer' else 'a'} {kind} parameter takes "
                          f"{'a whole number' if kind == 'integer' else 'a number'} (got {value!r})") from None
     if kind == "integer" and not isinstance(number, int):
         raise ValueError(f"an integer parameter takes a whole number (got {value!r})")
-    if not math.isfinite(number):
+    if isinstance(number, float) and not math.isfinite(number):  # an int of 400 digits overflows the test
         raise ValueError(f"a parameter of type {kind} must be finite (got {value!r})")
     return number
 
