@@ -142,6 +142,45 @@ def test_only_the_journal_s_last_run_is_read_even_one_that_wrote_a_single_line(t
     assert summarize([{"t": 0.5, "event": "run_started", "recipe": "r"}]).end == 0.5
 
 
+def test_an_earlier_run_cut_off_mid_line_is_passed_over_but_a_bad_line_of_the_last_run_is_not(tmp_path):
+    earlier = json.dumps({"t": 0.0, "run": "aa", "event": "run_started", "recipe": "first"})
+    last = [{"t": 0.0, "run": "bb", "event": "run_started", "recipe": "second"},
+            {"t": 1.0, "run": "bb", "event": "run_finished", "outcome": "succeeded"}]
+    path = tmp_path / "run.jsonl"
+    path.write_text(earlier + "\n" + '{"t": 3.0, "run": "aa", "ev\n' + "".join(json.dumps(e) + "\n" for e in last))
+    assert read_journal(path) == last
+    path.write_text(earlier + "\n" + json.dumps(last[0]) + "\n" + '{"t": 3.0, "run": "bb", "ev\n')  # last run's own
+    with pytest.raises(CookbotError, match=r"run.jsonl:3:\d+: not a journal line"):
+        read_journal(path)
+
+
+def test_a_journal_read_from_a_named_pipe_waits_for_its_writer_but_not_for_one_that_never_comes(tmp_path):
+    """Opening a pipe nobody writes to waited for ever; one that is written is read whole, however slowly."""
+    import os
+    import threading
+    import time
+
+    pipe = tmp_path / "pipe.jsonl"
+    os.mkfifo(pipe)
+    code = f"from cookbot.executive.report import read_journal; read_journal({str(pipe)!r})"
+    alone = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert alone.returncode == 1 and alone.stderr.endswith(f"CookbotError: {pipe}: the journal is empty\n")
+    events = [{"t": 0.0, "run": "aa", "event": "run_started", "recipe": "r"}]
+    holder = os.open(pipe, os.O_RDONLY | os.O_NONBLOCK)  # a reader, so that the writer opens before the journal's
+    writer = os.open(pipe, os.O_WRONLY)
+    read: list[list[dict]] = []
+    reader = threading.Thread(target=lambda: read.append(read_journal(pipe)))
+    try:
+        reader.start()
+        time.sleep(0.5)  # the journal's reader waits on an empty pipe by now
+        os.write(writer, (json.dumps(events[0]) + "\n").encode())
+    finally:
+        os.close(writer)
+        reader.join(10)
+        os.close(holder)
+    assert read == [events]
+
+
 def test_an_event_without_a_clock_time_is_not_a_journal_line(tmp_path):
     path = write_journal(tmp_path / "run.jsonl", [{"t": 0.0, "event": "run_started"}, {"event": "run_finished"}])
     with pytest.raises(CookbotError, match=r"run.jsonl:2:1: not a journal line \(an object with 'event' and 't'\)"):
