@@ -23,6 +23,15 @@ def pyplot():
     return plt
 
 
+def check_is_file(path: Path, what: str) -> None:
+    """Refuse ``path`` where something other than a file is there: opening a pipe waits for a writer for ever
+    (numpy's, OpenCV's and SQLite's opens too), and a folder or a broken link would fail later, or be passed over."""
+    if path.is_file() or not (path.exists() or path.is_symlink()):
+        return  # a file, or nothing at all, which each reader answers in its own way
+    kind = "a folder" if path.is_dir() else "a pipe, socket or device" if path.exists() else "a broken link"
+    raise CookbotError(f"{path}: not a file ({kind}); {what}")
+
+
 def check_reachable(path: Path, what: str) -> None:
     """Raise a one-line `CookbotError` unless ``path`` is there: ``no such {what}``, or why it cannot be reached
     (a symlink loop, a folder without permission), which ``Path.exists`` would call missing."""

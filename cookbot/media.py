@@ -25,7 +25,7 @@ import yaml
 from pydantic import ConfigDict
 
 from cookbot.errors import CookbotError
-from cookbot.files import check_reachable
+from cookbot.files import check_is_file, check_reachable
 from cookbot.limits import MAX_FPS, MIN_FPS, FrameRate, Strict, a_number_to_python_only, printable
 from cookbot.yamlsource import SourceErrors, read_document, validated
 
@@ -59,15 +59,6 @@ class RecordedFrame:
     def image(self) -> np.ndarray | None:
         """HxWx3 uint8 RGB, or None when the stored bytes do not decode."""
         return self._decode()
-
-
-def _check_file(path: Path, what: str) -> None:
-    """Refuse ``path`` where something other than a file is there: opening a pipe waits for a writer for ever
-    (OpenCV's and SQLite's opens too), and a folder or a broken link would fail later, or be passed over."""
-    if path.is_file() or not (path.exists() or path.is_symlink()):
-        return  # a file, or nothing at all, which each reader answers in its own way
-    kind = "a folder" if path.is_dir() else "a pipe, socket or device" if path.exists() else "a broken link"
-    raise CookbotError(f"{path}: not a file ({kind}); {what}")
 
 
 def content_key(*parts: bytes) -> str:
@@ -143,7 +134,7 @@ def _read_meta(recording_path: Path) -> Annotations:
 
 def _folder_timestamps(folder: Path, files: list[Path], fps: float | None) -> list[float]:
     sidecar = folder / "frames.csv"
-    _check_file(sidecar, "a recording's frames.csv is a CSV file of the frames' timestamps")
+    check_is_file(sidecar, "a recording's frames.csv is a CSV file of the frames' timestamps")
     if sidecar.is_file():
         data = sidecar.read_bytes()
         try:
@@ -192,7 +183,7 @@ def _open_folder(folder: Path, fps: float | None) -> Recording:
     fps = fps if fps is not None else meta.fps
     files = sorted(p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
     for file in files:  # refused now rather than half way through a replay
-        _check_file(file, "a recording's frames are image files")
+        check_is_file(file, "a recording's frames are image files")
     timestamps = _folder_timestamps(folder, files, fps) if files else []
 
     def frames() -> Iterator[RecordedFrame]:
@@ -206,7 +197,7 @@ def _open_folder(folder: Path, fps: float | None) -> Recording:
 def _open_video(path: Path, fps: float | None) -> Recording:
     import cv2
 
-    _check_file(path, "a video is a file")
+    check_is_file(path, "a video is a file")
     capture = cv2.VideoCapture(str(path))
     if not capture.isOpened():
         raise CookbotError(f"{path}: OpenCV cannot open this video")
@@ -338,7 +329,7 @@ def _open_bag(path: Path, topic: str | None, distro: str) -> Recording:
         raise CookbotError(f"{bag}: cannot read the bag folder ({err.strerror})") from None
     for storage in stored:  # bag_0.db3, bag_0.mcap.zstd, ...
         if any(suffix.lower() in BAG_SUFFIXES for suffix in storage.suffixes):
-            _check_file(storage, "a rosbag2's storage files are files")
+            check_is_file(storage, "a rosbag2's storage files are files")
     try:
         with Reader(bag) as reader:
             connections = list(reader.connections)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from cookbot.errors import CookbotError
-from cookbot.files import atomic_output, check_reachable
+from cookbot.files import atomic_output, check_is_file, check_reachable
 from cookbot.limits import MAX_FPS, MAX_SIMILARITY, MAX_TEXT, MIN_FPS, check_box, hides_characters
 
 
@@ -186,8 +186,7 @@ def load_similarities(path: str | Path) -> SimilarityData:
     """Read and validate a similarity file; every problem is one `CookbotError` line naming the field."""
     path = Path(path)
     check_reachable(path, "similarity file")
-    if not path.is_file():  # a folder, or a pipe whose read would wait for a writer
-        raise CookbotError(f"{path}: not a file (a folder, pipe, socket or device); a similarity file is a .npz")
+    check_is_file(path, "a similarity file is a .npz")
     try:
         with open(path, "rb") as handle:
             start = handle.read(max(map(len, _STARTS)))
